@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Cyclone DDS's idlc emits C.
+project(pls4d VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PLS4D_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(PLS4D_BUILD_TESTS "Build the tests" ON)
+option(PLS4D_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Warnings for our own targets only (third-party headers are included as SYSTEM).
+add_library(pls4d_warnings INTERFACE)
+target_compile_options(pls4d_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${PLS4D_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where the binaries find config/ when no --config is given (overridable with PLS4D_CONFIG_DIR).
+set(PLS4D_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
+
+# pls4d_add_library(<name> SOURCES ... DEPS ...): a static library pls4d::<name> in libs/<name>.
+function(pls4d_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(pls4d_${name} STATIC ${ARG_SOURCES})
+  add_library(pls4d::${name} ALIAS pls4d_${name})
+  target_include_directories(pls4d_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(pls4d_${name} PUBLIC ${ARG_DEPS} PRIVATE pls4d_warnings ${ARG_PRIVATE_DEPS})
+endfunction()
+
+# Libraries in dependency order; a library whose folder is not there yet is skipped.
+set(PLS4D_LIBS core kitti synth metrics alignment volume clustering tracking model transport pipeline)
+foreach(lib ${PLS4D_LIBS})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
+    add_subdirectory(libs/${lib})
+  endif()
+endforeach()
+
+if(EXISTS ${PROJECT_SOURCE_DIR}/idl/CMakeLists.txt)
+  add_subdirectory(idl)
+endif()
+add_subdirectory(services)
+
+if(PLS4D_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,9 @@
+pls4d_add_library(core
+  SOURCES
+    src/error.cpp
+    src/label_config.cpp
+    src/point_cloud.cpp
+    src/paths.cpp
+  DEPS Eigen3::Eigen spdlog::spdlog
+  PRIVATE_DEPS yaml-cpp)
+target_compile_definitions(pls4d_core PRIVATE PLS4D_DEFAULT_CONFIG_DIR="${PLS4D_CONFIG_DIR}")

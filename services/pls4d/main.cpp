@@ -1,0 +1,24 @@
+// pls4d: one binary, one subcommand per job (synth, eval, train, run).
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "pls4d/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pls4d: 4D panoptic LiDAR segmentation (Aygun, Osep et al., CVPR 2021)"};
+  app.require_subcommand(1);
+  const std::vector<pls4d::cli::Command> commands = {
+  };
+  CLI11_PARSE(app, argc, argv);
+  try {
+    for (const auto& c : commands)
+      if (c.app->parsed()) return c.run();
+  } catch (const pls4d::Error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  return 1;
+}
