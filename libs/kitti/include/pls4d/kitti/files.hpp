@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "pls4d/core/point_cloud.hpp"
 #include "pls4d/core/pose.hpp"
@@ -52,13 +53,20 @@ void writeCalib(const std::filesystem::path& file, const Calibration& calib);
 std::vector<double> readTimes(const std::filesystem::path& file);
 void writeTimes(const std::filesystem::path& file, const std::vector<double>& times);
 
+// inv(Tr) as the reference code computes it (a general 4x4 inverse): KITTI's Tr rotation is
+// orthonormal only to about 1e-7, so Isometry's transpose-inverse would differ slightly.
+inline Pose inverseCalibration(const Pose& velo_to_cam) {
+  Pose inverse;
+  inverse.matrix() = velo_to_cam.matrix().inverse();
+  return inverse;
+}
 // LiDAR pose of a frame in the world (camera-0 of frame 0) frame: inv(Tr) * P_i * Tr.
 inline Pose lidarPose(const Pose& camera_pose, const Pose& velo_to_cam) {
-  return velo_to_cam.inverse() * camera_pose * velo_to_cam;
+  return inverseCalibration(velo_to_cam) * camera_pose * velo_to_cam;
 }
 // The inverse of lidarPose, for writing poses.txt from LiDAR poses.
 inline Pose cameraPose(const Pose& lidar_pose, const Pose& velo_to_cam) {
-  return velo_to_cam * lidar_pose * velo_to_cam.inverse();
+  return velo_to_cam * lidar_pose * inverseCalibration(velo_to_cam);
 }
 
 // "NNNNNN" for a frame index.

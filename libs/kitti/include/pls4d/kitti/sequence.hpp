@@ -68,6 +68,7 @@ class Dataset {
   // Sequence folder names present, sorted ("00", "04", ...).
   std::vector<SequenceId> sequenceIds() const;
   Sequence sequence(const SequenceId& id) const;
+  Sequence sequence(const SequenceId& id, const ScanReadOptions& scan_options) const;
 
  private:
   std::filesystem::path root_;
