@@ -8,7 +8,7 @@ pls4d_add_library(model
     src/kernel_points.cpp
     src/point_pyramid.cpp
     src/grid_subsample.cpp
-    src/architecture.cpp src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/inference.cpp
+    src/architecture.cpp src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/inference.cpp src/train_config.cpp
   DEPS pls4d::core Eigen3::Eigen torch
   PRIVATE_DEPS nanoflann::nanoflann yaml-cpp spdlog::spdlog Threads::Threads)
 
@@ -17,7 +17,7 @@ target_precompile_headers(pls4d_model PRIVATE <torch/torch.h>)
 # Torch-free sources skip the PCH so they compile in seconds.
 set_source_files_properties(
     src/kernel_points.cpp src/point_pyramid.cpp src/grid_subsample.cpp
-    src/architecture.cpp
+    src/architecture.cpp src/train_config.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 if(PLS4D_BUILD_BENCHMARKS)

@@ -1,0 +1,32 @@
+# Training of the panoptic network (pls4d train). Field meanings:
+# libs/model/include/pls4d/model/train_config.hpp. Optimiser and losses as the reference code.
+train:
+  model: cpu_small          # config/model/<name>.yaml or a path
+  learning_rate: 0.01
+  momentum: 0.98
+  weight_decay: 0.001
+  gradient_clip: 100.0      # by value
+  lr_decay_per_1000: 0.9
+  iterations: 20000
+  pretrain_iterations: 2000 # cross-entropy + objectness only
+  tau: 4                    # scans per 4D volume
+  objectness_sigma: 1.0     # m, ground-truth objectness Gaussian
+  sphere_radius: 6.0        # m, class-balanced crop
+  max_points: 20000         # per crop after subsampling
+  rotate_z: true
+  scale_min: 0.8
+  scale_max: 1.2
+  flip_x: true
+  noise_sigma: 0.001        # m
+  log_every: 10
+  validate_every: 500
+  checkpoint_every: 500
+  validation_volumes: 8
+  threads: 2
+  seed: 42
+losses:
+  objectness_weight: 1.0
+  instance_weight: 0.1
+  variance_weight: 0.01
+  objectness_positive_weight: 100.0
+  seed_objectness: 0.9

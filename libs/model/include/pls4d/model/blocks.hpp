@@ -1,0 +1,87 @@
+#pragma once
+// The KPFCNN blocks (paper Sec. 3.1; KPConv, Thomas et al. 2019): unary, simple, resnetb,
+// resnetb_strided and nearest upsampling. Model code only: includes torch.
+#include <torch/torch.h>
+
+namespace pls4d::model {
+
+// Per-block settings shared by the whole network.
+struct BlockOptions {
+  double bn_momentum = 0.02;
+  double leaky_slope = 0.1;
+};
+
+// Linear (no bias) + BatchNorm + LeakyReLU (the activation optional).
+class UnaryBlockImpl : public torch::nn::Module {
+ public:
+  UnaryBlockImpl(int in, int out, const BlockOptions& options, bool activation = true);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Linear linear_{nullptr};
+  torch::nn::BatchNorm1d bn_{nullptr};
+  double slope_;
+  bool activation_;
+};
+TORCH_MODULE(UnaryBlock);
+
+// One rigid KPConv layer: weights [K, in, out] and fixed kernel points (a buffer).
+class KPConvLayerImpl : public torch::nn::Module {
+ public:
+  KPConvLayerImpl(int in, int out, int kernel_points, double radius, double extent);
+  torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& support, const torch::Tensor& neighbors,
+                        const torch::Tensor& features);
+
+ private:
+  torch::Tensor weights_;
+  torch::Tensor kernel_points_;
+  double extent_;
+};
+TORCH_MODULE(KPConvLayer);
+
+// The geometry a block runs on: query points, support points and for each query its H
+// neighbours among the support (index = number of support points for "none").
+struct BlockGeometry {
+  torch::Tensor query;      // [M, 3]
+  torch::Tensor support;    // [N, 3]
+  torch::Tensor neighbors;  // [M, H] int64
+};
+
+// simple: KPConv in -> out, BN, LeakyReLU.
+class SimpleBlockImpl : public torch::nn::Module {
+ public:
+  SimpleBlockImpl(int in, int out, int kernel_points, double radius, double extent, const BlockOptions& options);
+  torch::Tensor forward(const BlockGeometry& g, const torch::Tensor& x);
+
+ private:
+  KPConvLayer conv_{nullptr};
+  torch::nn::BatchNorm1d bn_{nullptr};
+  double slope_;
+};
+TORCH_MODULE(SimpleBlock);
+
+// resnetb: unary in -> out/4, KPConv, BN, LeakyReLU, unary out/4 -> out, plus a shortcut
+// (unary when the width changes, max-pooled over the neighbours when strided), LeakyReLU.
+class ResnetBottleneckImpl : public torch::nn::Module {
+ public:
+  ResnetBottleneckImpl(int in, int out, bool strided, int kernel_points, double radius, double extent,
+                       const BlockOptions& options);
+  torch::Tensor forward(const BlockGeometry& g, const torch::Tensor& x);
+
+ private:
+  UnaryBlock reduce_{nullptr};
+  KPConvLayer conv_{nullptr};
+  torch::nn::BatchNorm1d bn_{nullptr};
+  UnaryBlock expand_{nullptr};
+  UnaryBlock shortcut_{nullptr};  // null when in == out
+  bool strided_;
+  double slope_;
+};
+TORCH_MODULE(ResnetBottleneck);
+
+// Max of x over each query's neighbours (missing neighbours read a zero row).
+torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors);
+// x of the coarse level read at each fine point's nearest coarse point: upsample [M] or [M, 1].
+torch::Tensor nearestUpsample(const torch::Tensor& x, const torch::Tensor& upsample);
+
+}  // namespace pls4d::model

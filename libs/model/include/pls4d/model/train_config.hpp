@@ -1,0 +1,60 @@
+#pragma once
+// Options of the trainer (paper Sec. 3.1, reference notes "Losses and training"); values live
+// in config/train.yaml, read by loadTrainConfig. Torch-free.
+#include <cstdint>
+#include <string>
+
+#include "pls4d/model/loss_options.hpp"
+
+namespace pls4d::model {
+
+struct TrainConfig {
+  // Architecture YAML: a path, or a name under config/model/ ("cpu_small").
+  std::string model = "cpu_small";
+
+  // SGD as the reference: lr 1e-2, momentum 0.98, weight decay 1e-3, gradient clipping by value.
+  double learning_rate = 1e-2;
+  double momentum = 0.98;
+  double weight_decay = 1e-3;
+  double gradient_clip = 100.0;
+  // Learning rate multiplied by this every 1000 iterations (reference: 0.1^(1/150) per epoch).
+  double lr_decay_per_1000 = 0.9;
+
+  int iterations = 20000;
+  // The first iterations train only cross-entropy + objectness (the pre-training phase).
+  int pretrain_iterations = 2000;
+
+  // 4D volumes as in training: tau scans, past points drawn with p ~ ground-truth objectness + 0.1.
+  int tau = 4;
+  double objectness_sigma = 1.0;  // m
+  // Class-balanced crops: a sphere of this radius around a point of a class drawn uniformly
+  // among the classes present in the volume.
+  double sphere_radius = 6.0;  // m
+  int max_points = 20000;      // cap after subsampling (random subset beyond it)
+
+  // Augmentation.
+  bool rotate_z = true;
+  double scale_min = 0.8;  // anisotropic, per axis
+  double scale_max = 1.2;
+  bool flip_x = true;
+  double noise_sigma = 0.001;  // m
+
+  LossOptions losses;
+
+  int log_every = 10;
+  int validate_every = 500;
+  int checkpoint_every = 500;
+  int validation_volumes = 8;  // volumes of the validation sequences per validation
+  int threads = 2;
+  std::uint64_t seed = 42;
+
+  std::string source;  // file it came from
+};
+
+// Throws pls4d::Error (kIo, kConfig naming the file and the field).
+TrainConfig loadTrainConfig(const std::string& path);
+TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& source);
+// Resolves TrainConfig::model to a file path.
+std::string modelConfigPath(const TrainConfig& config);
+
+}  // namespace pls4d::model

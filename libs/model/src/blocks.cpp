@@ -1,0 +1,93 @@
+#include "pls4d/model/blocks.hpp"
+
+#include <cmath>
+
+#include "pls4d/model/kernel_points.hpp"
+#include "pls4d/model/kpconv_op.hpp"
+
+namespace pls4d::model {
+namespace {
+
+// Kernel points sit on a sphere of about 0.66 x the convolution radius (reference notes).
+constexpr double kKernelSphere = 0.66;
+
+torch::nn::BatchNorm1d batchNorm(int channels, const BlockOptions& o) {
+  return torch::nn::BatchNorm1d(torch::nn::BatchNorm1dOptions(channels).momentum(o.bn_momentum));
+}
+
+torch::Tensor withShadowRow(const torch::Tensor& x) { return torch::cat({x, torch::zeros({1, x.size(1)}, x.options())}, 0); }
+
+}  // namespace
+
+UnaryBlockImpl::UnaryBlockImpl(int in, int out, const BlockOptions& options, bool activation)
+    : slope_(options.leaky_slope), activation_(activation) {
+  linear_ = register_module("linear", torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(false)));
+  bn_ = register_module("bn", batchNorm(out, options));
+}
+
+torch::Tensor UnaryBlockImpl::forward(const torch::Tensor& x) {
+  auto y = bn_(linear_(x));
+  return activation_ ? torch::leaky_relu(y, slope_) : y;
+}
+
+KPConvLayerImpl::KPConvLayerImpl(int in, int out, int kernel_points, double radius, double extent)
+    : extent_(extent) {
+  weights_ = register_parameter("weights", torch::empty({kernel_points, in, out}));
+  // KPConv's initialisation: Kaiming uniform as for a Linear layer of fan-in `in`.
+  const double bound = 1.0 / std::sqrt(static_cast<double>(in));
+  torch::NoGradGuard no_grad;
+  weights_.uniform_(-bound, bound);
+  const auto kp = rigidKernelPoints(kernel_points, static_cast<float>(kKernelSphere * radius));
+  auto t = torch::empty({kernel_points, 3});
+  for (int k = 0; k < kernel_points; ++k)
+    for (int d = 0; d < 3; ++d) t[k][d] = kp[static_cast<std::size_t>(k)][d];
+  kernel_points_ = register_buffer("kernel_points", t);
+}
+
+torch::Tensor KPConvLayerImpl::forward(const torch::Tensor& query, const torch::Tensor& support,
+                                       const torch::Tensor& neighbors, const torch::Tensor& features) {
+  return kpconv(query, support, neighbors, features, kernel_points_, weights_, extent_);
+}
+
+SimpleBlockImpl::SimpleBlockImpl(int in, int out, int kernel_points, double radius, double extent,
+                                 const BlockOptions& options)
+    : slope_(options.leaky_slope) {
+  conv_ = register_module("conv", KPConvLayer(in, out, kernel_points, radius, extent));
+  bn_ = register_module("bn", batchNorm(out, options));
+}
+
+torch::Tensor SimpleBlockImpl::forward(const BlockGeometry& g, const torch::Tensor& x) {
+  return torch::leaky_relu(bn_(conv_(g.query, g.support, g.neighbors, x)), slope_);
+}
+
+ResnetBottleneckImpl::ResnetBottleneckImpl(int in, int out, bool strided, int kernel_points, double radius,
+                                           double extent, const BlockOptions& options)
+    : strided_(strided), slope_(options.leaky_slope) {
+  const int mid = out / 4;
+  reduce_ = register_module("reduce", UnaryBlock(in, mid, options));
+  conv_ = register_module("conv", KPConvLayer(mid, mid, kernel_points, radius, extent));
+  bn_ = register_module("bn", batchNorm(mid, options));
+  expand_ = register_module("expand", UnaryBlock(mid, out, options, false));
+  if (in != out) shortcut_ = register_module("shortcut", UnaryBlock(in, out, options, false));
+}
+
+torch::Tensor ResnetBottleneckImpl::forward(const BlockGeometry& g, const torch::Tensor& x) {
+  auto y = reduce_(x);
+  y = torch::leaky_relu(bn_(conv_(g.query, g.support, g.neighbors, y)), slope_);
+  y = expand_(y);
+  auto s = strided_ ? maxPool(x, g.neighbors) : x;
+  if (shortcut_) s = shortcut_(s);
+  return torch::leaky_relu(y + s, slope_);
+}
+
+torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors) {
+  const auto gathered = withShadowRow(x).index_select(0, neighbors.reshape({-1}));
+  return std::get<0>(gathered.reshape({neighbors.size(0), neighbors.size(1), x.size(1)}).max(1));
+}
+
+torch::Tensor nearestUpsample(const torch::Tensor& x, const torch::Tensor& upsample) {
+  const auto idx = upsample.dim() == 2 ? upsample.select(1, 0) : upsample;
+  return withShadowRow(x).index_select(0, idx);
+}
+
+}  // namespace pls4d::model

@@ -1,0 +1,114 @@
+#include "pls4d/model/inference.hpp"
+
+#include <cmath>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/runtime.hpp"
+
+namespace pls4d::model {
+
+struct PanopticNetwork::Impl {
+  InferenceOptions options;
+  torch::Device device{torch::kCPU};
+  PanopticNet net{nullptr};
+};
+
+namespace {
+
+torch::Device parseDevice(const std::string& name) {
+  if (name == "cpu") return torch::Device(torch::kCPU);
+  if (name == "cuda" || name.rfind("cuda:", 0) == 0) {
+    if (!torch::cuda::is_available()) {
+      throw Error(ErrorCode::kInvalidArgument, "device",
+                  "'" + name + "' requested but CUDA is not available (this LibTorch build or machine has no CUDA device); use 'cpu'");
+    }
+    try {
+      return torch::Device(name);
+    } catch (const c10::Error&) {
+      throw Error(ErrorCode::kInvalidArgument, "device", "'" + name + "' is not a valid CUDA device");
+    }
+  }
+  throw Error(ErrorCode::kInvalidArgument, "device", "unknown device '" + name + "' (cpu, cuda, cuda:N)");
+}
+
+}  // namespace
+
+PanopticNetwork::PanopticNetwork(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PanopticNetwork::PanopticNetwork(PanopticNetwork&&) noexcept = default;
+PanopticNetwork& PanopticNetwork::operator=(PanopticNetwork&&) noexcept = default;
+PanopticNetwork::~PanopticNetwork() = default;
+
+PanopticNetwork PanopticNetwork::load(const std::string& checkpoint, const InferenceOptions& options) {
+  if (options.threads < 1) throw Error(ErrorCode::kInvalidArgument, "threads", "must be >= 1");
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->device = parseDevice(options.device);
+  configureRuntime(options.threads);
+  impl->net = loadCheckpoint(checkpoint);
+  impl->net->eval();
+  impl->net->to(impl->device);
+  return PanopticNetwork(std::move(impl));
+}
+
+const Architecture& PanopticNetwork::architecture() const { return impl_->net->architecture(); }
+const InferenceOptions& PanopticNetwork::options() const { return impl_->options; }
+
+NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
+  const std::size_t n = input.size();
+  if (n == 0) throw Error(ErrorCode::kInvalidArgument, "NetworkInput", "empty volume");
+  if (input.xyzt.size() != 4 * n) {
+    throw Error(ErrorCode::kInvalidArgument, "NetworkInput.xyzt",
+                std::to_string(input.xyzt.size()) + " values for " + std::to_string(n) + " points (need 4 per point)");
+  }
+  // Centre the volume (in double) so that float coordinates keep millimetres far from the origin.
+  double c[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) c[d] += input.xyzt[4 * i + static_cast<std::size_t>(d)];
+  std::vector<Eigen::Vector3f> points(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) {
+      const float v = input.xyzt[4 * i + static_cast<std::size_t>(d)];
+      if (!std::isfinite(v) || !std::isfinite(input.sensor_z[i])) {
+        throw Error(ErrorCode::kInvalidArgument, "NetworkInput", "non-finite value at point " + std::to_string(i));
+      }
+      points[i][d] = static_cast<float>(v - c[d] / static_cast<double>(n));
+    }
+  }
+  const auto& arch = architecture();
+  const auto pyramid = buildPointPyramid(points, pyramidOptions(arch, impl_->options.subsample_input, impl_->options.threads));
+  const auto& to0 = pyramid.input_to_level0;
+  const std::size_t n0 = pyramid.levels[0].size();
+  // Level-0 features are voxel means of the members' [1, z], as the volume's barycentres are.
+  std::vector<float> z0(n0, 0.0f), count(n0, 0.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    z0[static_cast<std::size_t>(to0[i])] += input.sensor_z[i];
+    count[static_cast<std::size_t>(to0[i])] += 1.0f;
+  }
+  auto features = torch::ones({static_cast<int64_t>(n0), arch.in_features});
+  {
+    auto f = features.accessor<float, 2>();
+    for (std::size_t j = 0; j < n0; ++j) f[static_cast<int64_t>(j)][1] = count[j] > 0 ? z0[j] / count[j] : 0.0f;
+  }
+  torch::InferenceMode guard;
+  const auto out = impl_->net->forward(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
+  const auto index = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(n)}, torch::kLong)
+                         .to(impl_->device);
+  const auto [prob, cls] = torch::softmax(out.semantic_logits, 1).max(1);
+  const auto cls_n = (cls.index_select(0, index) + 1).to(torch::kUInt8).cpu().contiguous();
+  const auto prob_n = prob.index_select(0, index).cpu().contiguous();
+  const auto obj_n = out.objectness.index_select(0, index).cpu().contiguous();
+  const auto emb_n = out.embedding.index_select(0, index).cpu().contiguous();
+  const auto var_n = out.variance.index_select(0, index).cpu().contiguous();
+
+  NetworkOutput r;
+  r.embedding_dim = arch.embedding_dim;
+  r.semantic.assign(cls_n.data_ptr<std::uint8_t>(), cls_n.data_ptr<std::uint8_t>() + n);
+  r.semantic_probability.assign(prob_n.data_ptr<float>(), prob_n.data_ptr<float>() + n);
+  r.objectness.assign(obj_n.data_ptr<float>(), obj_n.data_ptr<float>() + n);
+  r.embedding.assign(emb_n.data_ptr<float>(), emb_n.data_ptr<float>() + emb_n.numel());
+  r.variance.assign(var_n.data_ptr<float>(), var_n.data_ptr<float>() + var_n.numel());
+  return r;
+}
+
+}  // namespace pls4d::model
