@@ -1,0 +1,20 @@
+# Inference clustering of a 4D volume (paper Sec. 3.1 "Inference"; supplementary "Clustering").
+# Read by pls4d::clustering::loadClusteringOptions; every key is required.
+clustering:
+  # gaussian: exp(-1/2 sum_d (x_d - mu_d)^2 / s2_d) (paper Eq. 1, unnormalised);
+  # reference_sum: sum_d exp(-(x_d - mu_d)^2 / (2 s2_d)) / sum_d s2_d (reference code's checkpoints).
+  membership: gaussian
+  # Parts of [embedding, x, y, z, t] in the membership (Table 3 ablation: xyz, xyzt, emb., emb.+xyzt).
+  use_embedding: true
+  use_xyz: true
+  use_time: true
+  # Stop seeding when the best remaining objectness is below this.
+  seed_min_objectness: 0.7
+  # Candidates with p >= this join the seed's cluster and leave the pool.
+  membership_threshold: 0.5
+  # Spatial gate around the seed, metres (sqrt(20) as in the reference).
+  gate_radius_m: 4.47
+  # Smallest cluster kept, seed included.
+  min_cluster_size: 2
+  # Added to every variance (reference: 1e-5).
+  variance_epsilon: 1.0e-5
