@@ -1,5 +1,8 @@
 // Checks against the real SemanticKITTI frames of ../shared/data/semantickitti-mini (skipped
 // when absent). The expected instance counts are the ones its README states.
+#include <algorithm>
+#include <iostream>
+#include <numeric>
 #include <map>
 #include <set>
 #include <utility>
@@ -85,6 +88,8 @@ TEST(RealDataTest, ThingObjectCountsMatchTheDataReadme) {
   const Dataset data(root);
   for (const auto& [id, expected] : readme) {
     const auto seq = data.sequence(id);
+    // The README counts objects = distinct (raw semantic, instance > 0) pairs over the 10 frames,
+    // all of them things; every instance id in these labels belongs to a thing class.
     std::set<Object> things, with_instance;
     for (std::size_t i = 0; i < seq.size(); ++i) {
       for (std::uint32_t l : seq.labels(i)) {
@@ -93,36 +98,78 @@ TEST(RealDataTest, ThingObjectCountsMatchTheDataReadme) {
         if (config.isThing(config.toLearning(semanticOf(l)))) things.insert({semanticOf(l), instanceOf(l)});
       }
     }
-    std::cout << id << " things " << things.size() << " with_instance " << with_instance.size() << "\n";
     EXPECT_EQ(things.size(), expected) << "sequence " << id;
+    EXPECT_EQ(with_instance, things) << "sequence " << id << ": a stuff point carries an instance id";
   }
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// What the data shows (10 frames x 4 sequences): with the poses, a parked car's centroid steps
+// about 0.1 m between frames, but a few percent of steps reach 0.6-1.2 m (cars at 20-35 m on the
+// highway of 04, where the visible side changes and the unsynchronised sweep smears them). The
+// moving objects include a pedestrian (~0.1 m per frame) and a slow car, so "moving" is asserted
+// against typical parked motion, not against a fixed 0.5 m.
 TEST(RealDataTest, ParkedCarsStayStillInTheWorldWhileMovingObjectsMove) {
   PLS4D_REQUIRE_REAL_DATA(root);
   const Dataset data(root);
-  std::vector<double> parked, moving;
+  std::vector<double> parked;
+  std::map<std::pair<SequenceId, Object>, std::vector<double>> moving;
   for (const auto& id : data.sequenceIds()) {
     const auto seq = data.sequence(id);
-    auto previous = objectCentroids(seq.frame(0));
+    std::vector<double> aligned, unaligned, ego;
+    Frame previous = seq.frame(0);
     for (std::size_t i = 1; i < seq.size(); ++i) {
-      const auto current = objectCentroids(seq.frame(i));
-      for (const auto& [object, c] : current) {
-        const auto it = previous.find(object);
-        if (it == previous.end()) continue;
-        const double d = (c - it->second).norm();
-        if (object.first == kRawCar) parked.push_back(d);
-        if (object.first >= kFirstMovingRaw && object.first <= kLastMovingRaw) {
-          moving.push_back(d);
-          std::cout << id << " " << i << " moving " << object.first << "/" << object.second << " " << d << "\n";
-        }
+      Frame current = seq.frame(i);
+      const auto before = objectCentroids(previous), now = objectCentroids(current);
+      ego.push_back((current.pose.translation() - previous.pose.translation()).norm());
+      for (const auto& [object, c] : now) {
+        const auto it = before.find(object);
+        if (it == before.end()) continue;
+        const double step = (c - it->second).norm();
+        if (object.first == kRawCar) aligned.push_back(step);
+        if (object.first >= kFirstMovingRaw && object.first <= kLastMovingRaw) moving[{id, object}].push_back(step);
       }
-      previous = current;
+      // The same steps in the sensor frame, to show that the poses are what keeps parked cars still.
+      previous.pose = current.pose = Pose::Identity();
+      const auto before_local = objectCentroids(previous), now_local = objectCentroids(current);
+      for (const auto& [object, c] : now_local) {
+        const auto it = before_local.find(object);
+        if (object.first == kRawCar && it != before_local.end()) unaligned.push_back((c - it->second).norm());
+      }
+      previous = std::move(current);
+      previous.pose = seq.pose(i);
     }
+    std::cout << "sequence " << id << ": ego " << mean(ego) << " m/frame, parked-car step median " << median(aligned)
+              << " m with poses, " << median(unaligned) << " m without\n";
+    if (mean(ego) > 0.5) {
+      EXPECT_LT(median(aligned), median(unaligned) / 3.0) << "sequence " << id;
+    }
+    parked.insert(parked.end(), aligned.begin(), aligned.end());
   }
-  double pmax = 0, psum = 0; for (double d : parked) { pmax = std::max(pmax, d); psum += d; }
-  double msum = 0; for (double d : moving) msum += d;
-  std::cout << "parked " << parked.size() << " max " << pmax << " mean " << psum / parked.size() << " moving " << moving.size() << " mean " << msum / moving.size() << "\n";
+  ASSERT_GE(parked.size(), 100u);
+  ASSERT_GE(moving.size(), 4u);
+  const auto still = std::count_if(parked.begin(), parked.end(), [](double d) { return d < 0.5; });
+  EXPECT_GE(static_cast<double>(still), 0.9 * static_cast<double>(parked.size()));
+  EXPECT_LT(median(parked), 0.2);
+  std::vector<double> all_moving;
+  for (const auto& [key, steps] : moving) {
+    // Each moving object, even the pedestrian, steps more than a typical parked car.
+    EXPECT_GT(median(steps), median(parked)) << "sequence " << key.first << " object " << key.second.first << "/"
+                                             << key.second.second;
+    all_moving.insert(all_moving.end(), steps.begin(), steps.end());
+  }
+  EXPECT_GT(mean(all_moving), 5.0 * mean(parked));
+  std::cout << "parked-car steps: " << parked.size() << ", " << still << " under 0.5 m, median " << median(parked)
+            << " m, mean " << mean(parked) << " m; moving objects: " << moving.size() << ", mean step "
+            << mean(all_moving) << " m\n";
 }
 
 TEST(RealDataTest, PredictionsRoundTripIntoATempDir) {
