@@ -1,0 +1,39 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "pls4d/core/ids.hpp"
+#include "pls4d/volume/grid_subsample.hpp"
+
+namespace pls4d::volume {
+
+// A 4D volume: all points of the current scan followed by the points sampled from the past
+// scans, in order of offset. Structure of arrays, one entry per volume point; every point maps
+// back to its raw point through (source_frame, source_index).
+struct Volume {
+  SequenceId sequence;
+  std::vector<float> xyz;           // N x 3, origin-relative world coordinates (AlignedScan)
+  std::vector<float> t;             // N: scan offset, 0 = current, 1..tau-1 older (not normalised)
+  std::vector<float> z_sensor;      // N: z in the CURRENT scan's sensor frame (feature [1, z])
+  std::vector<FrameIndex> source_frame;     // N: frame the point comes from
+  std::vector<std::uint32_t> source_index;  // N: index of the raw point in that frame
+  std::vector<std::uint32_t> labels;        // N raw labels when every scan had them, else empty
+
+  // Scans of the window, position = offset: frames[o] is the scan at offset o, and its points
+  // are [scan_begin[o], scan_begin[o + 1]). An offset that was not sampled (stride) has an
+  // empty range and is listed in skipped_offsets.
+  std::vector<FrameIndex> frames;
+  std::vector<std::size_t> scan_begin;  // frames.size() + 1
+  std::vector<int> skipped_offsets;
+
+  std::size_t size() const { return t.size(); }
+  std::size_t currentSize() const { return scan_begin.size() > 1 ? scan_begin[1] : 0; }
+};
+
+// Joint grid subsampling of a volume into the network input: voxel barycentres, features
+// [z_sensor, t] averaged (2 per voxel), majority raw label when the volume has labels, and the
+// raw-point <-> voxel maps so predictions go back to every volume point.
+GridResult subsampleVolume(const Volume& volume, float voxel_size);
+
+}  // namespace pls4d::volume

@@ -1,0 +1,141 @@
+#include "pls4d/volume/grid_subsample.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::volume {
+namespace {
+
+constexpr int kBitsPerAxis = 21;
+constexpr std::int64_t kMaxCells = std::int64_t{1} << kBitsPerAxis;
+const char* const kWhere = "gridSubsample";
+
+// Most frequent label of a voxel's members; ties go to the smallest label so the result does
+// not depend on point order.
+std::uint32_t majority(std::vector<std::uint32_t>& scratch) {
+  std::sort(scratch.begin(), scratch.end());
+  std::uint32_t best = scratch.front();
+  std::size_t best_count = 0;
+  for (std::size_t i = 0; i < scratch.size();) {
+    std::size_t j = i;
+    while (j < scratch.size() && scratch[j] == scratch[i]) ++j;
+    if (j - i > best_count) {
+      best_count = j - i;
+      best = scratch[i];
+    }
+    i = j;
+  }
+  return best;
+}
+
+}  // namespace
+
+GridResult gridSubsample(const GridInput& in, float voxel_size) {
+  if (!(voxel_size > 0.0f) || !std::isfinite(voxel_size)) {
+    throw Error(ErrorCode::kInvalidArgument, kWhere, "voxel size must be positive and finite");
+  }
+  if (in.count > 0 && in.xyz == nullptr) throw Error(ErrorCode::kInvalidArgument, kWhere, "null xyz array");
+  if (in.xyz_stride < 3) throw Error(ErrorCode::kInvalidArgument, kWhere, "xyz stride must be >= 3");
+  if (in.num_features > 0 && in.count > 0 && in.features == nullptr) {
+    throw Error(ErrorCode::kInvalidArgument, kWhere, "num_features > 0 but null feature array");
+  }
+  if (in.count >= std::numeric_limits<std::uint32_t>::max()) {
+    throw Error(ErrorCode::kInvalidArgument, kWhere, "too many points for 32-bit indices");
+  }
+
+  GridResult out;
+  out.num_features = in.num_features;
+  const std::size_t n = in.count;
+  out.point_to_voxel.resize(n);
+  if (n == 0) {
+    out.offsets.assign(1, 0);
+    return out;
+  }
+
+  double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max()};
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = in.xyz + i * in.xyz_stride;
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(p[a])) {
+        throw Error(ErrorCode::kInvalidArgument, kWhere, "point " + std::to_string(i) + " has a non-finite coordinate");
+      }
+      lo[a] = std::min(lo[a], static_cast<double>(p[a]));
+    }
+  }
+  // Cells are counted from the box minimum snapped to the grid, so voxel borders stay at
+  // multiples of voxel_size whatever the data (a translated cloud gives the same voxels).
+  const double v = voxel_size;
+  std::int64_t base[3];
+  for (int a = 0; a < 3; ++a) base[a] = static_cast<std::int64_t>(std::floor(lo[a] / v));
+
+  // std::unordered_map with a reserved table: about 10 ms for 120k points (see README), well
+  // under the network's cost, so no hand-written hash table.
+  std::unordered_map<std::uint64_t, std::uint32_t> cells;
+  cells.reserve(n);
+  std::vector<std::uint32_t> counts;
+  counts.reserve(n / 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = in.xyz + i * in.xyz_stride;
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t c = static_cast<std::int64_t>(std::floor(p[a] / v)) - base[a];
+      if (c < 0 || c >= kMaxCells) {
+        throw Error(ErrorCode::kInvalidArgument, kWhere,
+                    "point cloud spans more than 2^21 voxels along an axis (voxel " + std::to_string(voxel_size) + " m)");
+      }
+      key |= static_cast<std::uint64_t>(c) << (kBitsPerAxis * a);
+    }
+    const auto [it, inserted] = cells.try_emplace(key, static_cast<std::uint32_t>(counts.size()));
+    if (inserted) counts.push_back(0);
+    ++counts[it->second];
+    out.point_to_voxel[i] = it->second;
+  }
+
+  const std::size_t m = counts.size();
+  out.offsets.resize(m + 1);
+  out.offsets[0] = 0;
+  for (std::size_t k = 0; k < m; ++k) out.offsets[k + 1] = out.offsets[k] + counts[k];
+  out.members.resize(n);
+  {
+    std::vector<std::uint32_t> fill(out.offsets.begin(), out.offsets.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) out.members[fill[out.point_to_voxel[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Sums in double: coordinates far from zero would lose the barycentre's precision in float.
+  const std::size_t f = in.num_features;
+  out.points.resize(m * 3);
+  out.features.resize(m * f);
+  std::vector<double> acc(3 + f);
+  std::vector<std::uint32_t> scratch;
+  if (in.labels != nullptr) out.labels.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    const std::uint32_t b = out.offsets[k];
+    const std::uint32_t e = out.offsets[k + 1];
+    for (std::uint32_t j = b; j < e; ++j) {
+      const std::size_t i = out.members[j];
+      const float* p = in.xyz + i * in.xyz_stride;
+      acc[0] += p[0];
+      acc[1] += p[1];
+      acc[2] += p[2];
+      const float* q = in.features + i * f;
+      for (std::size_t c = 0; c < f; ++c) acc[3 + c] += q[c];
+    }
+    const double inv = 1.0 / static_cast<double>(e - b);
+    for (int a = 0; a < 3; ++a) out.points[k * 3 + static_cast<std::size_t>(a)] = static_cast<float>(acc[static_cast<std::size_t>(a)] * inv);
+    for (std::size_t c = 0; c < f; ++c) out.features[k * f + c] = static_cast<float>(acc[3 + c] * inv);
+    if (in.labels != nullptr) {
+      scratch.clear();
+      for (std::uint32_t j = b; j < e; ++j) scratch.push_back(in.labels[out.members[j]]);
+      out.labels[k] = majority(scratch);
+    }
+  }
+  return out;
+}
+
+}  // namespace pls4d::volume

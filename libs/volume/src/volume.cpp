@@ -1,0 +1,21 @@
+#include "pls4d/volume/volume.hpp"
+
+namespace pls4d::volume {
+
+GridResult subsampleVolume(const Volume& volume, float voxel_size) {
+  const std::size_t n = volume.size();
+  std::vector<float> features(n * 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    features[2 * i] = volume.z_sensor[i];
+    features[2 * i + 1] = volume.t[i];
+  }
+  GridInput in;
+  in.xyz = volume.xyz.data();
+  in.count = n;
+  in.features = features.data();
+  in.num_features = 2;
+  in.labels = volume.labels.size() == n && n > 0 ? volume.labels.data() : nullptr;
+  return gridSubsample(in, voxel_size);
+}
+
+}  // namespace pls4d::volume

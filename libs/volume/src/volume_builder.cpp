@@ -1,0 +1,215 @@
+#include "pls4d/volume/volume_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <spdlog/spdlog.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/label_config.hpp"
+#include "pls4d/volume/weighted_sampling.hpp"
+
+namespace pls4d::volume {
+namespace {
+
+bool isThing(std::uint8_t learning) {
+  return learning >= LabelConfig::kFirstThing && learning <= LabelConfig::kLastThing;
+}
+
+std::string frameWhere(const alignment::AlignedScan& s) {
+  return "volume: sequence " + s.id.sequence + " frame " + std::to_string(s.id.frame);
+}
+
+// Splits `total` into integers proportional to `shares` that sum exactly to `total`
+// (largest remainder; ties go to the earlier entry, i.e. the nearer scan).
+std::vector<std::size_t> apportion(std::size_t total, const std::vector<double>& shares) {
+  const double sum = std::accumulate(shares.begin(), shares.end(), 0.0);
+  std::vector<std::size_t> out(shares.size(), 0);
+  if (sum <= 0.0) return out;
+  std::vector<std::pair<double, std::size_t>> rest;
+  std::size_t given = 0;
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    const double exact = static_cast<double>(total) * shares[i] / sum;
+    out[i] = static_cast<std::size_t>(std::floor(exact));
+    given += out[i];
+    rest.emplace_back(exact - std::floor(exact), i);
+  }
+  std::stable_sort(rest.begin(), rest.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t j = 0; given < total && j < rest.size(); ++j, ++given) ++out[rest[j].second];
+  return out;
+}
+
+void checkWindow(const std::vector<WindowScan>& window, int tau) {
+  if (window.empty()) throw Error(ErrorCode::kInvalidArgument, "volume", "empty window");
+  if (window.size() > static_cast<std::size_t>(tau)) {
+    throw Error(ErrorCode::kInvalidArgument, "volume",
+                std::to_string(window.size()) + " scans for tau " + std::to_string(tau));
+  }
+  for (std::size_t o = 0; o < window.size(); ++o) {
+    if (window[o].scan == nullptr) {
+      throw Error(ErrorCode::kInvalidArgument, "volume", "null scan at offset " + std::to_string(o));
+    }
+    const auto& s = *window[o].scan;
+    const std::string where = frameWhere(s);
+    if (s.sensor_z.size() != s.size()) throw Error(ErrorCode::kMismatch, where, "sensor_z size differs from points");
+    if (s.id.sequence != window[0].scan->id.sequence) {
+      throw Error(ErrorCode::kMismatch, where, "scan of another sequence than the current " + window[0].scan->id.sequence);
+    }
+    if (window[o].labels != nullptr && window[o].labels->size() != s.size()) {
+      throw Error(ErrorCode::kMismatch, where + ": labels",
+                  std::to_string(window[o].labels->size()) + " labels for " + std::to_string(s.size()) + " points");
+    }
+    if (o == 0) continue;
+    const ScanPredictions* p = window[o].predictions;
+    if (p == nullptr) throw Error(ErrorCode::kMismatch, where, "past scan without predictions");
+    if (p->objectness.size() != s.size() || p->learning_class.size() != s.size()) {
+      throw Error(ErrorCode::kMismatch, where + ": predictions",
+                  std::to_string(p->objectness.size()) + " objectness / " + std::to_string(p->learning_class.size()) +
+                      " classes for " + std::to_string(s.size()) + " points");
+    }
+    for (std::size_t i = 0; i < p->objectness.size(); ++i) {
+      const float c = p->objectness[i];
+      if (!(c >= 0.0f && c <= 1.0f)) {
+        throw Error(ErrorCode::kInvalidArgument, where + ": predictions.objectness",
+                    "point " + std::to_string(i) + " has objectness " + std::to_string(c) + " outside [0, 1]");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+VolumeBuilder::VolumeBuilder(VolumeOptions options) : options_(options) { validate(options_, "VolumeOptions"); }
+
+std::vector<std::size_t> VolumeBuilder::pastCounts(const std::vector<std::size_t>& candidates,
+                                                   const std::vector<std::size_t>& base) const {
+  const std::size_t m = candidates.size();
+  if (base.size() != m) throw Error(ErrorCode::kInvalidArgument, "pastCounts", "candidates and base differ in size");
+  const std::size_t total = std::accumulate(base.begin(), base.end(), std::size_t{0});
+  std::vector<std::size_t> counts(m, 0);
+  switch (options_.strategy) {
+    case Strategy::kThing: return counts;
+    case Strategy::kImportance: counts = base; break;
+    case Strategy::kDecay: {
+      // Supplementary Eq. (A): n_i = e^i / sum_j e^j, i = 1..m with i = m the nearest scan
+      // (offset 1). Same total as importance sampling, so the memory matches its column.
+      std::vector<double> shares(m);
+      for (std::size_t o = 1; o <= m; ++o) shares[o - 1] = std::exp(static_cast<double>(m + 1 - o));
+      counts = apportion(total, shares);
+      break;
+    }
+    case Strategy::kStride: {
+      // Offsets 1, 3, 5, ... share the importance total equally (the paper lists the same
+      // memory for both), the even offsets are skipped.
+      std::vector<double> shares(m, 0.0);
+      for (std::size_t o = 1; o <= m; o += 2) shares[o - 1] = 1.0;
+      counts = apportion(total, shares);
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < m; ++i) counts[i] = std::min(counts[i], candidates[i]);
+  return counts;
+}
+
+Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
+  checkWindow(window, options_.tau);
+  const alignment::AlignedScan& cur = *window[0].scan;
+  const std::size_t m = window.size() - 1;
+  const bool with_labels =
+      std::all_of(window.begin(), window.end(), [](const WindowScan& w) { return w.labels != nullptr; });
+
+  // Past candidates: points within radius of the current sensor (reference: 51 m).
+  const Eigen::Vector3d centre = cur.sensorPosition();
+  const double r2 = options_.radius * options_.radius;
+  std::vector<std::vector<std::uint32_t>> cand(m);
+  std::vector<std::size_t> num_cand(m), base(m);
+  for (std::size_t o = 1; o <= m; ++o) {
+    const auto& s = *window[o].scan;
+    const auto& cls = window[o].predictions->learning_class;
+    auto& c = cand[o - 1];
+    c.reserve(s.size());
+    std::size_t things = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const float* p = s.world_points.data() + i * PointCloud::kStride;
+      const double dx = p[0] - centre.x(), dy = p[1] - centre.y(), dz = p[2] - centre.z();
+      if (dx * dx + dy * dy + dz * dz > r2) continue;
+      c.push_back(static_cast<std::uint32_t>(i));
+      things += isThing(cls[i]) ? 1 : 0;
+    }
+    num_cand[o - 1] = c.size();
+    base[o - 1] = options_.mode == Mode::kTraining
+                      ? things
+                      : static_cast<std::size_t>(std::llround(options_.ratio * static_cast<double>(c.size())));
+  }
+
+  // Chosen raw indices per past offset (increasing order).
+  std::vector<std::vector<std::uint32_t>> chosen(m);
+  if (options_.strategy == Strategy::kThing) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> things;  // (offset, raw index)
+    for (std::size_t o = 1; o <= m; ++o) {
+      const auto& cls = window[o].predictions->learning_class;
+      for (std::uint32_t i : cand[o - 1]) {
+        if (isThing(cls[i])) things.emplace_back(static_cast<std::uint32_t>(o), i);
+      }
+    }
+    SplitMix64 rng(mixSeed(options_.seed, cur.id.frame));
+    for (std::uint32_t j : uniformSampleWithoutReplacement(things.size(), options_.thing_budget, rng)) {
+      chosen[things[j].first - 1].push_back(things[j].second);
+    }
+  } else {
+    const std::vector<std::size_t> counts = pastCounts(num_cand, base);
+    for (std::size_t o = 1; o <= m; ++o) {
+      if (counts[o - 1] == 0) continue;
+      const auto& s = *window[o].scan;
+      const auto& obj = window[o].predictions->objectness;
+      // Weights over all raw points (0 outside the radius, never drawn since the count is
+      // capped at the candidates), so each raw point's key depends only on seed and frame.
+      std::vector<float> w(s.size(), 0.0f);
+      for (std::uint32_t i : cand[o - 1]) w[i] = obj[i] + static_cast<float>(options_.offset);
+      SplitMix64 rng(mixSeed(options_.seed, s.id.frame));
+      chosen[o - 1] = weightedSampleWithoutReplacement(w, counts[o - 1], rng);
+    }
+  }
+
+  Volume v;
+  v.sequence = cur.id.sequence;
+  std::size_t total = cur.size();
+  for (const auto& c : chosen) total += c.size();
+  v.xyz.reserve(total * 3);
+  v.t.reserve(total);
+  v.z_sensor.reserve(total);
+  v.source_frame.reserve(total);
+  v.source_index.reserve(total);
+  if (with_labels) v.labels.reserve(total);
+
+  // z in the current sensor frame: third row of R_cur^T applied to (p - t_cur), in double.
+  const Eigen::Vector3d zrow = cur.pose_in_origin.linear().col(2);
+  auto append = [&](const WindowScan& w, std::size_t o, std::uint32_t i) {
+    const alignment::AlignedScan& s = *w.scan;
+    const float* p = s.world_points.data() + static_cast<std::size_t>(i) * PointCloud::kStride;
+    v.xyz.insert(v.xyz.end(), p, p + 3);
+    v.t.push_back(static_cast<float>(o));
+    v.z_sensor.push_back(o == 0 ? s.sensor_z[i]
+                                : static_cast<float>(zrow.dot(Eigen::Vector3d(p[0], p[1], p[2]) - centre)));
+    v.source_frame.push_back(s.id.frame);
+    v.source_index.push_back(i);
+    if (with_labels) v.labels.push_back((*w.labels)[i]);
+  };
+
+  v.scan_begin.push_back(0);
+  v.frames.push_back(cur.id.frame);
+  for (std::uint32_t i = 0; i < cur.size(); ++i) append(window[0], 0, i);
+  v.scan_begin.push_back(v.size());
+  for (std::size_t o = 1; o <= m; ++o) {
+    v.frames.push_back(window[o].scan->id.frame);
+    if (options_.strategy == Strategy::kStride && o % 2 == 0) v.skipped_offsets.push_back(static_cast<int>(o));
+    for (std::uint32_t i : chosen[o - 1]) append(window[o], o, i);
+    v.scan_begin.push_back(v.size());
+  }
+  spdlog::debug("volume: frame {} strategy {} with {} past scans: {} points ({} current)", cur.id.frame,
+                toString(options_.strategy), m, v.size(), cur.size());
+  return v;
+}
+
+}  // namespace pls4d::volume
