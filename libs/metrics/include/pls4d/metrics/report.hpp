@@ -1,0 +1,17 @@
+#pragma once
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "pls4d/metrics/evaluator.hpp"
+
+namespace pls4d::metrics {
+
+// Machine-readable summary; undefined values (0/0, e.g. S_assoc without ground-truth tubes)
+// are null.
+nlohmann::json toJson(const EvalSummary& summary);
+// Human-readable tables (values in percent, as the paper's tables).
+std::string formatText(const EvalSummary& summary);
+std::string formatMarkdown(const EvalSummary& summary);
+
+}  // namespace pls4d::metrics
