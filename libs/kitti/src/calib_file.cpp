@@ -53,7 +53,7 @@ Calibration readCalib(const std::filesystem::path& file) {
     const std::string name(key);
     if (!seen.insert(name).second) throw Error(ErrorCode::kFormat, line_where, "duplicate key '" + name + "'");
     numbers.clear();
-    detail::parseNumbers(line.text.substr(colon + 1), line_where + " (" + name + ")", numbers);
+    detail::parseNumbers(line.text.substr(colon + 1), where, line.number, numbers);
     if (numbers.size() != 12) {
       throw Error(ErrorCode::kFormat, line_where,
                   "'" + name + "' needs 12 numbers (3x4 row-major), found " + std::to_string(numbers.size()));

@@ -18,11 +18,10 @@ std::vector<Pose> readPoses(const std::filesystem::path& file) {
   std::vector<double> numbers;
   numbers.reserve(12);
   for (const auto& line : lines) {
-    const std::string line_where = detail::lineWhere(where, line.number);
     numbers.clear();
-    detail::parseNumbers(line.text, line_where, numbers);
+    detail::parseNumbers(line.text, where, line.number, numbers);
     if (numbers.size() != 12) {
-      throw Error(ErrorCode::kFormat, line_where,
+      throw Error(ErrorCode::kFormat, detail::lineWhere(where, line.number),
                   "expected 12 numbers (3x4 row-major pose), found " + std::to_string(numbers.size()));
     }
     std::array<double, 12> m{};

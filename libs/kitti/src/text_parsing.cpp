@@ -37,7 +37,7 @@ std::vector<TextLine> splitLines(std::string_view text) {
 
 std::string lineWhere(const std::string& file, std::size_t line) { return file + ":" + std::to_string(line); }
 
-void parseNumbers(std::string_view text, const std::string& where, std::vector<double>& out) {
+void parseNumbers(std::string_view text, const std::string& file, std::size_t line, std::vector<double>& out) {
   const char* p = text.data();
   const char* const end = p + text.size();
   while (true) {
@@ -54,7 +54,7 @@ void parseNumbers(std::string_view text, const std::string& where, std::vector<d
       const char* what = ec == std::errc::result_out_of_range ? "number out of range"
                          : ec == std::errc() && ptr == token_end ? "non-finite number"
                                                                  : "malformed number";
-      throw Error(ErrorCode::kFormat, where, std::string(what) + " '" + token + "'");
+      throw Error(ErrorCode::kFormat, lineWhere(file, line), std::string(what) + " '" + token + "'");
     }
     out.push_back(value);
     p = token_end;

@@ -20,8 +20,9 @@ std::vector<TextLine> splitLines(std::string_view text);
 std::string lineWhere(const std::string& file, std::size_t line);
 
 // Parses whitespace-separated finite numbers, appending them to `out`. Throws kFormat naming
-// `where` and the offending token for anything that is not a finite number.
-void parseNumbers(std::string_view text, const std::string& where, std::vector<double>& out);
+// lineWhere(file, line) and the offending token for anything that is not a finite number (the
+// location text is only built on error: it would cost more than the numbers).
+void parseNumbers(std::string_view text, const std::string& file, std::size_t line, std::vector<double>& out);
 
 // Shortest decimal text that reads back to exactly `value` (std::to_chars).
 void appendNumber(std::string& out, double value);

@@ -14,11 +14,10 @@ std::vector<double> readTimes(const std::filesystem::path& file) {
   times.reserve(lines.size());
   std::vector<double> numbers;
   for (const auto& line : lines) {
-    const std::string line_where = detail::lineWhere(where, line.number);
     numbers.clear();
-    detail::parseNumbers(line.text, line_where, numbers);
+    detail::parseNumbers(line.text, where, line.number, numbers);
     if (numbers.size() != 1) {
-      throw Error(ErrorCode::kFormat, line_where,
+      throw Error(ErrorCode::kFormat, detail::lineWhere(where, line.number),
                   "expected 1 number (seconds), found " + std::to_string(numbers.size()));
     }
     times.push_back(numbers[0]);
