@@ -1,0 +1,32 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- pls4d Cyclone DDS configuration: loopback only, sized for 2 MB scans.
+     Used by every service and test (prepareTransport() points CYCLONEDDS_URI here unless set).
+     To span machines: replace the interface and peers below, and check net.core.rmem_max there. -->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain id="any">
+    <General>
+      <!-- Never the machine's eth0: all traffic stays on the loopback interface. -->
+      <Interfaces>
+        <NetworkInterface name="lo"/>
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+      <!-- Large samples: a 2 MB scan in 64 kB fragments (measured: defaults lose or stall). -->
+      <MaxMessageSize>65000B</MaxMessageSize>
+      <FragmentSize>64000B</FragmentSize>
+    </General>
+    <Discovery>
+      <!-- Without multicast, unicast discovery to the local ports of each participant index. -->
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="127.0.0.1"/>
+      </Peers>
+    </Discovery>
+    <Internal>
+      <!-- Hard floors: participant creation fails when the kernel caps buffers lower
+           (net.core.rmem_max / wmem_max); prepareTransport() checks and explains. -->
+      <SocketReceiveBufferSize min="4MB"/>
+      <SocketSendBufferSize min="4MB"/>
+    </Internal>
+  </Domain>
+</CycloneDDS>

@@ -1,0 +1,46 @@
+# pls4d QoS profiles and topics (read by pls4d::transport::loadTransportConfig).
+#
+# Profile fields:
+#   reliability: reliable | best_effort
+#   history: keep_all | keep_last (keep_last needs depth)
+#   depth: samples kept per instance with keep_last
+#   max_samples, max_instances, max_samples_per_instance: resource limits (-1 = unlimited);
+#     reliable keep_all must be bounded: a full reader makes the writer block (backpressure)
+#   max_blocking_time_ms: how long a reliable write may block before it fails
+#   durability: volatile | transient_local
+profiles:
+  # The lossless pipeline: nothing dropped, a slow stage stalls its producer.
+  lossless:
+    reliability: reliable
+    history: keep_all
+    max_samples: 8
+    max_instances: 4
+    max_samples_per_instance: 8
+    max_blocking_time_ms: 10000
+    durability: volatile
+  # Sensor-style mirrors (visualisation, monitoring): newest data, never blocks the pipeline.
+  sensor:
+    reliability: best_effort
+    history: keep_last
+    depth: 5
+    durability: volatile
+  # Small reports (timings, metrics): reliable, a late joiner gets the latest few.
+  report:
+    reliability: reliable
+    history: keep_last
+    depth: 20
+    max_blocking_time_ms: 100
+    durability: transient_local
+
+# Logical topic -> DDS topic name and profile. Keys: sensor_id in every message;
+# partitions: the sensor id.
+topics:
+  raw_scan:       {name: pls4d/raw_scan,       profile: lossless}
+  aligned_scan:   {name: pls4d/aligned_scan,   profile: lossless}
+  ground_truth:   {name: pls4d/ground_truth,   profile: lossless}
+  volume:         {name: pls4d/volume,         profile: lossless}
+  network_output: {name: pls4d/network_output, profile: lossless}
+  labelled_scan:  {name: pls4d/labelled_scan,  profile: lossless}
+  labelled_mirror: {name: pls4d/labelled_scan_mirror, profile: sensor}
+  metrics:        {name: pls4d/metrics,        profile: report}
+  stage_timing:   {name: pls4d/stage_timing,   profile: report}

@@ -1,0 +1,130 @@
+#pragma once
+// C++ counterparts of the DDS messages in idl/pls4d.idl. Services build and read these; only
+// libs/transport converts them to and from the generated C types (src/convert.cpp).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pls4d/core/ids.hpp"
+#include "pls4d/core/point_cloud.hpp"
+#include "pls4d/core/pose.hpp"
+
+namespace pls4d::transport {
+
+// Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
+inline constexpr std::uint32_t kSchemaVersion = 1;
+
+// One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
+struct StageStamp {
+  std::string stage;  // at most 32 characters
+  std::int64_t received_ns = 0;
+  std::int64_t published_ns = 0;
+  bool operator==(const StageStamp& o) const {
+    return stage == o.stage && received_ns == o.received_ns && published_ns == o.published_ns;
+  }
+};
+
+// Carried by every message. sensor_id is the DDS key (and the partition name by convention).
+struct Header {
+  std::uint32_t schema_version = kSchemaVersion;  // set by the writer's build; checked by readers
+  std::string sensor_id;                          // at most 64 characters
+  SequenceId sequence;                            // at most 64 characters
+  FrameIndex frame = 0;
+  std::int64_t sensor_stamp_ns = 0;
+  std::vector<StageStamp> trace;  // at most 16 entries
+  bool operator==(const Header& o) const {
+    return schema_version == o.schema_version && sensor_id == o.sensor_id && sequence == o.sequence &&
+           frame == o.frame && sensor_stamp_ns == o.sensor_stamp_ns && trace == o.trace;
+  }
+};
+
+struct RawScan {
+  Header header;
+  PointCloud cloud;  // with optional per-point time
+  bool operator==(const RawScan& o) const { return header == o.header && cloud == o.cloud; }
+};
+
+struct AlignedScan {
+  Header header;
+  PointCloud cloud;
+  Pose pose = Pose::Identity();  // LiDAR to world
+  bool operator==(const AlignedScan& o) const {
+    return header == o.header && cloud == o.cloud && pose.matrix() == o.pose.matrix();
+  }
+};
+
+struct GroundTruthLabels {
+  Header header;
+  std::vector<std::uint32_t> labels;  // SemanticKITTI encoding, one per point
+  bool operator==(const GroundTruthLabels& o) const { return header == o.header && labels == o.labels; }
+};
+
+struct Volume4D {
+  Header header;
+  std::uint32_t num_scans = 0;
+  std::vector<float> xyzt;                  // 4 per point
+  std::vector<std::uint32_t> source_frame;  // 1 per point
+  std::vector<std::uint32_t> source_index;  // 1 per point
+  std::uint32_t feature_dim = 0;
+  std::vector<float> features;  // feature_dim per point
+  bool operator==(const Volume4D& o) const {
+    return header == o.header && num_scans == o.num_scans && xyzt == o.xyzt && source_frame == o.source_frame &&
+           source_index == o.source_index && feature_dim == o.feature_dim && features == o.features;
+  }
+};
+
+struct NetworkOutput {
+  Header header;
+  std::vector<float> xyzt;
+  std::vector<std::uint32_t> source_frame;
+  std::vector<std::uint32_t> source_index;
+  std::vector<std::uint8_t> semantic_class;
+  std::vector<float> class_probability;
+  std::vector<float> objectness;
+  std::uint32_t embedding_dim = 0;
+  std::vector<float> embedding;
+  std::uint32_t variance_dim = 0;
+  std::vector<float> variance;
+  bool operator==(const NetworkOutput& o) const {
+    return header == o.header && xyzt == o.xyzt && source_frame == o.source_frame &&
+           source_index == o.source_index && semantic_class == o.semantic_class &&
+           class_probability == o.class_probability && objectness == o.objectness &&
+           embedding_dim == o.embedding_dim && embedding == o.embedding && variance_dim == o.variance_dim &&
+           variance == o.variance;
+  }
+};
+
+struct LabelledScan {
+  Header header;
+  std::vector<std::uint8_t> semantic_class;
+  std::vector<std::uint32_t> instance_id;
+  std::vector<float> objectness;
+  std::vector<float> confidence;
+  bool operator==(const LabelledScan& o) const {
+    return header == o.header && semantic_class == o.semantic_class && instance_id == o.instance_id &&
+           objectness == o.objectness && confidence == o.confidence;
+  }
+};
+
+struct MetricsReport {
+  Header header;
+  std::uint32_t frames_evaluated = 0;
+  std::vector<std::string> names;  // at most 256, each at most 32 characters
+  std::vector<double> values;      // same length as names
+  bool operator==(const MetricsReport& o) const {
+    return header == o.header && frames_evaluated == o.frames_evaluated && names == o.names && values == o.values;
+  }
+};
+
+struct StageTiming {
+  Header header;
+  std::string stage;
+  double processing_ms = 0.0;
+  double latency_ms = 0.0;
+  bool operator==(const StageTiming& o) const {
+    return header == o.header && stage == o.stage && processing_ms == o.processing_ms &&
+           latency_ms == o.latency_ms;
+  }
+};
+
+}  // namespace pls4d::transport

@@ -1,0 +1,48 @@
+#pragma once
+// QoS profiles and the topic table, loaded from config/qos.yaml (the single source of values).
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace pls4d::transport {
+
+enum class Reliability { kReliable, kBestEffort };
+enum class History { kKeepAll, kKeepLast };
+enum class Durability { kVolatile, kTransientLocal };
+
+// One QoS profile, applied to both the writer and the reader of a topic.
+struct QosProfile {
+  Reliability reliability = Reliability::kReliable;
+  History history = History::kKeepAll;
+  std::int32_t depth = 1;                        // keep_last only
+  std::int32_t max_samples = -1;                 // -1 = unlimited; bounds KEEP_ALL (backpressure)
+  std::int32_t max_instances = -1;
+  std::int32_t max_samples_per_instance = -1;
+  std::int64_t max_blocking_time_ms = 100;       // how long a reliable write may block when full
+  Durability durability = Durability::kVolatile;
+};
+
+// A logical topic ("raw_scan") mapped to its DDS name and profile.
+struct TopicConfig {
+  std::string name;     // DDS topic name
+  std::string profile;  // key into TransportConfig::profiles
+};
+
+struct TransportConfig {
+  std::map<std::string, QosProfile> profiles;
+  std::map<std::string, TopicConfig> topics;
+
+  // Throws Error(kConfig) naming the missing profile or topic.
+  const QosProfile& profile(const std::string& name) const;
+  const TopicConfig& topic(const std::string& key) const;
+  const QosProfile& topicProfile(const std::string& key) const { return profile(topic(key).profile); }
+};
+
+// Throws Error(kIo) when the file cannot be read, Error(kConfig) naming "<file>: <field>" for
+// unknown keys, bad enum values, out-of-range numbers and topics referring to unknown profiles.
+TransportConfig loadTransportConfig(const std::string& path);
+TransportConfig parseTransportConfig(const std::string& yaml_text, const std::string& source);
+// config/qos.yaml from defaultConfigDir().
+TransportConfig loadDefaultTransportConfig();
+
+}  // namespace pls4d::transport

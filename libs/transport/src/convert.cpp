@@ -1,0 +1,257 @@
+#include "convert.hpp"
+
+#include <cstring>
+#include <limits>
+
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::transport::detail {
+
+static_assert(kSchemaVersion == pls4d_msg_SCHEMA_VERSION,
+              "messages.hpp kSchemaVersion must equal SCHEMA_VERSION in idl/pls4d.idl");
+
+namespace {
+
+template <std::size_t N>
+void copyString(char (&dst)[N], const std::string& src, const char* field) {
+  if (src.size() >= N)
+    throw Error(ErrorCode::kInvalidArgument, field,
+                "'" + src + "' is longer than " + std::to_string(N - 1) + " characters");
+  std::memcpy(dst, src.data(), src.size());
+  dst[src.size()] = '\0';
+}
+
+template <std::size_t N>
+std::string readString(const char (&src)[N]) {
+  return std::string(src, strnlen(src, N));
+}
+
+// Points a DDS sequence at a vector's buffer without copying; dds_write only reads it.
+template <typename Seq, typename T>
+void borrow(Seq& seq, const std::vector<T>& v, const char* field) {
+  if (v.size() > std::numeric_limits<std::uint32_t>::max())
+    throw Error(ErrorCode::kInvalidArgument, field, "too many elements for a DDS sequence");
+  seq._maximum = seq._length = static_cast<std::uint32_t>(v.size());
+  seq._buffer = const_cast<T*>(v.data());  // NOLINT: read-only use by the serialiser
+  seq._release = false;
+}
+
+template <typename T, typename Seq>
+std::vector<T> copyOut(const Seq& seq) {
+  if (seq._length == 0 || seq._buffer == nullptr) return {};
+  return std::vector<T>(seq._buffer, seq._buffer + seq._length);
+}
+
+void checkSize(std::size_t actual, std::size_t expected, const std::string& where, const char* field) {
+  if (actual != expected)
+    throw Error(ErrorCode::kFormat, where + "." + field,
+                std::to_string(actual) + " values where " + std::to_string(expected) + " were expected");
+}
+
+void toIdl(const Header& h, pls4d_msg_Header& out, char (&sensor_id)[65], Scratch& scratch) {
+  copyString(sensor_id, h.sensor_id, "header.sensor_id");
+  out.schema_version = h.schema_version;
+  copyString(out.sequence_id, h.sequence, "header.sequence");
+  out.frame = h.frame;
+  out.sensor_stamp_ns = h.sensor_stamp_ns;
+  if (h.trace.size() > 16) throw Error(ErrorCode::kInvalidArgument, "header.trace", "more than 16 stages");
+  scratch.trace.resize(h.trace.size());
+  for (std::size_t i = 0; i < h.trace.size(); ++i) {
+    copyString(scratch.trace[i].stage, h.trace[i].stage, "header.trace.stage");
+    scratch.trace[i].received_ns = h.trace[i].received_ns;
+    scratch.trace[i].published_ns = h.trace[i].published_ns;
+  }
+  borrow(out.trace, scratch.trace, "header.trace");
+}
+
+Header fromIdl(const pls4d_msg_Header& in, const char (&sensor_id)[65]) {
+  Header h;
+  h.schema_version = in.schema_version;
+  h.sensor_id = readString(sensor_id);
+  h.sequence = readString(in.sequence_id);
+  h.frame = in.frame;
+  h.sensor_stamp_ns = in.sensor_stamp_ns;
+  h.trace.reserve(in.trace._length);
+  for (std::uint32_t i = 0; i < in.trace._length; ++i) {
+    const auto& s = in.trace._buffer[i];
+    h.trace.push_back({readString(s.stage), s.received_ns, s.published_ns});
+  }
+  return h;
+}
+
+template <typename Idl>
+PointCloud cloudFromIdl(const Idl& in, const std::string& where) {
+  if (in.xyzr._length % PointCloud::kStride != 0)
+    throw Error(ErrorCode::kFormat, where + ".xyzr",
+                std::to_string(in.xyzr._length) + " values is not a multiple of 4 (x, y, z, remission)");
+  PointCloud cloud(copyOut<float>(in.xyzr));
+  if (in.time._length != 0) {
+    checkSize(in.time._length, cloud.size(), where, "time");
+    cloud.time() = copyOut<float>(in.time);
+  }
+  return cloud;
+}
+
+}  // namespace
+
+void toIdl(const RawScan& m, pls4d_msg_RawScan& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  borrow(out.xyzr, m.cloud.raw(), "xyzr");
+  borrow(out.time, m.cloud.time(), "time");
+}
+
+void fromIdl(const pls4d_msg_RawScan& in, RawScan& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.cloud = cloudFromIdl(in, where);
+}
+
+void toIdl(const AlignedScan& m, pls4d_msg_AlignedScan& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  borrow(out.xyzr, m.cloud.raw(), "xyzr");
+  borrow(out.time, m.cloud.time(), "time");
+  const auto pose = poseToRowMajor3x4(m.pose);
+  std::memcpy(out.pose, pose.data(), sizeof(out.pose));
+}
+
+void fromIdl(const pls4d_msg_AlignedScan& in, AlignedScan& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.cloud = cloudFromIdl(in, where);
+  std::array<double, 12> pose{};
+  std::memcpy(pose.data(), in.pose, sizeof(in.pose));
+  out.pose = poseFromRowMajor3x4(pose);
+}
+
+void toIdl(const GroundTruthLabels& m, pls4d_msg_GroundTruthLabels& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  borrow(out.labels, m.labels, "labels");
+}
+
+void fromIdl(const pls4d_msg_GroundTruthLabels& in, GroundTruthLabels& out, const std::string&) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.labels = copyOut<std::uint32_t>(in.labels);
+}
+
+void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  out.num_scans = m.num_scans;
+  borrow(out.xyzt, m.xyzt, "xyzt");
+  borrow(out.source_frame, m.source_frame, "source_frame");
+  borrow(out.source_index, m.source_index, "source_index");
+  out.feature_dim = m.feature_dim;
+  borrow(out.features, m.features, "features");
+}
+
+void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.num_scans = in.num_scans;
+  if (in.xyzt._length % 4 != 0) throw Error(ErrorCode::kFormat, where + ".xyzt", "not a multiple of 4 values");
+  const std::size_t n = in.xyzt._length / 4;
+  checkSize(in.source_frame._length, n, where, "source_frame");
+  checkSize(in.source_index._length, n, where, "source_index");
+  checkSize(in.features._length, n * in.feature_dim, where, "features");
+  out.xyzt = copyOut<float>(in.xyzt);
+  out.source_frame = copyOut<std::uint32_t>(in.source_frame);
+  out.source_index = copyOut<std::uint32_t>(in.source_index);
+  out.feature_dim = in.feature_dim;
+  out.features = copyOut<float>(in.features);
+}
+
+void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  borrow(out.xyzt, m.xyzt, "xyzt");
+  borrow(out.source_frame, m.source_frame, "source_frame");
+  borrow(out.source_index, m.source_index, "source_index");
+  borrow(out.semantic_class, m.semantic_class, "semantic_class");
+  borrow(out.class_probability, m.class_probability, "class_probability");
+  borrow(out.objectness, m.objectness, "objectness");
+  out.embedding_dim = m.embedding_dim;
+  borrow(out.embedding, m.embedding, "embedding");
+  out.variance_dim = m.variance_dim;
+  borrow(out.variance, m.variance, "variance");
+}
+
+void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  if (in.xyzt._length % 4 != 0) throw Error(ErrorCode::kFormat, where + ".xyzt", "not a multiple of 4 values");
+  const std::size_t n = in.xyzt._length / 4;
+  checkSize(in.source_frame._length, n, where, "source_frame");
+  checkSize(in.source_index._length, n, where, "source_index");
+  checkSize(in.semantic_class._length, n, where, "semantic_class");
+  checkSize(in.class_probability._length, n, where, "class_probability");
+  checkSize(in.objectness._length, n, where, "objectness");
+  checkSize(in.embedding._length, n * in.embedding_dim, where, "embedding");
+  checkSize(in.variance._length, n * in.variance_dim, where, "variance");
+  out.xyzt = copyOut<float>(in.xyzt);
+  out.source_frame = copyOut<std::uint32_t>(in.source_frame);
+  out.source_index = copyOut<std::uint32_t>(in.source_index);
+  out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
+  out.class_probability = copyOut<float>(in.class_probability);
+  out.objectness = copyOut<float>(in.objectness);
+  out.embedding_dim = in.embedding_dim;
+  out.embedding = copyOut<float>(in.embedding);
+  out.variance_dim = in.variance_dim;
+  out.variance = copyOut<float>(in.variance);
+}
+
+void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  borrow(out.semantic_class, m.semantic_class, "semantic_class");
+  borrow(out.instance_id, m.instance_id, "instance_id");
+  borrow(out.objectness, m.objectness, "objectness");
+  borrow(out.confidence, m.confidence, "confidence");
+}
+
+void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  const std::size_t n = in.semantic_class._length;
+  checkSize(in.instance_id._length, n, where, "instance_id");
+  checkSize(in.objectness._length, n, where, "objectness");
+  checkSize(in.confidence._length, n, where, "confidence");
+  out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
+  out.instance_id = copyOut<std::uint32_t>(in.instance_id);
+  out.objectness = copyOut<float>(in.objectness);
+  out.confidence = copyOut<float>(in.confidence);
+}
+
+void toIdl(const MetricsReport& m, pls4d_msg_MetricsReport& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  out.frames_evaluated = m.frames_evaluated;
+  if (m.names.size() != m.values.size())
+    throw Error(ErrorCode::kInvalidArgument, "MetricsReport.values", "names and values differ in length");
+  if (m.names.size() > 256) throw Error(ErrorCode::kInvalidArgument, "MetricsReport.names", "more than 256");
+  scratch.names.resize(m.names.size());
+  for (std::size_t i = 0; i < m.names.size(); ++i) {
+    char name[33];
+    copyString(name, m.names[i], "MetricsReport.names");
+    std::memcpy(scratch.names[i].data(), name, sizeof(name));
+  }
+  out.names._maximum = out.names._length = static_cast<std::uint32_t>(scratch.names.size());
+  out.names._buffer = reinterpret_cast<char(*)[33]>(scratch.names.data());
+  out.names._release = false;
+  borrow(out.values, m.values, "values");
+}
+
+void fromIdl(const pls4d_msg_MetricsReport& in, MetricsReport& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.frames_evaluated = in.frames_evaluated;
+  checkSize(in.values._length, in.names._length, where, "values");
+  out.names.clear();
+  for (std::uint32_t i = 0; i < in.names._length; ++i) out.names.push_back(readString(in.names._buffer[i]));
+  out.values = copyOut<double>(in.values);
+}
+
+void toIdl(const StageTiming& m, pls4d_msg_StageTiming& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  copyString(out.stage, m.stage, "StageTiming.stage");
+  out.processing_ms = m.processing_ms;
+  out.latency_ms = m.latency_ms;
+}
+
+void fromIdl(const pls4d_msg_StageTiming& in, StageTiming& out, const std::string&) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.stage = readString(in.stage);
+  out.processing_ms = in.processing_ms;
+  out.latency_ms = in.latency_ms;
+}
+
+}  // namespace pls4d::transport::detail

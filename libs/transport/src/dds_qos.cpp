@@ -1,0 +1,25 @@
+#include "dds_qos.hpp"
+
+namespace pls4d::transport::detail {
+
+QosPtr makeEntityQos(const QosProfile& p) {
+  QosPtr q(dds_create_qos());
+  dds_qset_reliability(q.get(),
+                       p.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
+                                                               : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(p.max_blocking_time_ms));
+  dds_qset_history(q.get(), p.history == History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                   p.depth);
+  dds_qset_resource_limits(q.get(), p.max_samples, p.max_instances, p.max_samples_per_instance);
+  dds_qset_durability(q.get(), p.durability == Durability::kVolatile ? DDS_DURABILITY_VOLATILE
+                                                                     : DDS_DURABILITY_TRANSIENT_LOCAL);
+  return q;
+}
+
+QosPtr makePartitionQos(const std::string& partition) {
+  QosPtr q(dds_create_qos());
+  if (!partition.empty()) dds_qset_partition1(q.get(), partition.c_str());
+  return q;
+}
+
+}  // namespace pls4d::transport::detail

@@ -1,0 +1,11 @@
+#pragma once
+// The message types every template of the library is instantiated for.
+#define PLS4D_TRANSPORT_FOR_EACH_MESSAGE(X) \
+  X(RawScan)                                \
+  X(AlignedScan)                            \
+  X(GroundTruthLabels)                      \
+  X(Volume4D)                               \
+  X(NetworkOutput)                          \
+  X(LabelledScan)                           \
+  X(MetricsReport)                          \
+  X(StageTiming)

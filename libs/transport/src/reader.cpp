@@ -1,0 +1,96 @@
+#include "pls4d/transport/reader.hpp"
+
+#include <algorithm>
+
+#include <dds/dds.h>
+
+#include "convert.hpp"
+#include "dds_qos.hpp"
+#include "match_wait.hpp"
+#include "message_list.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/transport/dds_error.hpp"
+
+namespace pls4d::transport {
+namespace {
+
+constexpr std::size_t kMaxBatch = 64;
+
+// Returns a loan on every exit path, conversion errors included.
+struct LoanGuard {
+  dds_entity_t reader;
+  void** samples;
+  int32_t count;
+  ~LoanGuard() {
+    if (count > 0) (void)dds_return_loan(reader, samples, count);
+  }
+};
+
+}  // namespace
+
+template <typename M>
+Reader<M>::Reader(const Topic<M>& topic, const QosProfile& qos, const std::string& partition)
+    : topic_name_(topic.name()) {
+  const auto sqos = detail::makePartitionQos(partition);
+  subscriber_ = Entity(checkDds(dds_create_subscriber(topic.participant(), sqos.get(), nullptr), topic_name_,
+                                "dds_create_subscriber (partition '" + partition + "')"));
+  const auto rqos = detail::makeEntityQos(qos);
+  reader_ = checkDds(dds_create_reader(subscriber_.handle(), topic.handle(), rqos.get(), nullptr), topic_name_,
+                     "dds_create_reader");
+  checkDds(dds_set_status_mask(reader_, DDS_SUBSCRIPTION_MATCHED_STATUS), topic_name_, "dds_set_status_mask");
+  condition_ = checkDds(dds_create_readcondition(reader_, DDS_ANY_STATE), topic_name_, "dds_create_readcondition");
+}
+
+template <typename M>
+std::vector<M> Reader<M>::take(std::size_t max) {
+  using Idl = typename detail::IdlTraits<M>::Idl;
+  std::vector<M> out;
+  if (max == 0) return out;
+  // samples[0] == nullptr: Cyclone lends its buffers. It keeps one loan per reader and fills
+  // as many pointers as that loan is long (measured: a take(1) after a take(16) wrote 16), so
+  // the pointer array always has room for the largest batch.
+  std::vector<void*> samples(kMaxBatch, nullptr);
+  std::vector<dds_sample_info_t> infos(kMaxBatch);
+  const auto batch = static_cast<uint32_t>(std::min<std::size_t>(max, kMaxBatch));
+  const auto n = checkDds(dds_take(reader_, samples.data(), infos.data(), kMaxBatch, batch), topic_name_,
+                          "dds_take");
+  LoanGuard guard{reader_, samples.data(), n};
+  out.reserve(static_cast<std::size_t>(n));
+  for (int32_t i = 0; i < n; ++i) {
+    if (!infos[static_cast<std::size_t>(i)].valid_data) continue;  // dispose/unregister notices
+    const auto& sample = *static_cast<const Idl*>(samples[static_cast<std::size_t>(i)]);
+    const std::uint32_t version = detail::schemaVersionOf(sample);
+    if (version != kSchemaVersion)
+      throw Error(ErrorCode::kMismatch, topic_name_,
+                  "sample from sensor '" + std::string(sample.sensor_id) + "' has schema version " +
+                      std::to_string(version) + " but this service was built for schema version " +
+                      std::to_string(kSchemaVersion) + " (idl/pls4d.idl): rebuild the older service");
+    M m;
+    detail::fromIdl(sample, m, topic_name_);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+template <typename M>
+std::optional<M> Reader<M>::takeOne() {
+  auto v = take(1);
+  if (v.empty()) return std::nullopt;
+  return std::move(v.front());
+}
+
+template <typename M>
+int Reader<M>::matchedWriters() const {
+  return detail::matchedCount(reader_, false);
+}
+
+template <typename M>
+bool Reader<M>::waitForWriters(int n, std::chrono::milliseconds timeout) const {
+  return detail::waitForMatched(reader_, false, n, timeout);
+}
+
+#define PLS4D_INSTANTIATE(M) template class Reader<M>;
+PLS4D_TRANSPORT_FOR_EACH_MESSAGE(PLS4D_INSTANTIATE)
+#undef PLS4D_INSTANTIATE
+
+}  // namespace pls4d::transport

@@ -1,0 +1,14 @@
+# DDS tests run only on loopback with the shipped config; each test uses unique topic names
+# (pid + counter) so parallel ctest runs never see each other.
+set(PLS4D_TRANSPORT_TEST_ENV "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")
+
+pls4d_add_test(transport_unit_test LABEL unit
+  SOURCES qos_test.cpp environment_test.cpp
+  LIBS pls4d::transport)
+
+add_executable(transport_dds_test round_trip_test.cpp backpressure_test.cpp partition_test.cpp
+  schema_test.cpp dds_error_test.cpp test_topics.cpp)
+target_link_libraries(transport_dds_test PRIVATE pls4d::transport pls4d::testing GTest::gtest_main pls4d_warnings)
+gtest_discover_tests(transport_dds_test
+  PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "${PLS4D_TRANSPORT_TEST_ENV}"
+  DISCOVERY_TIMEOUT 60)

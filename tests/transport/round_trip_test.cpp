@@ -1,0 +1,146 @@
+#include <cstring>
+
+#include "dds_fixture.hpp"
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::transport::testing {
+namespace {
+
+class RoundTripTest : public DdsTest {
+ protected:
+  template <typename M>
+  M roundTrip(const M& sent, const std::string& base) {
+    Topic<M> topic(participant(), uniqueTopic(base));
+    Reader<M> reader(topic, lossless());
+    Writer<M> writer(topic, lossless());
+    EXPECT_TRUE(writer.waitForReaders(1, std::chrono::seconds(5)));
+    writer.write(sent);
+    auto got = takeN(reader, 1);
+    if (got.size() != 1) {
+      ADD_FAILURE() << "nothing received on " << topic.name();
+      return M{};
+    }
+    return got.front();
+  }
+  std::mt19937 rng_{42};
+};
+
+TEST_F(RoundTripTest, TwoMegabyteRawScanArrivesBitExact) {
+  RawScan m;
+  m.header = seededHeader(rng_, "lidar_front", 12);
+  m.cloud = PointCloud(seededFloats(rng_, 131072 * 4));  // 2 MiB of x, y, z, r
+  m.cloud.time() = seededFloats(rng_, 131072);
+  const RawScan got = roundTrip(m, "raw");
+  EXPECT_EQ(got, m);
+  ASSERT_EQ(got.cloud.raw().size(), m.cloud.raw().size());
+  EXPECT_EQ(std::memcmp(got.cloud.data(), m.cloud.data(), m.cloud.raw().size() * sizeof(float)), 0);
+}
+
+TEST_F(RoundTripTest, RawScanWithoutTimeStaysWithoutTime) {
+  RawScan m;
+  m.header = seededHeader(rng_, "s", 0);
+  m.cloud = PointCloud(seededFloats(rng_, 400));
+  const RawScan got = roundTrip(m, "raw_notime");
+  EXPECT_FALSE(got.cloud.hasTime());
+  EXPECT_EQ(got, m);
+}
+
+TEST_F(RoundTripTest, AlignedScanKeepsPoseInDoublePrecision) {
+  AlignedScan m;
+  m.header = seededHeader(rng_, "s", 3);
+  m.cloud = PointCloud(seededFloats(rng_, 4000));
+  m.pose = Pose(Eigen::AngleAxisd(0.123456789012345, Eigen::Vector3d(0.1, 0.2, 0.9).normalized()));
+  m.pose.translation() = Eigen::Vector3d(1234.56789012345, -98.7654321, 0.000001234);
+  EXPECT_EQ(roundTrip(m, "aligned"), m);
+}
+
+TEST_F(RoundTripTest, GroundTruthLabelsArriveBitExact) {
+  GroundTruthLabels m;
+  m.header = seededHeader(rng_, "s", 4);
+  m.labels = seededUints(rng_, 120000);
+  EXPECT_EQ(roundTrip(m, "gt"), m);
+}
+
+TEST_F(RoundTripTest, Volume4DArrivesBitExact) {
+  Volume4D m;
+  m.header = seededHeader(rng_, "s", 5);
+  m.num_scans = 4;
+  const std::size_t n = 5000;
+  m.xyzt = seededFloats(rng_, n * 4);
+  m.source_frame = seededUints(rng_, n);
+  m.source_index = seededUints(rng_, n);
+  m.feature_dim = 2;
+  m.features = seededFloats(rng_, n * 2);
+  EXPECT_EQ(roundTrip(m, "volume"), m);
+}
+
+TEST_F(RoundTripTest, NetworkOutputArrivesBitExact) {
+  NetworkOutput m;
+  m.header = seededHeader(rng_, "s", 6);
+  const std::size_t n = 3000;
+  m.xyzt = seededFloats(rng_, n * 4);
+  m.source_frame = seededUints(rng_, n);
+  m.source_index = seededUints(rng_, n);
+  m.semantic_class = seededBytes(rng_, n);
+  m.class_probability = seededFloats(rng_, n);
+  m.objectness = seededFloats(rng_, n);
+  m.embedding_dim = 8;
+  m.embedding = seededFloats(rng_, n * 8);
+  m.variance_dim = 8;
+  m.variance = seededFloats(rng_, n * 8);
+  EXPECT_EQ(roundTrip(m, "netout"), m);
+}
+
+TEST_F(RoundTripTest, LabelledScanArrivesBitExact) {
+  LabelledScan m;
+  m.header = seededHeader(rng_, "s", 7);
+  const std::size_t n = 10000;
+  m.semantic_class = seededBytes(rng_, n);
+  m.instance_id = seededUints(rng_, n);
+  m.objectness = seededFloats(rng_, n);
+  m.confidence = seededFloats(rng_, n);
+  EXPECT_EQ(roundTrip(m, "labelled"), m);
+}
+
+TEST_F(RoundTripTest, MetricsReportArrivesExactly) {
+  MetricsReport m;
+  m.header = seededHeader(rng_, "s", 8);
+  m.frames_evaluated = 9;
+  m.names = {"LSTQ", "S_assoc", "S_cls", "IoU_Th", "IoU_St"};
+  for (std::size_t i = 0; i < m.names.size(); ++i) m.values.push_back(std::uniform_real_distribution<double>()(rng_));
+  EXPECT_EQ(roundTrip(m, "metrics"), m);
+}
+
+TEST_F(RoundTripTest, StageTimingArrivesExactly) {
+  StageTiming m;
+  m.header = seededHeader(rng_, "s", 9);
+  m.stage = "clustering";
+  m.processing_ms = std::uniform_real_distribution<double>(0, 100)(rng_);
+  m.latency_ms = std::uniform_real_distribution<double>(0, 100)(rng_);
+  EXPECT_EQ(roundTrip(m, "timing"), m);
+}
+
+TEST_F(RoundTripTest, OverlongSensorIdIsRejectedBeforeSending) {
+  Topic<StageTiming> topic(participant(), uniqueTopic("long_id"));
+  Writer<StageTiming> writer(topic, lossless());
+  StageTiming m;
+  m.header.sensor_id = std::string(65, 'x');
+  try {
+    writer.write(m);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_EQ(e.where(), "header.sensor_id");
+  }
+}
+
+TEST_F(RoundTripTest, MetricsWithMismatchedNamesAndValuesAreRejected) {
+  Topic<MetricsReport> topic(participant(), uniqueTopic("bad_metrics"));
+  Writer<MetricsReport> writer(topic, lossless());
+  MetricsReport m;
+  m.names = {"LSTQ"};
+  EXPECT_THROW(writer.write(m), Error);
+}
+
+}  // namespace
+}  // namespace pls4d::transport::testing
