@@ -1,5 +1,15 @@
 # libs/model: the only library that uses LibTorch (KPConv operator, point pyramid, network).
 find_package(Torch REQUIRED)
+# Imported targets are local to this folder; code elsewhere (pipeline, services) links
+# pls4d::model and so needs to see them: make them global.
+foreach(t torch torch_library torch_cpu torch_cpu_library c10 gflags glog::glog caffe2::Threads)
+  if(TARGET ${t})
+    get_target_property(imported ${t} IMPORTED)
+    if(imported)
+      set_target_properties(${t} PROPERTIES IMPORTED_GLOBAL TRUE)
+    endif()
+  endif()
+endforeach()
 
 pls4d_add_library(model
   SOURCES
@@ -24,4 +34,19 @@ if(PLS4D_BUILD_BENCHMARKS)
   add_executable(bench_kpconv bench/bench_kpconv.cpp)
   target_link_libraries(bench_kpconv PRIVATE pls4d::model nlohmann_json::nlohmann_json pls4d_warnings)
   target_precompile_headers(bench_kpconv REUSE_FROM pls4d_model)
+  add_executable(bench_network bench/bench_network.cpp)
+  target_link_libraries(bench_network PRIVATE pls4d::model pls4d::kitti nlohmann_json::nlohmann_json pls4d_warnings)
+  target_precompile_headers(bench_network REUSE_FROM pls4d_model)
+  target_compile_definitions(bench_network PRIVATE PLS4D_MINI_DATASET_DIR="${PROJECT_SOURCE_DIR}/../shared/data/semantickitti-mini")
+endif()
+
+# The trainer needs the data libraries (kitti, volume, metrics); a target of its own keeps them
+# out of pls4d::model, so the inference side stays light.
+if(TARGET pls4d_volume AND TARGET pls4d_kitti AND TARGET pls4d_metrics)
+  add_library(pls4d_model_train STATIC src/trainer.cpp)
+  add_library(pls4d::model_train ALIAS pls4d_model_train)
+  target_link_libraries(pls4d_model_train PUBLIC pls4d::model
+    PRIVATE pls4d::kitti pls4d::volume pls4d::alignment pls4d::metrics nlohmann_json::nlohmann_json spdlog::spdlog
+    pls4d_warnings)
+  target_precompile_headers(pls4d_model_train REUSE_FROM pls4d_model)
 endif()

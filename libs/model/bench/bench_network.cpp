@@ -1,0 +1,183 @@
+// bench_network: inference time of a shipped architecture (default cpu_small) on a real-sized
+// 4-scan volume: the current SemanticKITTI scan whole plus 10% of each of the 3 previous scans,
+// all in world coordinates (as the reference's test-time volume). Times the pyramid build, the
+// network forward and the whole PanopticNetwork::infer call; prints medians as a table and, as
+// its last line, JSON (also written to --json FILE).
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pls4d/core/paths.hpp"
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/inference.hpp"
+#include "pls4d/model/runtime.hpp"
+
+namespace {
+
+using namespace pls4d;
+using Clock = std::chrono::steady_clock;
+
+struct Args {
+  std::string dataset = PLS4D_MINI_DATASET_DIR;
+  std::string sequence = "00";
+  int frame = 3;
+  std::vector<std::string> models = {"cpu_small"};
+  int threads = 2;
+  int repeats = 5;
+  std::string json;
+};
+
+void usage() {
+  std::cout << "bench_network [options]\n"
+               "  Inference time of the panoptic network on a real 4-scan volume (medians).\n"
+               "  --dataset ROOT     SemanticKITTI root (the shared mini set)\n"
+               "  --sequence NN      sequence (00)\n"
+               "  --frame I          current frame, >= 3 (3)\n"
+               "  --model NAME       config/model/NAME.yaml; repeatable (cpu_small)\n"
+               "  --threads T        torch/BLAS and neighbour threads (2)\n"
+               "  --repeats R        timed runs after one warm-up (5)\n"
+               "  --json FILE        also write the JSON there\n";
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  bool models_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error("missing value after " + k);
+      return argv[++i];
+    };
+    if (k == "--help" || k == "-h") {
+      usage();
+      std::exit(0);
+    } else if (k == "--dataset") a.dataset = next();
+    else if (k == "--sequence") a.sequence = next();
+    else if (k == "--frame") a.frame = std::stoi(next());
+    else if (k == "--model") {
+      if (!models_given) a.models.clear();
+      models_given = true;
+      a.models.push_back(next());
+    } else if (k == "--threads") a.threads = std::stoi(next());
+    else if (k == "--repeats") a.repeats = std::stoi(next());
+    else if (k == "--json") a.json = next();
+    else throw std::runtime_error("unknown option " + k + " (see --help)");
+  }
+  return a;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// Current scan whole, 10% of each past scan (uniform here: the bench times the network, not the
+// sampler), world coordinates; z feature in the current sensor frame.
+model::NetworkInput realVolume(const Args& args, std::size_t& current_points) {
+  const auto seq = kitti::Sequence::open(std::filesystem::path(args.dataset) / "sequences" / args.sequence);
+  model::NetworkInput in;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const auto world_to_current = seq.pose(static_cast<std::size_t>(args.frame)).inverse();
+  for (int o = 0; o < 4; ++o) {
+    const auto f = static_cast<std::size_t>(args.frame - o);
+    const auto cloud = seq.scan(f);
+    const auto& pose = seq.pose(f);
+    if (o == 0) current_points = cloud.size();
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (o > 0 && u(rng) >= 0.1f) continue;
+      const Eigen::Vector3d w = pose * cloud.xyz(i).cast<double>();
+      in.xyzt.insert(in.xyzt.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()),
+                                     static_cast<float>(o)});
+      in.sensor_z.push_back(static_cast<float>((world_to_current * w).z()));
+    }
+  }
+  return in;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  model::configureRuntime(args.threads);
+  std::size_t current = 0;
+  model::NetworkInput input;
+  try {
+    input = realVolume(args, current);
+  } catch (const std::exception& e) {
+    std::cerr << "cannot build the volume: " << e.what() << "\n";
+    return 2;
+  }
+  nlohmann::json j;
+  j["volume_points"] = input.size();
+  j["current_scan_points"] = current;
+  j["threads"] = args.threads;
+  std::cout << "volume: " << input.size() << " points (current scan " << current << "), " << args.threads
+            << " threads, medians of " << args.repeats << "\n";
+  std::cout << "model         params  level0   pyramid_ms  forward_ms  infer_ms\n";
+  const auto tmp = std::filesystem::temp_directory_path() / ("bench_network_" + std::to_string(::getpid()) + ".pt");
+  for (const auto& name : args.models) {
+    torch::manual_seed(0);
+    model::PanopticNet net(model::loadShippedArchitecture(name));
+    model::saveCheckpoint(tmp.string(), net);
+    int64_t params = 0;
+    for (const auto& p : net->parameters()) params += p.numel();
+    const auto infer_net = model::PanopticNetwork::load(tmp.string(), model::InferenceOptions{args.threads, "cpu", true});
+    // Pieces, timed on their own: pyramid build and forward on the built pyramid.
+    std::vector<Eigen::Vector3f> pts(input.size());
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      pts[i] = Eigen::Vector3f(input.xyzt[4 * i] - input.xyzt[0], input.xyzt[4 * i + 1] - input.xyzt[1],
+                               input.xyzt[4 * i + 2] - input.xyzt[2]);
+    const auto popt = model::pyramidOptions(net->architecture(), true, args.threads);
+    std::vector<double> tp, tf, ti;
+    std::size_t level0 = 0;
+    net->eval();
+    for (int r = 0; r <= args.repeats; ++r) {
+      const auto t0 = Clock::now();
+      const auto pyr = model::buildPointPyramid(pts, popt);
+      const auto t1 = Clock::now();
+      level0 = pyr.levels[0].size();
+      const auto pt = model::toTensors(pyr);
+      auto feats = torch::ones({static_cast<int64_t>(level0), 2});
+      const auto t2 = Clock::now();
+      {
+        torch::InferenceMode guard;
+        net->forward(pt, feats);
+      }
+      const auto t3 = Clock::now();
+      infer_net.infer(input);
+      const auto t4 = Clock::now();
+      if (r == 0) continue;  // warm-up
+      tp.push_back(ms(t0, t1));
+      tf.push_back(ms(t2, t3));
+      ti.push_back(ms(t3, t4));
+    }
+    nlohmann::json m{{"model", name},         {"parameters", params},         {"level0_points", level0},
+                     {"pyramid_ms", median(tp)}, {"forward_ms", median(tf)}, {"infer_ms", median(ti)}};
+    j["models"].push_back(m);
+    std::printf("%-12s %8lld %7zu %12.1f %11.1f %9.1f\n", name.c_str(), static_cast<long long>(params), level0,
+                median(tp), median(tf), median(ti));
+  }
+  std::filesystem::remove(tmp);
+  if (!args.json.empty()) std::ofstream(args.json) << j.dump(2) << "\n";
+  std::cout << j.dump() << "\n";
+  return 0;
+}

@@ -1,0 +1,40 @@
+#pragma once
+// Training of the panoptic network (paper Sec. 3.1): 4D volumes from ground truth, class-balanced
+// sphere crops, augmentation, SGD with a pre-training phase, periodic validation (metrics
+// library), checkpoints and resume. Torch-free: the `pls4d train` command includes it.
+#include <string>
+#include <vector>
+
+#include "pls4d/model/train_config.hpp"
+
+namespace pls4d::model {
+
+// SemanticKITTI-layout sequences: ROOT/sequences/NN with labels and poses. Empty `sequences`
+// means every sequence under ROOT; listed sequences absent from ROOT are skipped (several roots
+// may share one list); `exclude` drops sequences (the validation ones).
+struct DataSource {
+  std::string root;
+  std::vector<std::string> sequences;
+  std::vector<std::string> exclude;
+};
+
+struct TrainRequest {
+  std::vector<DataSource> train;
+  std::vector<DataSource> validation;  // may be empty (no validation then)
+  std::string out_dir;                 // model.pt, best.pt, optimizer.pt, train_log.jsonl
+  bool resume = true;                  // continue from out_dir/model.pt when present
+};
+
+struct TrainSummary {
+  int iterations = 0;         // last iteration reached
+  std::string checkpoint;     // out_dir/model.pt
+  double last_loss = 0.0;
+  double best_s_cls = -1.0;   // best validation S_cls (mean IoU incl. class 0), -1 without validation
+};
+
+// Throws pls4d::Error for unreadable data (kIo/kFormat naming the file), sequences without
+// labels or poses (kMismatch), an unwritable out_dir (kIo), a resume checkpoint of another
+// architecture (kMismatch naming the field).
+TrainSummary train(const TrainConfig& config, const TrainRequest& request);
+
+}  // namespace pls4d::model

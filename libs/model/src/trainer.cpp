@@ -1,0 +1,368 @@
+#include "pls4d/model/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "pls4d/alignment/aligner.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/label_config.hpp"
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/metrics/evaluator.hpp"
+#include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/losses.hpp"
+#include "pls4d/model/runtime.hpp"
+#include "pls4d/volume/grid_subsample.hpp"
+#include "pls4d/volume/objectness_target.hpp"
+#include "pls4d/volume/volume_builder.hpp"
+
+namespace pls4d::model {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct LoadedScan {
+  alignment::AlignedScan scan;
+  std::vector<std::uint32_t> labels;
+  volume::ScanPredictions truth;  // ground-truth objectness and classes (drives the sampling)
+};
+
+struct LoadedSequence {
+  std::string name;
+  std::vector<LoadedScan> frames;
+};
+
+std::vector<LoadedSequence> loadSources(const std::vector<DataSource>& sources, const LabelConfig& labels,
+                                        float sigma) {
+  std::vector<LoadedSequence> out;
+  for (const auto& src : sources) {
+    const kitti::Dataset ds(src.root);
+    const auto present = ds.sequenceIds();
+    for (const auto& id : present) {
+      const auto listed = [&](const std::vector<std::string>& l) { return std::find(l.begin(), l.end(), id) != l.end(); };
+      if ((!src.sequences.empty() && !listed(src.sequences)) || listed(src.exclude)) continue;
+      const auto seq = ds.sequence(id);
+      const auto where = (fs::path(src.root) / "sequences" / id).string();
+      if (!seq.hasLabels()) throw Error(ErrorCode::kMismatch, where, "training needs labels/");
+      if (!seq.hasPoses()) throw Error(ErrorCode::kMismatch, where, "training needs poses.txt");
+      LoadedSequence ls;
+      ls.name = src.root + ":" + id;
+      alignment::Aligner aligner;
+      for (std::size_t i = 0; i < seq.size(); ++i) {
+        auto f = seq.frame(i);
+        LoadedScan s;
+        s.scan = aligner.align(f.id, f.cloud, f.pose, f.stamp);
+        s.labels = std::move(f.labels);
+        s.truth = volume::groundTruthPredictions(s.scan.world_points, s.labels, labels, sigma);
+        ls.frames.push_back(std::move(s));
+      }
+      spdlog::info("train: loaded {} ({} frames)", ls.name, ls.frames.size());
+      out.push_back(std::move(ls));
+    }
+  }
+  return out;
+}
+
+// A 4D volume as the network sees it: voxels (level 0) with features and targets.
+struct Voxels {
+  volume::Volume volume;
+  volume::GridResult grid;  // features per voxel: z_sensor, t, objectness target
+  std::vector<std::int64_t> learning;
+  std::vector<std::int64_t> instance;
+};
+
+Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::VolumeBuilder& builder,
+                const LabelConfig& labels) {
+  std::vector<volume::WindowScan> window;
+  const auto tau = static_cast<std::size_t>(builder.options().tau);
+  for (std::size_t o = 0; o < tau && o <= frame; ++o) {
+    const auto& s = seq.frames[frame - o];
+    window.push_back({&s.scan, &s.truth, &s.labels});
+  }
+  Voxels v;
+  v.volume = builder.build(window);
+  const auto n = v.volume.size();
+  std::vector<float> features(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    features[3 * i] = v.volume.z_sensor[i];
+    features[3 * i + 1] = v.volume.t[i];
+    features[3 * i + 2] = seq.frames[v.volume.source_frame[i]].truth.objectness[v.volume.source_index[i]];
+  }
+  volume::GridInput in;
+  in.xyz = v.volume.xyz.data();
+  in.count = n;
+  in.features = features.data();
+  in.num_features = 3;
+  in.labels = v.volume.labels.data();
+  v.grid = volume::gridSubsample(in, builder.options().voxel_size);
+  std::unordered_map<std::uint32_t, std::int64_t> ids;
+  for (const auto raw : v.grid.labels) {
+    const int c = labels.toLearning(semanticOf(raw));
+    const int learning = c == LabelConfig::kUnknown ? 0 : c;
+    v.learning.push_back(learning);
+    const bool thing = labels.isThing(learning) && instanceOf(raw) > 0;
+    v.instance.push_back(thing ? ids.emplace(raw, static_cast<std::int64_t>(ids.size()) + 1).first->second : 0);
+  }
+  return v;
+}
+
+struct Batch {
+  PyramidTensors pyramid;
+  torch::Tensor features;
+  LossTargets targets;
+};
+
+// Voxels `keep` (all when empty), optionally augmented about `centre`, as network tensors.
+Batch toBatch(const Voxels& v, const std::vector<std::size_t>& keep, const Architecture& arch, int threads,
+              const Eigen::Matrix3f& transform, const Eigen::Vector3f& centre, float noise, std::mt19937_64* rng) {
+  const std::size_t m = keep.size();
+  std::vector<Eigen::Vector3f> pts(m);
+  auto features = torch::ones({static_cast<int64_t>(m), 2});
+  auto coords = torch::empty({static_cast<int64_t>(m), 4});
+  auto objectness = torch::empty({static_cast<int64_t>(m)});
+  std::vector<std::int64_t> learning(m), instance(m);
+  std::normal_distribution<float> jitter(0.0f, noise);
+  auto fa = features.accessor<float, 2>();
+  auto ca = coords.accessor<float, 2>();
+  auto oa = objectness.accessor<float, 1>();
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t i = keep[j];
+    Eigen::Vector3f p = transform * (Eigen::Map<const Eigen::Vector3f>(&v.grid.points[3 * i]) - centre);
+    if (rng && noise > 0) p += Eigen::Vector3f(jitter(*rng), jitter(*rng), jitter(*rng));
+    pts[j] = p;
+    const auto jj = static_cast<int64_t>(j);
+    fa[jj][1] = v.grid.features[3 * i] * transform(2, 2);
+    for (int d = 0; d < 3; ++d) ca[jj][d] = p[d];
+    ca[jj][3] = v.grid.features[3 * i + 1];
+    oa[jj] = v.grid.features[3 * i + 2];
+    learning[j] = v.learning[i];
+    instance[j] = v.instance[i];
+  }
+  Batch b;
+  b.pyramid = toTensors(buildPointPyramid(pts, pyramidOptions(arch, false, threads)));
+  b.features = features;
+  b.targets.coords = coords;
+  b.targets.objectness = objectness;
+  b.targets.labels = torch::tensor(learning, torch::kLong);
+  b.targets.instances = torch::tensor(instance, torch::kLong);
+  return b;
+}
+
+// Class-balanced crop (as the reference's sampler): a class drawn uniformly among those present,
+// a random voxel of it as centre, every voxel within `radius`, capped at max_points.
+std::vector<std::size_t> classBalancedCrop(const Voxels& v, double radius, int max_points, std::mt19937_64& rng,
+                                           Eigen::Vector3f& centre) {
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> by_class;
+  for (std::size_t i = 0; i < v.learning.size(); ++i)
+    if (v.learning[i] > 0) by_class[v.learning[i]].push_back(i);
+  std::vector<std::size_t> keep;
+  if (by_class.empty()) return keep;
+  std::vector<std::int64_t> classes;
+  for (const auto& kv : by_class) classes.push_back(kv.first);
+  std::sort(classes.begin(), classes.end());
+  const auto& members = by_class[classes[std::uniform_int_distribution<std::size_t>(0, classes.size() - 1)(rng)]];
+  const std::size_t c = members[std::uniform_int_distribution<std::size_t>(0, members.size() - 1)(rng)];
+  centre = Eigen::Map<const Eigen::Vector3f>(&v.grid.points[3 * c]);
+  const float r2 = static_cast<float>(radius * radius);
+  for (std::size_t i = 0; i < v.grid.size(); ++i)
+    if ((Eigen::Map<const Eigen::Vector3f>(&v.grid.points[3 * i]) - centre).squaredNorm() <= r2) keep.push_back(i);
+  if (keep.size() > static_cast<std::size_t>(max_points)) {
+    std::shuffle(keep.begin(), keep.end(), rng);
+    keep.resize(static_cast<std::size_t>(max_points));
+    std::sort(keep.begin(), keep.end());
+  }
+  return keep;
+}
+
+// Rotation about z, anisotropic scale, x flip (reference notes, "Augmentation").
+Eigen::Matrix3f augmentation(const TrainConfig& c, std::mt19937_64& rng) {
+  std::uniform_real_distribution<float> angle(0.0f, 2.0f * static_cast<float>(M_PI));
+  std::uniform_real_distribution<float> scale(static_cast<float>(c.scale_min), static_cast<float>(c.scale_max));
+  Eigen::Matrix3f r = Eigen::Matrix3f::Identity();
+  if (c.rotate_z) r = Eigen::AngleAxisf(angle(rng), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  Eigen::Vector3f s(scale(rng), scale(rng), scale(rng));
+  if (c.flip_x && std::bernoulli_distribution(0.5)(rng)) s.x() = -s.x();
+  return s.asDiagonal() * r;
+}
+
+struct Validation {
+  double s_cls = -1.0, iou_things = 0.0, iou_stuff = 0.0;
+  int volumes = 0;
+};
+
+Validation validate(PanopticNet& net, const std::vector<LoadedSequence>& seqs, const TrainConfig& c,
+                    const volume::VolumeBuilder& builder, const LabelConfig& labels) {
+  Validation r;
+  std::size_t total = 0;
+  for (const auto& s : seqs) total += s.frames.size();
+  if (total == 0 || c.validation_volumes == 0) return r;
+  metrics::MetricSet set;
+  set.panoptic = false;
+  set.mots = false;
+  metrics::Evaluator eval(labels, {}, set);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const std::size_t count = std::min<std::size_t>(total, static_cast<std::size_t>(c.validation_volumes));
+  for (std::size_t k = 0; k < count; ++k) {
+    // Evenly spread over all validation frames, deterministic.
+    std::size_t g = k * total / count, si = 0;
+    while (g >= seqs[si].frames.size()) g -= seqs[si++].frames.size();
+    const auto v = voxelize(seqs[si], g, builder, labels);
+    std::vector<std::size_t> all(v.grid.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    const auto b = toBatch(v, all, net->architecture(), c.threads, Eigen::Matrix3f::Identity(), Eigen::Vector3f::Zero(),
+                           0.0f, nullptr);
+    const auto cls = (net->forward(b.pyramid, b.features).semantic_logits.argmax(1) + 1).contiguous();
+    const auto ca = cls.accessor<int64_t, 1>();
+    const auto& scan = seqs[si].frames[g];
+    std::vector<std::uint32_t> pred(scan.labels.size(), 0);
+    for (std::size_t i = 0; i < v.volume.currentSize(); ++i)
+      pred[v.volume.source_index[i]] = labels.toRaw(static_cast<int>(ca[v.grid.point_to_voxel[i]]));
+    eval.addFrame(seqs[si].name, scan.labels, pred);
+    ++r.volumes;
+  }
+  net->train();
+  const auto sum = eval.summary();
+  if (sum.lstq) {
+    r.s_cls = sum.lstq->s_cls;
+    r.iou_things = sum.lstq->iou_things;
+    r.iou_stuff = sum.lstq->iou_stuff;
+  }
+  return r;
+}
+
+std::string formatDuration(double seconds) {
+  const auto s = static_cast<long long>(seconds);
+  return fmt::format("{}h{:02d}m{:02d}s", s / 3600, static_cast<int>(s / 60 % 60), static_cast<int>(s % 60));
+}
+
+}  // namespace
+
+TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
+  configureRuntime(c.threads);
+  std::error_code ec;
+  fs::create_directories(req.out_dir, ec);
+  if (ec || !fs::is_directory(req.out_dir)) throw Error(ErrorCode::kIo, req.out_dir, "cannot create output folder");
+  const auto labels = LabelConfig::loadDefault();
+  const auto arch = loadArchitecture(modelConfigPath(c));
+  volume::VolumeOptions vo;
+  vo.mode = volume::Mode::kTraining;
+  vo.tau = c.tau;
+  vo.voxel_size = static_cast<float>(arch.first_grid);
+  vo.objectness_sigma = static_cast<float>(c.objectness_sigma);
+  vo.seed = c.seed;
+  const volume::VolumeBuilder builder(vo);
+
+  const auto train_seqs = loadSources(req.train, labels, vo.objectness_sigma);
+  const auto val_seqs = loadSources(req.validation, labels, vo.objectness_sigma);
+  std::vector<std::pair<std::size_t, std::size_t>> frames;  // (sequence, frame)
+  for (std::size_t s = 0; s < train_seqs.size(); ++s)
+    for (std::size_t f = 0; f < train_seqs[s].frames.size(); ++f) frames.emplace_back(s, f);
+  if (frames.empty()) throw Error(ErrorCode::kInvalidArgument, "train sequences", "no training frames");
+
+  torch::manual_seed(c.seed);
+  PanopticNet net(arch);
+  torch::optim::SGD opt(net->parameters(), torch::optim::SGDOptions(c.learning_rate)
+                                               .momentum(c.momentum)
+                                               .weight_decay(c.weight_decay));
+  const auto model_path = (fs::path(req.out_dir) / "model.pt").string();
+  const auto best_path = (fs::path(req.out_dir) / "best.pt").string();
+  const auto opt_path = (fs::path(req.out_dir) / "optimizer.pt").string();
+  int start = 0;
+  double best = -1.0;
+  if (req.resume && fs::exists(model_path)) {
+    CheckpointInfo info;
+    loadCheckpointInto(model_path, net, &info);
+    const auto meta = nlohmann::json::parse(info.metadata, nullptr, false);
+    if (meta.is_object()) {
+      start = meta.value("iteration", 0);
+      best = meta.value("best_s_cls", -1.0);
+    }
+    if (fs::exists(opt_path)) torch::load(opt, opt_path);
+    spdlog::info("train: resumed from {} at iteration {}", model_path, start);
+  }
+  std::ofstream log((fs::path(req.out_dir) / "train_log.jsonl").string(), std::ios::app);
+  std::mt19937_64 rng(c.seed + static_cast<std::uint64_t>(start));
+  net->train();
+  TrainSummary summary;
+  summary.checkpoint = model_path;
+  auto save = [&](int it, double loss) {
+    const nlohmann::json meta{{"iteration", it}, {"loss", loss}, {"best_s_cls", best}, {"train_config", c.source}};
+    saveCheckpoint(model_path, net, meta.dump());
+    torch::save(opt, opt_path);
+  };
+  const auto t0 = Clock::now();
+  double loss_sum = 0, ce_sum = 0, obj_sum = 0, inst_sum = 0, var_sum = 0, points_sum = 0;
+  int window = 0;
+  for (int it = start; it < c.iterations; ++it) {
+    const auto [si, fi] = frames[std::uniform_int_distribution<std::size_t>(0, frames.size() - 1)(rng)];
+    const auto v = voxelize(train_seqs[si], fi, builder, labels);
+    Eigen::Vector3f centre;
+    const auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
+    if (keep.size() < 16) continue;  // an unlabelled volume: nothing to learn from
+    const auto b = toBatch(v, keep, arch, c.threads, augmentation(c, rng), centre,
+                           static_cast<float>(c.noise_sigma), &rng);
+    for (auto& g : opt.param_groups())
+      static_cast<torch::optim::SGDOptions&>(g.options()).lr(c.learning_rate * std::pow(c.lr_decay_per_1000, it / 1000.0));
+    opt.zero_grad();
+    const auto out = net->forward(b.pyramid, b.features);
+    const auto l = computeLosses(out, b.targets, c.losses, it < c.pretrain_iterations, rng());
+    l.total.backward();
+    torch::nn::utils::clip_grad_value_(net->parameters(), c.gradient_clip);
+    opt.step();
+    loss_sum += l.total.item<double>();
+    ce_sum += l.cross_entropy.item<double>();
+    obj_sum += l.objectness.item<double>();
+    inst_sum += l.instance.item<double>();
+    var_sum += l.variance.item<double>();
+    points_sum += static_cast<double>(keep.size());
+    ++window;
+    summary.iterations = it + 1;
+    summary.last_loss = l.total.item<double>();
+    if ((it + 1) % c.log_every == 0) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double ips = (it + 1 - start) / elapsed;
+      spdlog::info("train: it {}/{}{} | {:.2f} it/s | loss {:.4f} (ce {:.4f} obj {:.4f} inst {:.4f} var {:.4f}) | "
+                   "{:.0f} pts | lr {:.2e} | ETA {}",
+                   it + 1, c.iterations, it < c.pretrain_iterations ? " (pre-training)" : "", ips, loss_sum / window,
+                   ce_sum / window, obj_sum / window, inst_sum / window, var_sum / window, points_sum / window,
+                   c.learning_rate * std::pow(c.lr_decay_per_1000, it / 1000.0),
+                   formatDuration((c.iterations - it - 1) / ips));
+      log << nlohmann::json{{"iteration", it + 1}, {"loss", loss_sum / window}, {"ce", ce_sum / window},
+                            {"objectness", obj_sum / window}, {"instance", inst_sum / window},
+                            {"variance", var_sum / window}, {"it_per_s", ips}}
+                 .dump()
+          << std::endl;
+      loss_sum = ce_sum = obj_sum = inst_sum = var_sum = points_sum = 0;
+      window = 0;
+    }
+    const bool last = it + 1 == c.iterations;
+    if (!val_seqs.empty() && ((it + 1) % c.validate_every == 0 || last)) {
+      const auto r = validate(net, val_seqs, c, builder, labels);
+      spdlog::info("train: validation at {} on {} volumes: S_cls {:.2f}% (IoU things {:.2f}%, stuff {:.2f}%)", it + 1,
+                   r.volumes, 100 * r.s_cls, 100 * r.iou_things, 100 * r.iou_stuff);
+      log << nlohmann::json{{"iteration", it + 1}, {"val_s_cls", r.s_cls}, {"val_iou_things", r.iou_things},
+                            {"val_iou_stuff", r.iou_stuff}}
+                 .dump()
+          << std::endl;
+      if (r.s_cls > best) {
+        best = r.s_cls;
+        saveCheckpoint(best_path, net, nlohmann::json{{"iteration", it + 1}, {"val_s_cls", best}}.dump());
+      }
+    }
+    if ((it + 1) % c.checkpoint_every == 0 || last) save(it + 1, summary.last_loss);
+  }
+  summary.best_s_cls = best;
+  if (summary.iterations == 0) summary.iterations = start;
+  return summary;
+}
+
+}  // namespace pls4d::model

@@ -1,0 +1,53 @@
+// pls4d train: trains the panoptic network (libs/model trainer) on SemanticKITTI-layout data.
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/model/trainer.hpp"
+
+namespace pls4d::cli {
+
+Command addTrainCommand(CLI::App& parent) {
+  struct Options {
+    std::string config = configPath("train.yaml");
+    std::vector<std::string> datasets;
+    std::vector<std::string> sequences;
+    std::vector<std::string> val_sequences;
+    std::string out;
+    std::string model;
+    int iterations = 0;
+    bool no_resume = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* app = parent.add_subcommand("train", "Train the panoptic network (4D volumes from ground truth)");
+  app->add_option("--config", o->config, "training configuration (config/train.yaml)")->check(CLI::ExistingFile);
+  app->add_option("--dataset", o->datasets, "SemanticKITTI root(s) with sequences/NN; repeatable")->required();
+  app->add_option("--sequences", o->sequences, "training sequences (default: all but the validation ones)");
+  app->add_option("--val-sequences", o->val_sequences, "validation sequences (mIoU/S_cls during training)");
+  app->add_option("--out", o->out, "output folder: model.pt, best.pt, optimizer.pt, train_log.jsonl")->required();
+  app->add_option("--model", o->model, "architecture: config/model/NAME.yaml or a path (overrides the config)");
+  app->add_option("--iterations", o->iterations, "overrides the configured iteration count");
+  app->add_flag("--no-resume", o->no_resume, "start afresh even when --out holds a checkpoint");
+  return {app, [o]() {
+            auto config = model::loadTrainConfig(o->config);
+            if (!o->model.empty()) config.model = o->model;
+            if (o->iterations > 0) config.iterations = o->iterations;
+            if (config.pretrain_iterations > config.iterations) config.pretrain_iterations = config.iterations / 10;
+            model::TrainRequest req;
+            req.out_dir = o->out;
+            req.resume = !o->no_resume;
+            for (const auto& root : o->datasets) {
+              req.train.push_back({root, o->sequences, o->val_sequences});
+              if (!o->val_sequences.empty()) req.validation.push_back({root, o->val_sequences, {}});
+            }
+            const auto s = model::train(config, req);
+            spdlog::info("train: done at iteration {}, checkpoint {}, best validation S_cls {:.2f}%", s.iterations,
+                         s.checkpoint, 100 * s.best_s_cls);
+            return 0;
+          }};
+}
+
+}  // namespace pls4d::cli

@@ -1,0 +1,159 @@
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/model/architecture.hpp"
+#include "pls4d/model/train_config.hpp"
+
+namespace pls4d::model {
+namespace {
+
+const char* kTiny = R"(architecture:
+  format_version: 1
+  first_grid: 0.2
+  max_neighbors: [8, 8]
+  first_features: 8
+  encoder: [simple, resnetb, resnetb_strided, resnetb]
+  feature_dim: 8
+  embedding_dim: 4
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return text.replace(pos, from.size(), to);
+}
+
+void expectConfigError(const std::string& yaml, const std::string& field) {
+  try {
+    parseArchitecture(yaml, "test.yaml");
+    FAIL() << "no error for " << field;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(e.where().find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(ArchitectureTest, EveryShippedModelConfigLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(configPath("model"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    const auto a = loadArchitecture(entry.path().string());
+    EXPECT_EQ(a.numLevels(), a.numStrided() + 1) << entry.path();
+    EXPECT_FALSE(a.yaml_text.empty());
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(ArchitectureTest, CpuSmallIsTheDefault) {
+  const auto a = loadShippedArchitecture();
+  EXPECT_NE(a.source.find("cpu_small"), std::string::npos);
+  EXPECT_EQ(a.in_features, 2);
+  EXPECT_EQ(a.num_classes, 19);
+}
+
+TEST(ArchitectureTest, LevelGeometryDoublesPerLevel) {
+  const auto a = parseArchitecture(kTiny, "tiny");
+  EXPECT_DOUBLE_EQ(a.grid(1), 2 * a.grid(0));
+  EXPECT_DOUBLE_EQ(a.radius(1), a.conv_radius * a.grid(1));
+  EXPECT_DOUBLE_EQ(a.extent(0), a.kernel_extent * a.grid(0));
+}
+
+TEST(ArchitectureTest, MissingFileIsAnIoError) {
+  try {
+    loadArchitecture("/nonexistent/model.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIo);
+    EXPECT_EQ(e.where(), "/nonexistent/model.yaml");
+  }
+}
+
+TEST(ArchitectureTest, RejectsUnknownFieldsByName) {
+  expectConfigError(std::string(kTiny) + "  dropout: 0.5\n", "architecture.dropout");
+}
+
+TEST(ArchitectureTest, RejectsMissingRequiredField) {
+  expectConfigError(replaced(kTiny, "  feature_dim: 8\n", ""), "architecture.feature_dim");
+}
+
+TEST(ArchitectureTest, RejectsUnknownBlockKind) {
+  expectConfigError(replaced(kTiny, "resnetb_strided", "deformable"), "architecture.encoder[2]");
+}
+
+TEST(ArchitectureTest, RejectsNeighbourListNotMatchingLevels) {
+  expectConfigError(replaced(kTiny, "[8, 8]", "[8, 8, 8]"), "architecture.max_neighbors");
+}
+
+TEST(ArchitectureTest, RejectsOtherFormatVersion) {
+  expectConfigError(replaced(kTiny, "format_version: 1", "format_version: 2"), "architecture.format_version");
+}
+
+TEST(ArchitectureTest, RejectsNonPositiveGridAndBadTypes) {
+  expectConfigError(replaced(kTiny, "first_grid: 0.2", "first_grid: -0.2"), "architecture.first_grid");
+  expectConfigError(replaced(kTiny, "first_features: 8", "first_features: wide"), "architecture.first_features");
+  expectConfigError(replaced(kTiny, "first_features: 8", "first_features: 10"), "architecture.first_features");
+}
+
+TEST(ArchitectureTest, RejectsYamlSyntaxErrors) {
+  try {
+    parseArchitecture("architecture: [unclosed", "broken.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_EQ(e.where(), "broken.yaml");
+  }
+}
+
+TEST(ArchitectureTest, FirstDifferenceNamesTheField) {
+  const auto a = parseArchitecture(kTiny, "a");
+  EXPECT_EQ(firstDifference(a, a), "");
+  const auto b = parseArchitecture(replaced(kTiny, "embedding_dim: 4", "embedding_dim: 6"), "b");
+  EXPECT_EQ(firstDifference(a, b), "embedding_dim");
+}
+
+TEST(TrainConfigTest, ShippedTrainConfigLoadsAndNamesALoadableModel) {
+  const auto c = loadTrainConfig(configPath("train.yaml"));
+  EXPECT_GT(c.iterations, c.pretrain_iterations);
+  EXPECT_NO_THROW(loadArchitecture(modelConfigPath(c)));
+}
+
+std::string shippedTrainText() {
+  std::ifstream in(configPath("train.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void expectTrainError(const std::string& yaml, const std::string& field) {
+  try {
+    parseTrainConfig(yaml, "train.yaml");
+    FAIL() << "no error for " << field;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(e.where().find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrainConfigTest, RejectsPretrainingLongerThanTraining) {
+  expectTrainError(replaced(shippedTrainText(), "pretrain_iterations: 2000", "pretrain_iterations: 9999999"),
+                   "train.pretrain_iterations");
+}
+
+TEST(TrainConfigTest, RejectsUnknownAndMissingLossFields) {
+  expectTrainError(replaced(shippedTrainText(), "losses:\n", "losses:\n  focal: 1\n"), "losses.focal");
+  expectTrainError(replaced(shippedTrainText(), "  seed_objectness: 0.9\n", ""), "losses.seed_objectness");
+}
+
+TEST(TrainConfigTest, RejectsInvertedScaleRange) {
+  expectTrainError(replaced(shippedTrainText(), "scale_max: 1.2", "scale_max: 0.5"), "train.scale_max");
+}
+
+}  // namespace
+}  // namespace pls4d::model

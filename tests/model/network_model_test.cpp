@@ -1,0 +1,314 @@
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "network_test_util.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/model/blocks.hpp"
+#include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/inference.hpp"
+#include "pls4d/model/losses.hpp"
+#include "pls4d/testing/test_paths.hpp"
+
+namespace pls4d::model {
+namespace {
+
+using testing::makeSyntheticScene;
+using testing::sceneTensors;
+using testing::tinyArchitecture;
+
+bool sameState(torch::nn::Module& a, torch::nn::Module& b) {
+  const auto pa = a.named_parameters(), pb = b.named_parameters();
+  const auto ba = a.named_buffers(), bb = b.named_buffers();
+  if (pa.size() != pb.size() || ba.size() != bb.size()) return false;
+  for (const auto& p : pa)
+    if (!torch::equal(p.value(), pb[p.key()])) return false;
+  for (const auto& p : ba)
+    if (!torch::equal(p.value(), bb[p.key()])) return false;
+  return true;
+}
+
+TEST(BlocksTest, MaxPoolTakesTheMaximumOverNeighboursAndIgnoresShadows) {
+  torch::manual_seed(1);
+  const auto x = torch::randn({5, 3});
+  const auto nb = torch::tensor({0, 2, 5, 1, 5, 5}, torch::kLong).reshape({2, 3});  // 5 = shadow
+  const auto y = maxPool(x, nb);
+  EXPECT_TRUE(torch::allclose(y[0], torch::max(x[0], x[2]).clamp_min(0)));  // the shadow row is zero
+  EXPECT_TRUE(torch::allclose(y[1], x[1].clamp_min(0)));
+}
+
+TEST(BlocksTest, NearestUpsampleCopiesTheCoarseRow) {
+  const auto x = torch::randn({3, 4});
+  const auto up = torch::tensor({2, 0, 0, 1}, torch::kLong);
+  const auto y = nearestUpsample(x, up);
+  ASSERT_EQ(y.size(0), 4);
+  EXPECT_TRUE(torch::equal(y[0], x[2]));
+  EXPECT_TRUE(torch::equal(y[2], x[0]));
+}
+
+TEST(BlocksTest, StridedResnetbGivesOneRowPerCoarsePoint) {
+  const auto s = makeSyntheticScene(3);
+  const auto a = tinyArchitecture();
+  const auto st = sceneTensors(s, a);
+  ResnetBottleneck block(8, 16, true, a.kernel_points, a.radius(0), a.extent(0), BlockOptions{});
+  const auto y = block(BlockGeometry{st.pyramid.points[1], st.pyramid.points[0], st.pyramid.pools[0]},
+                       torch::randn({st.pyramid.points[0].size(0), 8}));
+  EXPECT_EQ(y.size(0), st.pyramid.points[1].size(0));
+  EXPECT_EQ(y.size(1), 16);
+}
+
+TEST(NetworkTest, EveryShippedArchitectureBuilds) {
+  for (const auto& entry : std::filesystem::directory_iterator(configPath("model"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    PanopticNet net(loadArchitecture(entry.path().string()));
+    EXPECT_GT(net->parameters().size(), 10u) << entry.path();
+  }
+}
+
+TEST(NetworkTest, HeadsGiveOneRowPerPointWithTheirRanges) {
+  const auto s = makeSyntheticScene(4);
+  for (const auto& name : {"tiny_test", "cpu_small"}) {
+    const auto a = loadShippedArchitecture(name);
+    const auto st = sceneTensors(s, a);
+    PanopticNet net(a);
+    const auto out = net->forward(st.pyramid, st.features);
+    const auto n = static_cast<int64_t>(s.size());
+    EXPECT_EQ(out.semantic_logits.sizes(), (std::vector<int64_t>{n, 19})) << name;
+    EXPECT_EQ(out.embedding.sizes(), (std::vector<int64_t>{n, a.embedding_dim}));
+    EXPECT_EQ(out.variance.sizes(), (std::vector<int64_t>{n, a.embedding_dim + 4}));
+    EXPECT_GT(out.objectness.min().item<float>(), 0.0f);
+    EXPECT_LT(out.objectness.max().item<float>(), 1.0f);
+    EXPECT_GE(out.variance.min().item<float>(), static_cast<float>(a.variance_epsilon) * 0.999f);
+  }
+}
+
+TEST(NetworkTest, ForwardRejectsFeaturesOfTheWrongShape) {
+  const auto s = makeSyntheticScene(5);
+  const auto a = tinyArchitecture();
+  const auto st = sceneTensors(s, a);
+  PanopticNet net(a);
+  EXPECT_THROW(net->forward(st.pyramid, torch::ones({3, 2})), Error);
+}
+
+TEST(LossesTest, CrossEntropyIgnoresClassZero) {
+  torch::manual_seed(2);
+  const auto logits = torch::randn({6, 19});
+  const auto labels = torch::tensor({0, 3, 0, 9, 19, 1}, torch::kLong);
+  auto changed = logits.clone();
+  changed[0] = torch::randn({19});
+  changed[2] = torch::randn({19});
+  EXPECT_FLOAT_EQ(semanticLoss(logits, labels).item<float>(), semanticLoss(changed, labels).item<float>());
+  const auto keep = torch::tensor({1, 3, 4, 5}, torch::kLong);
+  const auto expected = torch::nn::functional::cross_entropy(logits.index_select(0, keep), labels.index_select(0, keep) - 1);
+  EXPECT_NEAR(semanticLoss(logits, labels).item<float>(), expected.item<float>(), 1e-5);
+}
+
+TEST(LossesTest, ObjectnessWeighsPositiveTargetsAHundredTimes) {
+  const auto target = torch::tensor({0.0f, 0.5f});
+  const auto pred = torch::tensor({0.2f, 0.3f});
+  const float expected = (1.0f * 0.04f + 100.0f * 0.04f) / 2.0f;
+  EXPECT_NEAR(objectnessLoss(pred, target, 100.0).item<float>(), expected, 1e-5);
+}
+
+TEST(LossesTest, MembershipIsOneAtTheMeanAndFallsWithMahalanobisDistance) {
+  const auto mean = torch::tensor({1.0f, 2.0f});
+  const auto var = torch::tensor({0.25f, 4.0f});
+  const auto pts = torch::tensor({1.0f, 2.0f, 1.5f, 2.0f, 1.0f, 4.0f, 3.0f, 2.0f}).reshape({4, 2});
+  const auto p = membership(pts, mean, var);
+  EXPECT_FLOAT_EQ(p[0].item<float>(), 1.0f);
+  EXPECT_NEAR(p[1].item<float>(), std::exp(-0.5f), 1e-6);  // one sigma along x
+  EXPECT_NEAR(p[2].item<float>(), std::exp(-0.5f), 1e-6);  // one sigma along y
+  EXPECT_LT(p[3].item<float>(), p[1].item<float>());
+}
+
+TEST(LossesTest, InstanceLossIsSmallerForSeparatedEmbeddings) {
+  const auto s = makeSyntheticScene(6);
+  const auto st = sceneTensors(s, tinyArchitecture());
+  const auto n = static_cast<int64_t>(s.size());
+  NetworkTensors good, bad;
+  // Separated: each instance at its own embedding, tight variance; otherwise all at zero.
+  good.embedding = torch::nn::functional::one_hot(st.targets.instances, 4).to(torch::kFloat) * 10.0f;
+  good.variance = torch::full({n, 8}, 1.0f);
+  good.variance.slice(1, 4, 8).fill_(100.0f);  // space and time hardly matter
+  bad.embedding = torch::zeros({n, 4});
+  bad.variance = good.variance;
+  const float lg = instanceLoss(good, st.targets, 0.9, 7).item<float>();
+  const float lb = instanceLoss(bad, st.targets, 0.9, 7).item<float>();
+  EXPECT_LT(lg, 0.5f * lb);
+}
+
+TEST(LossesTest, VarianceLossIsZeroOnlyForConstantVariancePerInstance) {
+  const auto instances = torch::tensor({0, 1, 1, 2, 2}, torch::kLong);
+  auto v = torch::tensor({9.0f, 1.0f, 1.0f, 3.0f, 3.0f}).reshape({5, 1});
+  EXPECT_FLOAT_EQ(varianceLoss(v, instances).item<float>(), 0.0f);
+  v[1][0] = 2.0f;
+  EXPECT_GT(varianceLoss(v, instances).item<float>(), 0.0f);
+}
+
+TEST(LossesTest, PretrainingTrainsOnlyCrossEntropyAndObjectness) {
+  const auto s = makeSyntheticScene(8);
+  const auto a = tinyArchitecture();
+  const auto st = sceneTensors(s, a);
+  PanopticNet net(a);
+  const auto out = net->forward(st.pyramid, st.features);
+  const LossOptions o;
+  const auto pre = computeLosses(out, st.targets, o, true, 1);
+  EXPECT_NEAR(pre.total.item<float>(), (pre.cross_entropy + pre.objectness).item<float>(), 1e-5);
+  const auto full = computeLosses(out, st.targets, o, false, 1);
+  EXPECT_GT(full.instance.item<float>(), 0.0f);
+  EXPECT_NEAR(full.total.item<float>(),
+              (full.cross_entropy + full.objectness + 0.1 * full.instance + 0.01 * full.variance).item<float>(), 1e-4);
+}
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  pls4d::testing::TempDir dir_{"pls4d-network"};
+  std::string path(const std::string& name) const { return (dir_.path() / name).string(); }
+};
+
+TEST_F(CheckpointTest, RoundTripIsExact) {
+  const auto a = tinyArchitecture();
+  torch::manual_seed(11);
+  PanopticNet net(a);
+  const auto s = makeSyntheticScene(9);
+  const auto st = sceneTensors(s, a);
+  net->forward(st.pyramid, st.features);  // moves the BatchNorm running statistics
+  saveCheckpoint(path("a.pt"), net, "{\"iteration\": 3}");
+  CheckpointInfo info;
+  auto loaded = loadCheckpoint(path("a.pt"), &info);
+  EXPECT_TRUE(sameState(*net, *loaded));
+  EXPECT_EQ(info.metadata, "{\"iteration\": 3}");
+  EXPECT_EQ(firstDifference(info.architecture, a), "");
+  net->eval();
+  loaded->eval();
+  EXPECT_TRUE(torch::equal(net->forward(st.pyramid, st.features).semantic_logits,
+                           loaded->forward(st.pyramid, st.features).semantic_logits));
+}
+
+TEST_F(CheckpointTest, MissingFileIsAnIoErrorNamingIt) {
+  try {
+    loadCheckpoint(path("none.pt"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIo);
+    EXPECT_EQ(e.where(), path("none.pt"));
+  }
+}
+
+TEST_F(CheckpointTest, ForeignFileIsRejected) {
+  std::ofstream(path("junk.pt")) << "not a checkpoint";
+  try {
+    loadCheckpoint(path("junk.pt"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+  }
+}
+
+TEST_F(CheckpointTest, ConfigMismatchNamesTheField) {
+  const auto a = tinyArchitecture();
+  PanopticNet net(a);
+  saveCheckpoint(path("a.pt"), net);
+  auto other_yaml = a.yaml_text;
+  other_yaml.replace(other_yaml.find("embedding_dim: 4"), 16, "embedding_dim: 6");
+  PanopticNet other(parseArchitecture(other_yaml, "other"));
+  try {
+    loadCheckpointInto(path("a.pt"), other);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kMismatch);
+    EXPECT_NE(e.where().find("embedding_dim"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CheckpointTest, WrongShapeNamesTheParameter) {
+  // Parameters of a wider network stored under the tiny network's architecture.
+  const auto a = tinyArchitecture();
+  auto wide_yaml = a.yaml_text;
+  wide_yaml.replace(wide_yaml.find("head_features: 16"), 17, "head_features: 24");
+  PanopticNet wide(parseArchitecture(wide_yaml, "wide"));
+  c10::Dict<std::string, at::Tensor> tensors;
+  for (const auto& p : wide->named_parameters()) tensors.insert(p.key(), p.value().detach());
+  for (const auto& b : wide->named_buffers()) tensors.insert(b.key(), b.value());
+  torch::serialize::OutputArchive archive;
+  archive.write("tag", c10::IValue(std::string("pls4d-checkpoint")));
+  archive.write("format_version", c10::IValue(static_cast<int64_t>(kCheckpointFormatVersion)));
+  archive.write("architecture_yaml", c10::IValue(a.yaml_text));
+  archive.write("parameters", c10::IValue(tensors));
+  archive.save_to(path("bad.pt"));
+  try {
+    loadCheckpoint(path("bad.pt"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_NE(e.where().find("_hidden"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("shape"), std::string::npos) << e.what();
+  }
+}
+
+class InferenceTest : public CheckpointTest {
+ protected:
+  void SetUp() override {
+    torch::manual_seed(12);
+    PanopticNet net(tinyArchitecture());
+    saveCheckpoint(path("net.pt"), net);
+    const auto s = makeSyntheticScene(13);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (int d = 0; d < 3; ++d) input_.xyzt.push_back(s.points[i][d] + (d == 0 ? 1000.0f : 0.0f));
+      input_.xyzt.push_back(s.t[i]);
+      input_.sensor_z.push_back(s.sensor_z[i]);
+    }
+  }
+  NetworkInput input_;
+};
+
+TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
+  const auto net = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  const auto out = net.infer(input_);
+  const auto n = input_.size();
+  ASSERT_EQ(out.size(), n);
+  EXPECT_EQ(out.embedding.size(), n * 4);
+  EXPECT_EQ(out.variance.size(), n * 8);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_GE(out.semantic[i], 1);
+    EXPECT_LE(out.semantic[i], 19);
+    EXPECT_GT(out.semantic_probability[i], 1.0f / 19.0f - 1e-6f);
+  }
+}
+
+TEST_F(InferenceTest, IsDeterministic) {
+  const auto net = PanopticNetwork::load(path("net.pt"));
+  const auto a = net.infer(input_);
+  const auto b = net.infer(input_);
+  EXPECT_EQ(a.semantic, b.semantic);
+  EXPECT_EQ(a.embedding, b.embedding);
+  EXPECT_EQ(a.objectness, b.objectness);
+}
+
+TEST_F(InferenceTest, RejectsBadInputAndOptions) {
+  const auto net = PanopticNetwork::load(path("net.pt"));
+  auto bad = input_;
+  bad.xyzt.pop_back();
+  EXPECT_THROW(net.infer(bad), Error);
+  EXPECT_THROW(net.infer(NetworkInput{}), Error);
+  bad = input_;
+  bad.sensor_z[3] = std::nanf("");
+  EXPECT_THROW(net.infer(bad), Error);
+  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), InferenceOptions{0, "cpu", true}), Error);
+  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "tpu", true}), Error);
+}
+
+TEST_F(InferenceTest, CudaWithoutCudaIsAClearError) {
+  if (torch::cuda::is_available()) GTEST_SKIP() << "CUDA is available here";
+  try {
+    PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cuda", true});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "device");
+    EXPECT_NE(std::string(e.what()).find("CUDA"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace pls4d::model
