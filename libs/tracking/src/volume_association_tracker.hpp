@@ -1,0 +1,42 @@
+#pragma once
+#include <cstdint>
+#include <map>
+#include <unordered_map>
+#include <vector>
+
+#include "pls4d/tracking/tracker_interface.hpp"
+#include "tracker_output.hpp"
+
+namespace pls4d::tracking {
+
+// Cross-volume association of the paper (supplementary "Tracking"). It remembers, per scan still
+// inside the window, the track id last given to each (scan, point index); on the points the new
+// volume shares with that memory it computes IoU between remembered tracks and the new volume's
+// instances, and solves the assignment optimally (Hungarian) under IoU > min_iou and the minimum
+// sizes. Unmatched instances start new tracks; a track unmatched for more than max_age steps ends.
+// Merge (two tracks onto one instance): the higher-IoU track keeps it, the other goes unmatched.
+// Split (one track onto two instances): the higher-IoU part keeps the id, the other part is new.
+// A gap in an object's visibility is bridged only while one of its labelled scans is still in
+// the volume (no motion model: that is the Kalman baseline's job).
+class VolumeAssociationTracker : public TrackerInterface {
+ public:
+  VolumeAssociationTracker(const TrackerOptions& options, const LabelConfig& labels);
+  TrackResult track(const TrackerInput& input) override;
+  void reset() override;
+
+  std::size_t aliveTracks() const { return misses_.size(); }
+
+ private:
+  static constexpr std::uint32_t kAbsent = 0xFFFFFFFFu;
+
+  TrackerOptions options_;
+  std::vector<std::uint32_t> raw_lut_;
+  detail::IdAllocator ids_;
+  detail::SequenceGuard guard_;
+  // scan -> per source point index: track id last assigned (0 = none), kAbsent = never seen.
+  std::map<FrameIndex, std::vector<std::uint32_t>> memory_;
+  // alive track id -> steps since its last match
+  std::unordered_map<std::uint32_t, int> misses_;
+};
+
+}  // namespace pls4d::tracking
