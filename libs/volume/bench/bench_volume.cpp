@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 #include <nlohmann/json.hpp>
 
 #include "pls4d/alignment/aligner.hpp"
@@ -35,6 +37,13 @@ struct Frames {
   std::vector<alignment::AlignedScan> scans;
   std::vector<volume::ScanPredictions> predictions;
 };
+
+// Thread CPU time in ms: the machines are shared, so wall time mostly measures the neighbours.
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -106,7 +115,8 @@ void usage() {
       "bench_volume [--json FILE] [--data DIR] [--reps N] [--generated]\n"
       "  Builds 4D volumes for each strategy (thing, importance, decay, stride) and tau in\n"
       "  {1, 2, 4, 6} and prints the volume size relative to the current scan before and after\n"
-      "  grid subsampling (0.06 m) and the median build time; then the grid subsampling time of\n"
+      "  grid subsampling (0.06 m) and the median build and subsampling times (thread CPU ms;\n"
+      "  wall ms in the JSON); then the grid subsampling time of\n"
       "  one scan. DIR: a SemanticKITTI sequence folder (default: sequence 00 of\n"
       "  ../shared/data/semantickitti-mini); --generated forces generated scans.\n"
       "  Prints a table and, as its last line (or into FILE), JSON.");
@@ -165,7 +175,7 @@ int main(int argc, char** argv) {
     }
 
     std::printf("\n%-10s %3s %9s %12s %12s %10s %12s\n", "strategy", "tau", "volumes", "mem(raw)", "mem(voxels)",
-                "build ms", "+grid ms");
+                "build ms", "grid ms");
     for (auto strategy : {volume::Strategy::kThing, volume::Strategy::kImportance, volume::Strategy::kDecay,
                           volume::Strategy::kStride}) {
       for (int tau : {1, 2, 4, 6}) {
@@ -173,7 +183,7 @@ int main(int argc, char** argv) {
         o.strategy = strategy;
         o.tau = tau;
         const volume::VolumeBuilder builder(o);
-        std::vector<double> raw_ratio, vox_ratio, build_ms, grid_ms;
+        std::vector<double> raw_ratio, vox_ratio, build_ms, grid_ms, build_wall;
         for (std::size_t cur = static_cast<std::size_t>(tau - 1); cur < frames.scans.size(); ++cur) {
           std::vector<volume::WindowScan> window;
           for (int k = 0; k < tau; ++k) {
@@ -181,13 +191,16 @@ int main(int argc, char** argv) {
             window.push_back({&frames.scans[f], &frames.predictions[f], nullptr});
           }
           for (int r = 0; r < reps; ++r) {
-            const auto t0 = Clock::now();
+            const auto w0 = Clock::now();
+            const double c0 = cpuMs();
             const volume::Volume v = builder.build(window);
-            const auto t1 = Clock::now();
+            const double c1 = cpuMs();
+            const auto w1 = Clock::now();
             const volume::GridResult g = volume::subsampleVolume(v, o.voxel_size);
-            const auto t2 = Clock::now();
-            build_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-            grid_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+            const double c2 = cpuMs();
+            build_ms.push_back(c1 - c0);
+            build_wall.push_back(std::chrono::duration<double, std::milli>(w1 - w0).count());
+            grid_ms.push_back(c2 - c1);
             if (r == 0) {
               raw_ratio.push_back(static_cast<double>(v.size()) / static_cast<double>(v.currentSize()));
               vox_ratio.push_back(static_cast<double>(g.size()) / static_cast<double>(single_voxels[cur]));
@@ -202,8 +215,9 @@ int main(int argc, char** argv) {
                                   {"count", raw_ratio.size()},
                                   {"mem_raw", mr},
                                   {"mem_voxels", mv},
-                                  {"build_ms_median", mb},
-                                  {"grid_ms_median", mg}});
+                                  {"build_cpu_ms_median", mb},
+                                  {"build_wall_ms_median", median(build_wall)},
+                                  {"grid_cpu_ms_median", mg}});
       }
     }
 
@@ -213,16 +227,20 @@ int main(int argc, char** argv) {
     in.xyz = s0.world_points.data();
     in.count = s0.size();
     in.xyz_stride = 4;
-    std::vector<double> ms;
+    std::vector<double> ms, wall;
     std::size_t voxels = 0;
     for (int r = 0; r < 20; ++r) {
-      const auto t0 = Clock::now();
+      const auto w0 = Clock::now();
+      const double c0 = cpuMs();
       voxels = volume::gridSubsample(in, 0.06f).size();
-      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      ms.push_back(cpuMs() - c0);
+      wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - w0).count());
     }
-    std::printf("\ngrid subsampling of one scan: %zu points -> %zu voxels at 0.06 m, median %.2f ms (20 runs)\n",
-                s0.size(), voxels, median(ms));
-    out["grid_single_scan"] = {{"points", s0.size()}, {"voxels", voxels}, {"median_ms", median(ms)}};
+    std::printf("\ngrid subsampling of one scan: %zu points -> %zu voxels at 0.06 m, median %.2f ms CPU "
+                "(%.2f ms wall, 20 runs)\n",
+                s0.size(), voxels, median(ms), median(wall));
+    out["grid_single_scan"] = {
+        {"points", s0.size()}, {"voxels", voxels}, {"cpu_ms_median", median(ms)}, {"wall_ms_median", median(wall)}};
 
     if (json_path.empty()) {
       std::printf("%s\n", out.dump().c_str());

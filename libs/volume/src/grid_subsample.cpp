@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "pls4d/core/error.hpp"
 
@@ -31,6 +30,44 @@ std::uint32_t majority(std::vector<std::uint32_t>& scratch) {
   }
   return best;
 }
+
+// Open-addressing table from voxel key to voxel id (linear probing, power-of-two size, load
+// <= 0.5). Written by hand because std::unordered_map allocates a node per voxel: on a real
+// 125k-point scan this table makes gridSubsample 2x faster (9 vs 18-22 ms CPU, README).
+class VoxelTable {
+ public:
+  explicit VoxelTable(std::size_t n) {
+    std::size_t size = 16;
+    while (size < 2 * n) size <<= 1;
+    mask_ = size - 1;
+    keys_.assign(size, kEmpty);
+    ids_.resize(size);
+  }
+  // Voxel id of `key`, `next_id` (and inserted) when new.
+  std::uint32_t findOrInsert(std::uint64_t key, std::uint32_t next_id, bool& inserted) {
+    std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+    while (true) {
+      if (keys_[slot] == key) {
+        inserted = false;
+        return ids_[slot];
+      }
+      if (keys_[slot] == kEmpty) {
+        keys_[slot] = key;
+        ids_[slot] = next_id;
+        inserted = true;
+        return next_id;
+      }
+      slot = (slot + 1) & mask_;
+    }
+  }
+
+ private:
+  // Keys use 63 bits (3 x 21), so all ones is never a key.
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::size_t mask_ = 0;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> ids_;
+};
 
 }  // namespace
 
@@ -73,10 +110,7 @@ GridResult gridSubsample(const GridInput& in, float voxel_size) {
   std::int64_t base[3];
   for (int a = 0; a < 3; ++a) base[a] = static_cast<std::int64_t>(std::floor(lo[a] / v));
 
-  // std::unordered_map with a reserved table: about 10 ms for 120k points (see README), well
-  // under the network's cost, so no hand-written hash table.
-  std::unordered_map<std::uint64_t, std::uint32_t> cells;
-  cells.reserve(n);
+  VoxelTable cells(n);
   std::vector<std::uint32_t> counts;
   counts.reserve(n / 2);
   for (std::size_t i = 0; i < n; ++i) {
@@ -90,10 +124,11 @@ GridResult gridSubsample(const GridInput& in, float voxel_size) {
       }
       key |= static_cast<std::uint64_t>(c) << (kBitsPerAxis * a);
     }
-    const auto [it, inserted] = cells.try_emplace(key, static_cast<std::uint32_t>(counts.size()));
+    bool inserted = false;
+    const std::uint32_t id = cells.findOrInsert(key, static_cast<std::uint32_t>(counts.size()), inserted);
     if (inserted) counts.push_back(0);
-    ++counts[it->second];
-    out.point_to_voxel[i] = it->second;
+    ++counts[id];
+    out.point_to_voxel[i] = id;
   }
 
   const std::size_t m = counts.size();
