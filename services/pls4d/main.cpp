@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pls4d: 4D panoptic LiDAR segmentation (Aygun, Osep et al., CVPR 2021)"};
   app.require_subcommand(1);
   const std::vector<pls4d::cli::Command> commands = {
+      pls4d::cli::addEvalCommand(app),
   };
   CLI11_PARSE(app, argc, argv);
   try {
