@@ -15,5 +15,6 @@ struct Command {
 // One declaration per subcommand, in pipeline order.
 Command addSynthCommand(CLI::App& parent);
 Command addEvalCommand(CLI::App& parent);
+Command addTrainCommand(CLI::App& parent);
 
 }  // namespace pls4d::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<pls4d::cli::Command> commands = {
       pls4d::cli::addEvalCommand(app),
+      pls4d::cli::addTrainCommand(app),
   };
   CLI11_PARSE(app, argc, argv);
   try {
