@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pls4d: 4D panoptic LiDAR segmentation (Aygun, Osep et al., CVPR 2021)"};
   app.require_subcommand(1);
   const std::vector<pls4d::cli::Command> commands = {
+      pls4d::cli::addSynthCommand(app),
       pls4d::cli::addEvalCommand(app),
       pls4d::cli::addTrainCommand(app),
   };
