@@ -184,7 +184,7 @@ std::vector<std::size_t> classBalancedCrop(const Voxels& v, double radius, int m
 
 // Rotation about z, anisotropic scale, x flip (reference notes, "Augmentation").
 Eigen::Matrix3f augmentation(const TrainConfig& c, std::mt19937_64& rng) {
-  std::uniform_real_distribution<float> angle(0.0f, 2.0f * static_cast<float>(M_PI));
+  std::uniform_real_distribution<float> angle(0.0f, 6.2831853f);
   std::uniform_real_distribution<float> scale(static_cast<float>(c.scale_min), static_cast<float>(c.scale_max));
   Eigen::Matrix3f r = Eigen::Matrix3f::Identity();
   if (c.rotate_z) r = Eigen::AngleAxisf(angle(rng), Eigen::Vector3f::UnitZ()).toRotationMatrix();

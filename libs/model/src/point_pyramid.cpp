@@ -1,0 +1,172 @@
+#include "pls4d/model/point_pyramid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <nanoflann.hpp>
+#include <string>
+#include <thread>
+
+#include "grid_subsample.hpp"
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::model {
+namespace {
+
+// nanoflann dataset adaptor over a vector of points.
+struct CloudAdaptor {
+  const std::vector<Eigen::Vector3f>& pts;
+  std::size_t kdtree_get_point_count() const { return pts.size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][static_cast<Eigen::Index>(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box& /*bb*/) const {
+    return false;
+  }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor,
+                                                   3, uint32_t>;
+
+// nanoflann result set keeping the `cap` nearest points within a squared radius. Written here
+// because nanoflann 1.4.3 offers either all points in the radius (then sort and cut: slower for
+// dense clouds) or k nearest without a radius bound; this one prunes with both.
+class CappedRadiusResult {
+ public:
+  CappedRadiusResult(float radius_sq, int cap, uint32_t* indices, float* dists)
+      : worst_(radius_sq), cap_(static_cast<std::size_t>(cap)), indices_(indices), dists_(dists) {}
+  std::size_t size() const { return count_; }
+  bool full() const { return count_ == cap_; }
+  float worstDist() const { return worst_; }
+  bool addPoint(float dist, uint32_t index) {
+    if (dist >= worstDist()) return true;
+    std::size_t i = std::min(count_, cap_ - 1);
+    while (i > 0 && dists_[i - 1] > dist) {  // insertion keeps nearest first
+      dists_[i] = dists_[i - 1];
+      indices_[i] = indices_[i - 1];
+      --i;
+    }
+    dists_[i] = dist;
+    indices_[i] = index;
+    if (count_ < cap_) ++count_;
+    if (count_ == cap_) worst_ = dists_[count_ - 1];
+    return true;
+  }
+
+ private:
+  float worst_;  // squared radius until full, then the farthest kept
+  std::size_t cap_;
+  uint32_t* indices_;
+  float* dists_;
+  std::size_t count_ = 0;
+};
+
+template <class Fn>
+void parallelRanges(std::size_t n, int threads, Fn&& fn) {
+  const std::size_t t = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), n / 1024 + 1));
+  if (t == 1) {
+    fn(std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::size_t step = (n + t - 1) / t;
+  for (std::size_t b = 0; b < n; b += step) {
+    pool.emplace_back([&fn, b, e = std::min(n, b + step)] { fn(b, e); });
+  }
+  for (auto& th : pool) th.join();
+}
+
+// Row-major [queries x cap] neighbours of each query among the support points, within radius,
+// nearest first, padded with support.size().
+std::vector<int64_t> radiusNeighbors(const KdTree& tree, std::size_t support_size,
+                                     const std::vector<Eigen::Vector3f>& queries, float radius, int cap,
+                                     int threads) {
+  const auto h = static_cast<std::size_t>(cap);
+  std::vector<int64_t> out(queries.size() * h, static_cast<int64_t>(support_size));
+  parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+    std::vector<uint32_t> idx(h);
+    std::vector<float> dist(h);
+    for (std::size_t q = begin; q < end; ++q) {
+      CappedRadiusResult result(radius * radius, cap, idx.data(), dist.data());
+      tree.findNeighbors(result, queries[q].data(), nanoflann::SearchParams(32, 0.0f, true));
+      for (std::size_t k = 0; k < result.size(); ++k) out[q * h + k] = idx[k];
+    }
+  });
+  return out;
+}
+
+std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen::Vector3f>& queries, int threads) {
+  std::vector<int64_t> out(queries.size());
+  parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t q = begin; q < end; ++q) {
+      uint32_t idx = 0;
+      float dist = 0.0f;
+      tree.knnSearch(queries[q].data(), 1, &idx, &dist);
+      out[q] = idx;
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+void validatePyramidOptions(const PyramidOptions& o) {
+  auto fail = [](const std::string& field, const std::string& msg) {
+    throw Error(ErrorCode::kConfig, "PyramidOptions." + field, msg);
+  };
+  if (!(o.first_grid > 0.0f) || !std::isfinite(o.first_grid)) fail("first_grid", "must be positive");
+  if (!(o.conv_radius > 0.0f) || !std::isfinite(o.conv_radius)) fail("conv_radius", "must be positive");
+  if (o.max_neighbors.empty()) fail("max_neighbors", "needs at least one level");
+  for (std::size_t l = 0; l < o.max_neighbors.size(); ++l) {
+    if (o.max_neighbors[l] < 1) fail("max_neighbors[" + std::to_string(l) + "]", "must be >= 1");
+  }
+  if (o.threads < 1) fail("threads", "must be >= 1");
+}
+
+PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const PyramidOptions& options) {
+  validatePyramidOptions(options);
+  if (points.empty()) throw Error(ErrorCode::kInvalidArgument, "buildPointPyramid: points", "is empty");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw Error(ErrorCode::kInvalidArgument, "buildPointPyramid: points[" + std::to_string(i) + "]",
+                  "is not finite");
+    }
+  }
+  PointPyramid pyramid;
+  const std::size_t num_levels = options.max_neighbors.size();
+  pyramid.levels.resize(num_levels);
+  float grid = options.first_grid;
+  std::vector<std::unique_ptr<CloudAdaptor>> adaptors;
+  std::vector<std::unique_ptr<KdTree>> owned;
+  for (std::size_t l = 0; l < num_levels; ++l, grid *= 2.0f) {
+    PyramidLevel& level = pyramid.levels[l];
+    level.grid = grid;
+    level.radius = options.conv_radius * grid;
+    level.max_neighbors = options.max_neighbors[l];
+    if (l == 0) {
+      if (options.subsample_input) {
+        auto sample = detail::gridSubsample(points, grid);
+        level.points = std::move(sample.points);
+        pyramid.input_to_level0 = std::move(sample.assignment);
+      } else {
+        level.points = points;
+        pyramid.input_to_level0.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) pyramid.input_to_level0[i] = static_cast<int64_t>(i);
+      }
+    } else {
+      level.points = detail::gridSubsample(pyramid.levels[l - 1].points, grid).points;
+    }
+    adaptors.push_back(std::make_unique<CloudAdaptor>(CloudAdaptor{level.points}));
+    owned.push_back(std::make_unique<KdTree>(3, *adaptors.back(), nanoflann::KDTreeSingleIndexAdaptorParams(10)));
+    owned.back()->buildIndex();
+    level.neighbors = radiusNeighbors(*owned.back(), level.size(), level.points, level.radius, level.max_neighbors,
+                                      options.threads);
+    if (l > 0) {
+      PyramidLevel& finer = pyramid.levels[l - 1];
+      finer.pools = radiusNeighbors(*owned[l - 1], finer.size(), level.points, finer.radius, finer.max_neighbors,
+                                    options.threads);
+      finer.upsamples = nearestNeighbor(*owned[l], finer.points, options.threads);
+    }
+  }
+  return pyramid;
+}
+
+}  // namespace pls4d::model

@@ -1,0 +1,21 @@
+#include "pls4d/model/runtime.hpp"
+
+#include <malloc.h>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+namespace pls4d::model {
+
+void configureRuntime(int threads) {
+  // glibc mmaps (and unmaps on free) every block over the mmap threshold; tensors of tens of MB
+  // then page-fault on every use. Keep freed memory in the heap instead (environment notes).
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+  mallopt(M_TOP_PAD, 256 << 20);
+  if (threads > 0) {
+    torch::set_num_threads(threads);
+  }
+  spdlog::debug("model runtime: {} torch threads", torch::get_num_threads());
+}
+
+}  // namespace pls4d::model
