@@ -1,10 +1,11 @@
-# libs/model tests. Torch-using tests reuse the library's precompiled <torch/torch.h>.
+# libs/model tests. kpconv_op_test builds the <torch/torch.h> PCH for test executables (the
+# library's is -fPIC, executables are -fPIE); other torch tests here: REUSE_FROM kpconv_op_test.
 pls4d_add_test(kpconv_op_test LABEL unit SOURCES kpconv_op_test.cpp LIBS pls4d::model)
-target_precompile_headers(kpconv_op_test REUSE_FROM pls4d_model)
+target_precompile_headers(kpconv_op_test PRIVATE <torch/torch.h>)
 pls4d_add_test(kpconv_pyramid_test LABEL unit SOURCES kpconv_pyramid_test.cpp kpconv_kernel_points_test.cpp
   LIBS pls4d::model)
 pls4d_add_test(network_config_test LABEL unit SOURCES network_config_test.cpp LIBS pls4d::model)
 pls4d_add_test(network_model_test LABEL unit SOURCES network_model_test.cpp LIBS pls4d::model)
-target_precompile_headers(network_model_test REUSE_FROM pls4d_model)
+target_precompile_headers(network_model_test REUSE_FROM kpconv_op_test)
 pls4d_add_test(network_overfit_test LABEL integration SOURCES network_overfit_test.cpp LIBS pls4d::model)
-target_precompile_headers(network_overfit_test REUSE_FROM pls4d_model)
+target_precompile_headers(network_overfit_test REUSE_FROM kpconv_op_test)
