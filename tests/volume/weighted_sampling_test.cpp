@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include "pls4d/core/error.hpp"
+
 namespace pls4d::volume {
 namespace {
 
@@ -51,6 +55,13 @@ TEST(WeightedSamplingTest, ZeroWeightsAreNotChosenWhilePositiveOnesRemain) {
   for (std::size_t i = 0; i < 100; i += 4) w[i] = 0.5f;
   SplitMix64 rng(4);
   for (std::uint32_t i : weightedSampleWithoutReplacement(w, 25, rng)) EXPECT_EQ(i % 4, 0u);
+}
+
+TEST(WeightedSamplingTest, RejectsNegativeOrNonFiniteWeights) {
+  SplitMix64 rng(7);
+  EXPECT_THROW(weightedSampleWithoutReplacement({1.0f, -0.5f}, 1, rng), Error);
+  EXPECT_THROW(weightedSampleWithoutReplacement({std::numeric_limits<float>::quiet_NaN(), 1.0f}, 1, rng), Error);
+  EXPECT_THROW(weightedSampleWithoutReplacement({std::numeric_limits<float>::infinity(), 1.0f}, 1, rng), Error);
 }
 
 TEST(WeightedSamplingTest, SmallerSampleIsASubsetOfALargerOneWithTheSameSeed) {

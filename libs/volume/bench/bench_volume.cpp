@@ -242,6 +242,22 @@ int main(int argc, char** argv) {
     out["grid_single_scan"] = {
         {"points", s0.size()}, {"voxels", voxels}, {"cpu_ms_median", median(ms)}, {"wall_ms_median", median(wall)}};
 
+    // Alignment of one scan (sensor -> origin-relative world, double math); timing only, so any
+    // points and pose will do.
+    {
+      PointCloud sensor(s0.size());
+      for (std::size_t i = 0; i < s0.size(); ++i) sensor.xyz(i) = s0.world_points.xyz(i);
+      alignment::Aligner aligner;
+      std::vector<double> align_ms;
+      for (int r = 0; r < 20; ++r) {
+        const double c0 = cpuMs();
+        static_cast<void>(aligner.align(s0.id, sensor, s0.pose, s0.stamp));
+        align_ms.push_back(cpuMs() - c0);
+      }
+      std::printf("alignment of one scan: %zu points, median %.2f ms CPU (20 runs)\n", s0.size(), median(align_ms));
+      out["align_single_scan"] = {{"points", s0.size()}, {"cpu_ms_median", median(align_ms)}};
+    }
+
     if (json_path.empty()) {
       std::printf("%s\n", out.dump().c_str());
     } else {

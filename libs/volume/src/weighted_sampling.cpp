@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "pls4d/core/error.hpp"
+
 namespace pls4d::volume {
 
 std::uint64_t SplitMix64::next() {
@@ -26,6 +28,12 @@ std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream) {
 std::vector<std::uint32_t> weightedSampleWithoutReplacement(const std::vector<float>& weights, std::size_t k,
                                                             SplitMix64& rng) {
   const std::size_t n = weights.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(weights[i] >= 0.0f) || !std::isfinite(weights[i])) {
+      throw Error(ErrorCode::kInvalidArgument, "weightedSampleWithoutReplacement",
+                  "weight " + std::to_string(i) + " is negative or not finite");
+    }
+  }
   std::vector<std::uint32_t> idx(n);
   std::iota(idx.begin(), idx.end(), 0u);
   if (k >= n) return idx;

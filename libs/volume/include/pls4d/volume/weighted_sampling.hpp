@@ -24,6 +24,8 @@ std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream);
 // k distinct indices of `weights` (weights > 0) drawn without replacement with probability
 // proportional to the weights (Efraimidis & Spirakis 2006: key u^(1/w), keep the k largest),
 // selected with nth_element: O(n), not O(n k). Returned in increasing order. k >= n gives all.
+// Zero weights are drawn only once the positive ones are exhausted. Throws pls4d::Error
+// (kInvalidArgument) for a negative or non-finite weight.
 std::vector<std::uint32_t> weightedSampleWithoutReplacement(const std::vector<float>& weights, std::size_t k,
                                                             SplitMix64& rng);
 
