@@ -109,13 +109,18 @@ void toIdl(const AlignedScan& m, pls4d_msg_AlignedScan& out, Scratch& scratch) {
   toIdl(m.header, out.header, out.sensor_id, scratch);
   borrow(out.xyzr, m.cloud.raw(), "xyzr");
   borrow(out.time, m.cloud.time(), "time");
+  borrow(out.sensor_z, m.sensor_z, "sensor_z");
   const auto pose = poseToRowMajor3x4(m.pose);
   std::memcpy(out.pose, pose.data(), sizeof(out.pose));
+  for (int i = 0; i < 3; ++i) out.origin[i] = m.origin[i];
 }
 
 void fromIdl(const pls4d_msg_AlignedScan& in, AlignedScan& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
   out.cloud = cloudFromIdl(in, where);
+  if (in.sensor_z._length != 0) checkSize(in.sensor_z._length, out.cloud.size(), where, "sensor_z");
+  out.sensor_z = copyOut<float>(in.sensor_z);
+  for (int i = 0; i < 3; ++i) out.origin[i] = in.origin[i];
   std::array<double, 12> pose{};
   std::memcpy(pose.data(), in.pose, sizeof(in.pose));
   out.pose = poseFromRowMajor3x4(pose);

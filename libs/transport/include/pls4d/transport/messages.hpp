@@ -44,12 +44,16 @@ struct RawScan {
   bool operator==(const RawScan& o) const { return header == o.header && cloud == o.cloud; }
 };
 
+// As pls4d::alignment::AlignedScan: cloud in origin-relative world coordinates.
 struct AlignedScan {
   Header header;
-  PointCloud cloud;
-  Pose pose = Pose::Identity();  // LiDAR to world
+  PointCloud cloud;             // x, y, z relative to origin; point i = raw point i
+  std::vector<float> sensor_z;  // z in the scan's sensor frame, one per point
+  Pose pose = Pose::Identity();  // sensor to absolute world
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   bool operator==(const AlignedScan& o) const {
-    return header == o.header && cloud == o.cloud && pose.matrix() == o.pose.matrix();
+    return header == o.header && cloud == o.cloud && sensor_z == o.sensor_z &&
+           pose.matrix() == o.pose.matrix() && origin == o.origin;
   }
 };
 
