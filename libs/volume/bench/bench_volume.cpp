@@ -258,6 +258,23 @@ int main(int argc, char** argv) {
       out["align_single_scan"] = {{"points", s0.size()}, {"cpu_ms_median", median(align_ms)}};
     }
 
+    // Weighted sampling without replacement of 10% of one scan (Efraimidis-Spirakis).
+    {
+      const auto& obj = frames.predictions.front().objectness;
+      std::vector<float> w(obj.size());
+      for (std::size_t i = 0; i < w.size(); ++i) w[i] = obj[i] + 0.1f;
+      std::vector<double> sample_ms;
+      for (int r = 0; r < 20; ++r) {
+        volume::SplitMix64 rng(static_cast<std::uint64_t>(r));
+        const double c0 = cpuMs();
+        static_cast<void>(volume::weightedSampleWithoutReplacement(w, w.size() / 10, rng));
+        sample_ms.push_back(cpuMs() - c0);
+      }
+      std::printf("weighted sampling of 10%% of %zu points: median %.2f ms CPU (20 runs)\n", w.size(),
+                  median(sample_ms));
+      out["weighted_sampling_10pct"] = {{"points", w.size()}, {"cpu_ms_median", median(sample_ms)}};
+    }
+
     if (json_path.empty()) {
       std::printf("%s\n", out.dump().c_str());
     } else {

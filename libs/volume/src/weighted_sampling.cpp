@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "pls4d/core/error.hpp"
 
@@ -34,18 +35,36 @@ std::vector<std::uint32_t> weightedSampleWithoutReplacement(const std::vector<fl
                   "weight " + std::to_string(i) + " is negative or not finite");
     }
   }
-  std::vector<std::uint32_t> idx(n);
-  std::iota(idx.begin(), idx.end(), 0u);
-  if (k >= n) return idx;
-  if (k == 0) return {};
+  std::vector<std::uint32_t> idx;
+  if (k >= n) {
+    idx.resize(n);
+    std::iota(idx.begin(), idx.end(), 0u);
+    return idx;
+  }
+  if (k == 0) return idx;
   // Efraimidis-Spirakis: key = log(u) / w, the k largest keys are a weighted sample without
-  // replacement. Keys are drawn for every point in index order so the result depends on the
-  // seed only, not on k: a smaller sample is a subset of a larger one.
-  std::vector<double> key(n);
-  for (std::size_t i = 0; i < n; ++i) key[i] = std::log(rng.uniform()) / static_cast<double>(weights[i]);
-  std::nth_element(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(k), idx.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return key[a] > key[b] || (key[a] == key[b] && a < b); });
-  idx.resize(k);
+  // replacement. One u is drawn for every point in index order, so the result depends on the
+  // seed only, not on k: a smaller sample is a subset of a larger one. Keys sit beside their
+  // index (contiguous pairs) for a cache-friendly nth_element.
+  std::vector<std::pair<double, std::uint32_t>> keyed;
+  keyed.reserve(n);
+  std::vector<std::uint32_t> zero;  // weight 0: key -inf, taken last in index order
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = rng.uniform();
+    if (weights[i] > 0.0f) {
+      keyed.emplace_back(std::log(u) / static_cast<double>(weights[i]), static_cast<std::uint32_t>(i));
+    } else {
+      zero.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  const auto larger = [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  };
+  const std::size_t from_keyed = std::min(k, keyed.size());
+  std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(from_keyed), keyed.end(), larger);
+  idx.reserve(k);
+  for (std::size_t j = 0; j < from_keyed; ++j) idx.push_back(keyed[j].second);
+  for (std::size_t j = 0; idx.size() < k; ++j) idx.push_back(zero[j]);
   std::sort(idx.begin(), idx.end());
   return idx;
 }
