@@ -28,6 +28,10 @@ struct CandidateCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CandidateCloud>, CandidateCloud, 3,
                                                    std::uint32_t>;
 
+// Large leaves: the tree is built once per volume over ~20-30k candidates but queried only once
+// per seed (~50-100 times), so a cheaper build outweighs slightly slower queries (measured).
+constexpr std::size_t kLeafSize = 64;
+
 }  // namespace
 
 Clusterer::Clusterer(const ClusteringOptions& options) : options_(options) { validate(options_, "ClusteringOptions"); }
@@ -56,7 +60,7 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
   cloud.xyz.resize(3 * cand.size());
   for (std::size_t c = 0; c < cand.size(); ++c)
     std::copy_n(in.xyz + 3 * static_cast<std::size_t>(cand[c]), 3, cloud.xyz.begin() + static_cast<std::ptrdiff_t>(3 * c));
-  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   tree.buildIndex();
 
   std::vector<std::uint8_t> taken(cand.size(), 0);
@@ -70,11 +74,13 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
     const std::size_t seed = cand[s];
     // The seed leaves the pool whatever happens, so that the loop always advances.
     taken[s] = 1;
+    ++result.seeds_tried;
     const SeedGaussian gaussian(in, options_, seed);
     hits.clear();
     tree.radiusSearch(&cloud.xyz[3 * s], gate2, hits, params);
     members.clear();
     members.push_back(s);
+    result.evaluations += hits.size();
     for (const auto& hit : hits) {
       if (taken[hit.first]) continue;
       if (gaussian.isMember(cand[hit.first])) members.push_back(hit.first);

@@ -31,7 +31,7 @@ OracleOutputs makeOracleOutputs(const float* xyz, std::size_t n, const std::uint
   }
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<float> code(-o.code_scale, o.code_scale);
-  std::normal_distribution<float> noise(0.0f, o.embedding_noise);
+  std::normal_distribution<float> noise(0.0f, o.embedding_noise / std::sqrt(static_cast<float>(d)));
   // Codes drawn in id order so that results do not depend on hash-map iteration order.
   std::vector<std::uint32_t> ids;
   for (auto& kv : stats) ids.push_back(kv.first);

@@ -1,7 +1,6 @@
 #include "tracker_output.hpp"
 
 #include <algorithm>
-#include <unordered_map>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/ids.hpp"
@@ -51,10 +50,13 @@ std::vector<std::uint32_t> rawLut(const LabelConfig& labels) {
 
 void writeLabels(const TrackerInput& in, const std::vector<std::uint32_t>& raw_lut, int min_output_points, TrackResult& r) {
   const std::size_t n = in.num_points;
-  // Points per (scan, track): volumes hold a handful of scans, so a small list of per-scan maps.
+  // Points per (scan, instance), counted by local instance id (one track per local instance):
+  // dense counts over the handful of scans a volume holds.
+  std::uint32_t num_local = 0;
+  for (std::size_t i = 0; i < n; ++i) num_local = std::max(num_local, in.instance[i]);
+  const std::size_t cols = static_cast<std::size_t>(num_local) + 1;
   std::vector<FrameIndex> frames;
-  std::vector<std::unordered_map<std::uint32_t, int>> counts;
-  std::vector<std::uint32_t> slot(n, 0);
+  std::vector<int> counts;
   std::size_t last = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const FrameIndex f = in.source_frame[i];
@@ -62,14 +64,16 @@ void writeLabels(const TrackerInput& in, const std::vector<std::uint32_t>& raw_l
       last = static_cast<std::size_t>(std::find(frames.begin(), frames.end(), f) - frames.begin());
       if (last == frames.size()) {
         frames.push_back(f);
-        counts.emplace_back();
+        counts.resize(frames.size() * cols, 0);
       }
     }
-    slot[i] = static_cast<std::uint32_t>(last);
-    if (r.track_id[i] != 0) ++counts[last][r.track_id[i]];
+    if (r.track_id[i] != 0) ++counts[last * cols + in.instance[i]];
   }
   r.label.resize(n);
+  last = 0;
   for (std::size_t i = 0; i < n; ++i) {
+    if (frames[last] != in.source_frame[i])
+      last = static_cast<std::size_t>(std::find(frames.begin(), frames.end(), in.source_frame[i]) - frames.begin());
     const std::uint8_t cls = in.semantic[i];
     const std::uint32_t raw = raw_lut[cls];
     if (raw == kNoRaw) {
@@ -78,7 +82,7 @@ void writeLabels(const TrackerInput& in, const std::vector<std::uint32_t>& raw_l
     }
     std::uint32_t id = r.track_id[i];
     const bool thing = cls >= LabelConfig::kFirstThing && cls <= LabelConfig::kLastThing;
-    if (!thing || (id != 0 && counts[slot[i]][id] < min_output_points)) id = 0;
+    if (!thing || (id != 0 && counts[last * cols + in.instance[i]] < min_output_points)) id = 0;
     r.label[i] = encodeLabel(raw, id);
   }
 }

@@ -34,40 +34,47 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   const std::size_t cols = static_cast<std::size_t>(num_local) + 1;  // column 0: no current instance
 
   // Pass 1: points the memory holds. Rows: remembered alive tracks (row 0: none / stuff).
-  std::unordered_map<std::uint32_t, std::uint32_t> row_of;  // track id -> row
+  // Dense id -> row table (ids are 16-bit) instead of a hash map: this loop sees every point.
+  if (row_of_id_.empty()) row_of_id_.assign(0x10000, -1);
   std::vector<std::uint32_t> track_of_row{0};
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> shared;  // (row, local) per shared point
-  shared.reserve(n / 2);
+  // Intersections counted straight into a (alive tracks + 1) x (local instances + 1) matrix.
+  Eigen::MatrixXi inter = Eigen::MatrixXi::Zero(static_cast<Eigen::Index>(misses_.size() + 1), static_cast<Eigen::Index>(cols));
+  std::vector<std::pair<FrameIndex, std::uint32_t>> max_index;  // per scan in the volume
   const std::vector<std::uint32_t>* labels = nullptr;
-  FrameIndex cached = 0;
-  bool have_cache = false;
+  std::size_t cached = 0;
   FrameIndex oldest = in.current_frame;
   for (std::size_t i = 0; i < n; ++i) {
     const FrameIndex f = in.source_frame[i];
-    oldest = std::min(oldest, f);
-    if (!have_cache || f != cached) {
+    if (max_index.empty() || max_index[cached].first != f) {
+      cached = static_cast<std::size_t>(std::find_if(max_index.begin(), max_index.end(), [f](const auto& m) { return m.first == f; }) -
+                                        max_index.begin());
+      if (cached == max_index.size()) max_index.emplace_back(f, 0);
       auto it = memory_.find(f);
       labels = it == memory_.end() ? nullptr : &it->second;
-      cached = f;
-      have_cache = true;
+      oldest = std::min(oldest, f);
     }
-    if (labels == nullptr || in.source_index[i] >= labels->size()) continue;
-    std::uint32_t prev = (*labels)[in.source_index[i]];
+    const std::uint32_t idx = in.source_index[i];
+    max_index[cached].second = std::max(max_index[cached].second, idx);
+    if (labels == nullptr || idx >= labels->size()) continue;
+    std::uint32_t prev = (*labels)[idx];
     if (prev == kAbsent) continue;
     if (prev != 0 && !misses_.count(prev)) prev = 0;  // ended tracks are never revived
     std::uint32_t row = 0;
     if (prev != 0) {
-      auto [it, inserted] = row_of.emplace(prev, static_cast<std::uint32_t>(track_of_row.size()));
-      if (inserted) track_of_row.push_back(prev);
-      row = it->second;
+      std::int32_t& r = row_of_id_[prev];
+      if (r < 0) {
+        r = static_cast<std::int32_t>(track_of_row.size());
+        track_of_row.push_back(prev);
+      }
+      row = static_cast<std::uint32_t>(r);
     }
-    shared.emplace_back(row, in.instance[i]);
+    ++inter(row, in.instance[i]);
   }
+  for (std::size_t r = 1; r < track_of_row.size(); ++r) row_of_id_[track_of_row[r]] = -1;
 
-  // Intersections and sizes on the shared points.
+  // Sizes on the shared points.
   const std::size_t rows = track_of_row.size();
-  Eigen::MatrixXi inter = Eigen::MatrixXi::Zero(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  for (const auto& [r, c] : shared) ++inter(r, c);
+  inter.conservativeResize(static_cast<Eigen::Index>(rows), Eigen::NoChange);
   const Eigen::VectorXi prev_size = inter.rowwise().sum();
   const Eigen::RowVectorXi cur_size = inter.colwise().sum();
 
@@ -124,18 +131,19 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   // oldest can never be shared again.
   result.track_id.resize(n);
   for (std::size_t i = 0; i < n; ++i) result.track_id[i] = track_of_local[in.instance[i]];
+  for (const auto& [f, max_idx] : max_index) {
+    auto& slot = memory_[f];
+    if (slot.size() <= max_idx) slot.resize(static_cast<std::size_t>(max_idx) + 1, kAbsent);
+  }
   std::vector<std::uint32_t>* slot = nullptr;
-  have_cache = false;
+  FrameIndex slot_frame = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const FrameIndex f = in.source_frame[i];
-    if (!have_cache || f != cached) {
+    if (slot == nullptr || f != slot_frame) {
       slot = &memory_[f];
-      cached = f;
-      have_cache = true;
+      slot_frame = f;
     }
-    const std::uint32_t idx = in.source_index[i];
-    if (idx >= slot->size()) slot->resize(std::max<std::size_t>(idx + 1, slot->size() * 3 / 2), kAbsent);
-    (*slot)[idx] = result.track_id[i];
+    (*slot)[in.source_index[i]] = result.track_id[i];
   }
   memory_.erase(memory_.begin(), memory_.lower_bound(oldest));
 

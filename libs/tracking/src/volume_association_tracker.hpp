@@ -37,6 +37,7 @@ class VolumeAssociationTracker : public TrackerInterface {
   std::map<FrameIndex, std::vector<std::uint32_t>> memory_;
   // alive track id -> steps since its last match
   std::unordered_map<std::uint32_t, int> misses_;
+  std::vector<std::int32_t> row_of_id_;  // scratch: track id -> row, -1 between calls
 };
 
 }  // namespace pls4d::tracking

@@ -20,6 +20,8 @@ struct Instance {
 struct ClusterResult {
   std::vector<std::uint32_t> instance;  // per volume point: instance id, 0 = none
   std::vector<Instance> instances;      // instances[k].id == k + 1
+  std::size_t seeds_tried = 0;          // seeds evaluated, kept or not (a cost diagnostic)
+  std::size_t evaluations = 0;          // membership evaluations
 };
 
 // Seeds in decreasing objectness among predicted thing points; each seed claims the pool's

@@ -13,7 +13,9 @@ namespace pls4d::clustering {
 // min-max normalised per instance as in the reference training target; constant variances.
 struct OracleOptions {
   std::size_t embedding_dim = 8;     // >= 3
-  float embedding_noise = 0.05f;     // std-dev of per-point noise on every dim
+  // Std-dev of the per-point noise vector's length over all dims (each dim gets
+  // embedding_noise / sqrt(embedding_dim)), so that membership does not depend on the width.
+  float embedding_noise = 0.05f;
   float code_scale = 10.0f;          // per-instance code dims uniform in [-scale, scale]
   float embedding_variance = 0.2f;
   float xyz_variance = 16.0f;        // m^2; objects are a few metres long and move
