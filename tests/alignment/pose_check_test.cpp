@@ -1,6 +1,7 @@
 #include "pls4d/alignment/pose_check.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -10,8 +11,6 @@
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/testing/test_paths.hpp"
-
-#include <fstream>
 
 namespace pls4d::alignment {
 namespace {

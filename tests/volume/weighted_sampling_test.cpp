@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <gtest/gtest.h>
-
-#include <limits>
 
 #include "pls4d/core/error.hpp"
 
