@@ -1,8 +1,11 @@
 #include "pls4d/clustering/membership.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "pls4d/core/error.hpp"
 
@@ -63,20 +66,14 @@ float SeedGaussian::squaredMahalanobis(std::size_t j, float stop_above) const {
     const float* a = input_.embedding + d * j;
     const float* b = input_.embedding + d * s;
     const float* w = inv_var_.data();
-    // Blocks of 16 so that the compiler vectorises the body and the exit test stays cheap.
-    std::size_t k = 0;
-    for (; k + 16 <= d; k += 16) {
-      float block = 0.0f;
-      for (std::size_t q = k; q < k + 16; ++q) {
-        const float diff = a[q] - b[q];
-        block += diff * diff * w[q];
-      }
-      sum += block;
+    // Eigen's packet reductions vectorise (a plain float loop may not be reordered without
+    // -ffast-math); blocks of 64 keep the early exit cheap.
+    using Vec = Eigen::Map<const Eigen::ArrayXf>;
+    constexpr std::size_t kBlock = 64;
+    for (std::size_t k = 0; k < d; k += kBlock) {
+      const auto len = static_cast<Eigen::Index>(std::min(kBlock, d - k));
+      sum += ((Vec(a + k, len) - Vec(b + k, len)).square() * Vec(w + k, len)).sum();
       if (sum > stop_above) return sum;
-    }
-    for (; k < d; ++k) {
-      const float diff = a[k] - b[k];
-      sum += diff * diff * w[k];
     }
   }
   return sum;
@@ -87,8 +84,11 @@ float SeedGaussian::referenceSum(std::size_t j) const {
   const std::size_t s = seed_;
   float sum = 0.0f;
   auto term = [&](float diff, float inv) { return std::exp(-0.5f * diff * diff * inv); };
-  if (use_embedding_) {
-    for (std::size_t k = 0; k < d; ++k) sum += term(input_.embedding[d * j + k] - input_.embedding[d * s + k], inv_var_[k]);
+  if (use_embedding_ && d > 0) {
+    using Vec = Eigen::Map<const Eigen::ArrayXf>;
+    const auto len = static_cast<Eigen::Index>(d);
+    const Vec a(input_.embedding + d * j, len), b(input_.embedding + d * s, len), w(inv_var_.data(), len);
+    sum += (-0.5f * (a - b).square() * w).exp().sum();  // Eigen's vectorised exp
   }
   if (use_xyz_) {
     for (std::size_t k = 0; k < 3; ++k) sum += term(input_.xyz[3 * j + k] - input_.xyz[3 * s + k], inv_var_[d + k]);
