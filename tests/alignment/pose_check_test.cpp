@@ -96,6 +96,7 @@ TEST(AlignmentOptionsTest, LoadsShippedConfig) {
   const auto options = loadAlignmentOptions(configPath("volume.yaml"));
   EXPECT_GT(options.rotation_tolerance, 0.0);
   EXPECT_LT(options.rotation_tolerance, 1e-2);
+  EXPECT_DOUBLE_EQ(options.rotation_tolerance, AlignmentOptions{}.rotation_tolerance);  // no drift
 }
 
 TEST(AlignmentOptionsTest, RejectsMissingFileSectionAndBadValue) {

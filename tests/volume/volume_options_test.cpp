@@ -23,6 +23,22 @@ TEST(VolumeOptionsTest, LoadsTheShippedConfig) {
   EXPECT_NO_THROW(validate(o, "shipped"));
 }
 
+TEST(VolumeOptionsTest, ShippedConfigMatchesTheDocumentedDefaults) {
+  // The header documents the defaults; the YAML is where values live: they must not drift.
+  const VolumeOptions o = loadVolumeOptions(configPath("volume.yaml"));
+  const VolumeOptions d;
+  EXPECT_EQ(o.strategy, d.strategy);
+  EXPECT_EQ(o.tau, d.tau);
+  EXPECT_DOUBLE_EQ(o.ratio, d.ratio);
+  EXPECT_DOUBLE_EQ(o.offset, d.offset);
+  EXPECT_DOUBLE_EQ(o.radius, d.radius);
+  EXPECT_EQ(o.thing_budget, d.thing_budget);
+  EXPECT_FLOAT_EQ(o.voxel_size, d.voxel_size);
+  EXPECT_EQ(o.seed, d.seed);
+  EXPECT_EQ(o.mode, d.mode);
+  EXPECT_FLOAT_EQ(o.objectness_sigma, d.objectness_sigma);
+}
+
 TEST(VolumeOptionsTest, ReadsEveryField) {
   testing::TempDir dir;
   const auto path = (dir.path() / "v.yaml").string();
