@@ -2,6 +2,7 @@
 #include <string>
 
 #include "pls4d/transport/entity.hpp"
+#include "pls4d/transport/messages.hpp"
 #include "pls4d/transport/participant.hpp"
 
 namespace pls4d::transport {

@@ -1,0 +1,13 @@
+# pls4d::service_common: what every service main shares (signals, waitset loop, options,
+# logging, per-stage timing). Services only; libraries never link it.
+add_library(pls4d_service_common STATIC
+  src/logging.cpp
+  src/main_loop.cpp
+  src/options.cpp
+  src/shutdown.cpp
+  src/stage_timer.cpp)
+add_library(pls4d::service_common ALIAS pls4d_service_common)
+target_include_directories(pls4d_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pls4d_service_common
+  PUBLIC pls4d::transport CLI11::CLI11 spdlog::spdlog Threads::Threads
+  PRIVATE yaml-cpp pls4d_warnings)

@@ -1,0 +1,36 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace pls4d::service {
+
+// Options every service shares; values in config/services.yaml (section `common`), each one
+// overridable on the command line.
+struct CommonOptions {
+  std::string sensor_id = "lidar";  // message key and DDS partition this worker serves
+  std::uint32_t domain = 0;         // DDS domain id
+  std::string log_level = "info";   // trace | debug | info | warn | error | off
+  bool publish_timing = true;       // publish a StageTiming per processed frame
+};
+
+// Command-line overrides; empty/unset fields keep the YAML value.
+struct CommonCli {
+  std::string config_file;  // default: configPath("services.yaml")
+  std::string sensor_id;
+  std::int64_t domain = -1;
+  std::string log_level;
+};
+
+// --config, --sensor, --domain, --log-level.
+void addCommonOptions(CLI::App& app, CommonCli& cli);
+
+// Reads section `common` of a services YAML file. Error(kIo) for a missing file, Error(kConfig)
+// naming "<file>: common.<field>" for unknown keys and bad values.
+CommonOptions loadCommonOptions(const std::string& path);
+CommonOptions parseCommonOptions(const std::string& yaml_text, const std::string& source);
+// YAML (cli.config_file or the default) with the command-line overrides applied.
+CommonOptions resolveCommonOptions(const CommonCli& cli);
+
+}  // namespace pls4d::service

@@ -1,0 +1,74 @@
+// ego_align: RawScan -> AlignedScan. Poses come from the replayed sequence's poses.txt (the
+// pose source of a SemanticKITTI replay); pls4d::alignment does the work.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "pls4d/alignment/aligner.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/service/logging.hpp"
+#include "pls4d/service/main_loop.hpp"
+#include "pls4d/service/options.hpp"
+#include "pls4d/service/stage_timer.hpp"
+#include "pls4d/transport/environment.hpp"
+#include "pls4d/transport/reader.hpp"
+#include "pls4d/transport/writer.hpp"
+
+using namespace pls4d;
+
+int main(int argc, char** argv) {
+  service::ShutdownWatcher shutdown;  // before any thread
+  CLI::App app{"ego_align: align pls4d/raw_scan into the sequence frame, publish pls4d/aligned_scan"};
+  service::CommonCli cli;
+  service::addCommonOptions(app, cli);
+  std::string sequence_dir, alignment_file = configPath("volume.yaml");
+  app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder with poses.txt and calib.txt")->required();
+  app.add_option("--alignment-config", alignment_file, "YAML with section `alignment`");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto common = service::resolveCommonOptions(cli);
+    service::setupLogging("ego_align", common.log_level);
+    const auto options = alignment::loadAlignmentOptions(alignment_file);
+    const auto sequence = kitti::Sequence::open(sequence_dir);
+    const alignment::PoseTable poses(sequence.poses(), sequence.dir().string(), options.rotation_tolerance);
+    alignment::Aligner aligner(options);
+
+    transport::prepareTransport();
+    transport::Participant participant(common.domain);
+    const auto config = transport::loadDefaultTransportConfig();
+    transport::Topic<transport::RawScan> in_topic(participant, config.topic("raw_scan").name);
+    transport::Topic<transport::AlignedScan> out_topic(participant, config.topic("aligned_scan").name);
+    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
+    transport::Reader<transport::RawScan> scans(in_topic, config.topicProfile("raw_scan"), common.sensor_id);
+    transport::Writer<transport::AlignedScan> aligned(out_topic, config.topicProfile("aligned_scan"),
+                                                      common.sensor_id);
+    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
+                                                      common.sensor_id);
+    transport::WaitSet waitset(participant);
+    waitset.attach(scans);
+    service::StageTimer timer("ego_align");
+    spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
+    return service::runMainLoop(shutdown, waitset, [&] {
+      for (auto& scan : scans.take(4)) {
+        timer.received();
+        const FrameId id{scan.header.sequence, scan.header.frame};
+        const auto result = aligner.align(id, scan.cloud, poses, static_cast<double>(scan.header.sensor_stamp_ns) * 1e-9);
+        transport::AlignedScan out;
+        out.header = std::move(scan.header);
+        out.cloud = result.world_points;
+        out.cloud.time() = scan.cloud.time();
+        out.sensor_z = result.sensor_z;
+        out.pose = result.pose;
+        out.origin = result.origin;
+        const auto timing = timer.finish(out.header);
+        aligned.write(out);
+        if (common.publish_timing) timings.write(timing);
+      }
+      return true;
+    });
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,86 @@
+// scan_ingest: replays a SemanticKITTI-layout sequence as RawScan (and GroundTruthLabels) at a
+// fixed rate, or as fast as the lossless pipeline takes it (the writer blocks: backpressure).
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "ingest_options.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/service/logging.hpp"
+#include "pls4d/service/options.hpp"
+#include "pls4d/service/shutdown.hpp"
+#include "pls4d/service/stage_timer.hpp"
+#include "pls4d/transport/environment.hpp"
+#include "pls4d/transport/writer.hpp"
+
+using namespace pls4d;
+
+int main(int argc, char** argv) {
+  service::ShutdownWatcher shutdown;  // before any thread
+  CLI::App app{"scan_ingest: replay a SemanticKITTI sequence onto pls4d/raw_scan"};
+  service::CommonCli cli;
+  service::addCommonOptions(app, cli);
+  std::string sequence_dir, options_file = configPath("scan_ingest.yaml");
+  double rate = -1.0;
+  app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder")->required();
+  app.add_option("--ingest-config", options_file, "scan_ingest YAML");
+  app.add_option("--rate", rate, "Hz; 0 = as fast as the pipeline takes it (default from YAML)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto common = service::resolveCommonOptions(cli);
+    auto options = scan_ingest::loadIngestOptions(options_file);
+    if (rate >= 0.0) options.rate_hz = rate;
+    service::setupLogging("scan_ingest", common.log_level);
+    const auto sequence = kitti::Sequence::open(sequence_dir);
+
+    transport::prepareTransport();
+    transport::Participant participant(common.domain);
+    const auto config = transport::loadDefaultTransportConfig();
+    transport::Topic<transport::RawScan> scan_topic(participant, config.topic("raw_scan").name);
+    transport::Topic<transport::GroundTruthLabels> gt_topic(participant, config.topic("ground_truth").name);
+    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
+    transport::Writer<transport::RawScan> scans(scan_topic, config.topicProfile("raw_scan"), common.sensor_id);
+    transport::Writer<transport::GroundTruthLabels> labels(gt_topic, config.topicProfile("ground_truth"),
+                                                           common.sensor_id);
+    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
+                                                      common.sensor_id);
+    const auto wait = std::chrono::milliseconds(static_cast<long>(options.wait_for_readers_s * 1000));
+    if (!scans.waitForReaders(1, wait)) spdlog::warn("no reader on {} yet: publishing anyway", scans.topicName());
+
+    spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
+                 options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
+    service::StageTimer timer("scan_ingest");
+    auto next = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < sequence.size() && !shutdown.requested(); ++i) {
+      if (options.rate_hz > 0) {
+        std::this_thread::sleep_until(next);
+        next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(1.0 / options.rate_hz));
+      }
+      timer.received();
+      transport::RawScan scan;
+      scan.header.sensor_id = common.sensor_id;
+      scan.header.sequence = sequence.id();
+      scan.header.frame = static_cast<FrameIndex>(i);
+      scan.header.sensor_stamp_ns = service::nowNs();  // a replay: acquisition is now
+      scan.cloud = sequence.scan(i);
+      if (options.publish_ground_truth && sequence.hasLabels()) {
+        transport::GroundTruthLabels gt;
+        gt.header = scan.header;
+        gt.labels = sequence.labels(i);
+        labels.write(gt);
+      }
+      const auto timing = timer.finish(scan.header);
+      scans.write(scan);
+      if (common.publish_timing) timings.write(timing);
+    }
+    spdlog::info("done");
+    return 0;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,106 @@
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/testing/test_paths.hpp"
+#include "pls4d/transport/environment.hpp"
+#include "pls4d/transport/reader.hpp"
+#include "pls4d/transport/waitset.hpp"
+
+extern char** environ;
+
+namespace pls4d {
+namespace {
+
+constexpr std::uint32_t kTestDomain = 17;
+
+// A child process killed (SIGTERM) and reaped when the object dies.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool started() const { return pid_ > 0; }
+  int wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(IngestAlignTest, RealSequenceArrivesAlignedFrameByFrame) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  const auto dir = root / "sequences" / "00";
+  const auto sequence = kitti::Sequence::open(dir);
+  transport::prepareTransport();  // CYCLONEDDS_URI for the children too
+  const std::string sensor = "ingest_align_test_" + std::to_string(getpid());  // own partition
+  const auto bin = testing::binaryDir() / "services";
+
+  transport::Participant participant(kTestDomain);
+  const auto config = transport::loadDefaultTransportConfig();
+  transport::Topic<transport::AlignedScan> topic(participant, config.topic("aligned_scan").name);
+  transport::Reader<transport::AlignedScan> reader(topic, config.topicProfile("aligned_scan"), sensor);
+
+  const std::vector<std::string> common = {"--domain", std::to_string(kTestDomain), "--sensor", sensor,
+                                           "--log-level", "warn"};
+  std::vector<std::string> align_args = {(bin / "ego_align" / "ego_align").string(), dir.string()};
+  align_args.insert(align_args.end(), common.begin(), common.end());
+  Child align(align_args);
+  ASSERT_TRUE(align.started());
+  ASSERT_TRUE(reader.waitForWriters(1, std::chrono::seconds(20)));
+  std::vector<std::string> ingest_args = {(bin / "scan_ingest" / "scan_ingest").string(), dir.string(), "--rate",
+                                          "0"};
+  ingest_args.insert(ingest_args.end(), common.begin(), common.end());
+  Child ingest(ingest_args);
+  ASSERT_TRUE(ingest.started());
+
+  transport::WaitSet ws(participant);
+  ws.attach(reader);
+  std::vector<transport::AlignedScan> got;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (got.size() < sequence.size() && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(std::chrono::milliseconds(200));
+    for (auto& m : reader.take()) got.push_back(std::move(m));
+  }
+  EXPECT_EQ(ingest.wait(), 0);
+  ASSERT_EQ(got.size(), sequence.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const auto& m = got[i];
+    EXPECT_EQ(m.header.frame, i);
+    EXPECT_EQ(m.header.sequence, sequence.id());
+    EXPECT_EQ(m.cloud.size(), sequence.scan(i).size());
+    EXPECT_EQ(m.sensor_z.size(), m.cloud.size());
+    EXPECT_TRUE(m.pose.isApprox(sequence.pose(i), 1e-9)) << "frame " << i;
+    ASSERT_EQ(m.header.trace.size(), 2u);
+    EXPECT_EQ(m.header.trace[0].stage, "scan_ingest");
+    EXPECT_EQ(m.header.trace[1].stage, "ego_align");
+  }
+  // Origin-relative world coordinates: the origin is the first pose's translation, and each
+  // point is its sensor-frame point moved by the pose.
+  EXPECT_LT((got.front().origin - got.front().pose.translation()).norm(), 1e-9);
+  for (std::size_t i : {std::size_t{0}, got.size() - 1}) {
+    const auto raw = sequence.scan(i);
+    const Eigen::Vector3d expected = got[i].pose * raw.xyz(0).cast<double>() - got[i].origin;
+    EXPECT_LT((got[i].cloud.xyz(0).cast<double>() - expected).norm(), 1e-3) << "frame " << i;
+  }
+}
+
+}  // namespace
+}  // namespace pls4d
