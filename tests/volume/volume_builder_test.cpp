@@ -283,6 +283,31 @@ TEST(VolumeBuilderTest, SubsampledVolumeAveragesFeaturesAndMapsBack) {
   }
 }
 
+TEST(VolumeBuilderTest, SkippedStrideScansTakeLabelsFromTheNearestVolumePoints) {
+  // Frames 0..2 see the same static world (no motion), so each raw point of the skipped scan
+  // (offset 2) has a volume neighbour at the same place in the other scans.
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<float> u(-20.0f, 20.0f);
+  PointCloud world;
+  std::vector<std::uint32_t> truth;
+  for (int i = 0; i < 3000; ++i) {
+    world.push_back(u(rng), u(rng), 0.1f * u(rng), 0);
+    truth.push_back(static_cast<std::uint32_t>(i % 5));
+  }
+  alignment::Aligner aligner;
+  std::vector<alignment::AlignedScan> scans;
+  std::vector<ScanPredictions> preds(3, ScanPredictions{std::vector<float>(3000, 0.5f), std::vector<std::uint8_t>(3000, 9)});
+  for (FrameIndex f = 0; f < 3; ++f) scans.push_back(aligner.align({"00", f}, world, Pose::Identity(), 0.0));
+  VolumeOptions o = options(Strategy::kStride, 3);
+  const Volume v = VolumeBuilder(o).build({{&scans[2], nullptr, nullptr}, {&scans[1], &preds[1], nullptr},
+                                           {&scans[0], &preds[0], nullptr}});
+  ASSERT_EQ(v.skipped_offsets, (std::vector<int>{2}));
+  std::vector<std::uint32_t> volume_labels;
+  for (std::size_t j = 0; j < v.size(); ++j) volume_labels.push_back(truth[v.source_index[j]]);
+  EXPECT_EQ(labelsForScan(v, volume_labels, scans[0]), truth);
+  EXPECT_THROW(labelsForScan(v, {1, 2}, scans[0]), Error);
+}
+
 TEST(VolumeBuilderTest, RejectsBadWindows) {
   Drive d(5, 500, 13);
   const VolumeBuilder b(options(Strategy::kImportance, 4));

@@ -1,5 +1,7 @@
 #include "pls4d/volume/volume.hpp"
 
+#include "pls4d/volume/label_transfer.hpp"
+
 namespace pls4d::volume {
 
 GridResult subsampleVolume(const Volume& volume, float voxel_size) {
@@ -16,6 +18,12 @@ GridResult subsampleVolume(const Volume& volume, float voxel_size) {
   in.num_features = 2;
   in.labels = volume.labels.size() == n && n > 0 ? volume.labels.data() : nullptr;
   return gridSubsample(in, voxel_size);
+}
+
+std::vector<std::uint32_t> labelsForScan(const Volume& volume, const std::vector<std::uint32_t>& volume_labels,
+                                         const alignment::AlignedScan& scan) {
+  return transferLabelsNearest(volume.xyz.data(), volume.size(), 3, volume_labels, scan.world_points.data(),
+                               scan.size(), PointCloud::kStride);
 }
 
 }  // namespace pls4d::volume

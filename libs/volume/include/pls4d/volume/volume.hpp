@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pls4d/alignment/aligned_scan.hpp"
 #include "pls4d/core/ids.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
 
@@ -35,5 +36,13 @@ struct Volume {
 // [z_sensor, t] averaged (2 per voxel), majority raw label when the volume has labels, and the
 // raw-point <-> voxel maps so predictions go back to every volume point.
 GridResult subsampleVolume(const Volume& volume, float voxel_size);
+
+// Labels (or predicted ids) for every raw point of `scan` from the nearest volume point, given one
+// label per volume point (e.g. voxel predictions taken back with point_to_voxel). This is how the
+// stride strategy's skipped scans, and the unsampled points of past scans, get predictions
+// (supplementary Sec. A). Throws pls4d::Error (kMismatch) when the labels do not match the
+// volume, kInvalidArgument for an empty volume with a non-empty scan.
+std::vector<std::uint32_t> labelsForScan(const Volume& volume, const std::vector<std::uint32_t>& volume_labels,
+                                         const alignment::AlignedScan& scan);
 
 }  // namespace pls4d::volume
