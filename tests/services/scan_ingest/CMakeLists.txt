@@ -1,0 +1,4 @@
+pls4d_add_test(scan_ingest_options_test LABEL unit
+  SOURCES ingest_options_test.cpp ${PROJECT_SOURCE_DIR}/services/scan_ingest/ingest_options.cpp
+  LIBS pls4d::core yaml-cpp)
+target_include_directories(scan_ingest_options_test PRIVATE ${PROJECT_SOURCE_DIR}/services/scan_ingest)
