@@ -25,7 +25,7 @@ road:
   sidewalk_width: 3.0
   stretch_length: 40.0
   parking_probability: 0.5
-  parking_lot_probability: 0.15
+  parking_lot_probability: 0.1
   parking_lot_depth: 14.0
   max_curvature: 0.015     # 1/m (radius 67 m at the tightest)
   curvature_wavelength: 150.0
@@ -35,12 +35,12 @@ road:
   ground_cell: 0.2
 objects:
   building_probability: 0.6
-  fence_probability: 0.4
-  trees_per_100m: 10.0
-  bushes_per_100m: 8.0
+  fence_probability: 0.5
+  trees_per_100m: 40.0
+  bushes_per_100m: 30.0
   poles_per_100m: 6.0
   signs_per_100m: 3.0
-  parked_car_fill: 0.7
+  parked_car_fill: 0.5
   parked_bicycles_per_100m: 1.5
   parked_motorcycles_per_100m: 0.8
   standing_persons_per_100m: 1.0

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <vector>
 
@@ -49,16 +50,19 @@ int main(int argc, char** argv) {
   for (int threads : {1, 2}) {
     options.num_threads = threads;
     pls4d::synth::SequenceGenerator gen(options);
-    std::vector<double> ms;
+    std::vector<double> ms, cpu_ms;
     points.clear();
     for (std::size_t i = 0; i < gen.size(); ++i) {
       t0 = Clock::now();
+      const std::clock_t c0 = std::clock();  // process CPU time: the cores are shared, wall time is noisy
       const auto f = gen.frame(i);
+      cpu_ms.push_back(1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
       ms.push_back(since(t0) * 1e3);
       points.push_back(f.cloud.size());
     }
     const double med = median(ms);
-    out["threads_" + std::to_string(threads)] = {{"median_ms_per_scan", med}, {"scans_per_s", 1e3 / med}};
+    out["threads_" + std::to_string(threads)] = {
+        {"median_ms_per_scan", med}, {"scans_per_s", 1e3 / med}, {"median_cpu_ms_per_scan", median(cpu_ms)}};
   }
   std::sort(points.begin(), points.end());
   out["points_per_scan"] = {{"min", points.front()}, {"median", points[points.size() / 2]}, {"max", points.back()}};
@@ -111,6 +115,8 @@ int main(int argc, char** argv) {
                 j["median_ms_per_scan"].get<double>(), "ms");
     std::printf("  %-34s %10.1f %10s\n", ("throughput, " + std::to_string(threads) + " thread(s)").c_str(),
                 j["scans_per_s"].get<double>(), "scans/s");
+    std::printf("  %-34s %10.1f %10s\n", ("CPU time per scan, " + std::to_string(threads) + " thread(s)").c_str(),
+                j["median_cpu_ms_per_scan"].get<double>(), "ms");
   }
   std::printf("  %-34s %10.2f %10s\n", "2 threads vs 1", out["speedup_2_threads"].get<double>(), "x");
   std::printf("  %-34s %10zu %10s\n", "points per scan (median)", points[points.size() / 2], "points");

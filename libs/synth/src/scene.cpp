@@ -204,7 +204,21 @@ class Builder {
   }
   double sidewalkOuter() const { return road_->kerbOffset() + o_.road.sidewalk_width; }
 
+  // A second row of buildings 20-40 m behind the sidewalk: upper beams find walls, as in a town.
+  void backgroundBuilding(double s_a, double s_b, int side) {
+    const double length = (s_b - s_a) * rng_.uniform(0.5, 0.95), depth = rng_.uniform(10.0, 20.0);
+    const double height = rng_.uniform(6.0, 20.0), setback = rng_.uniform(20.0, 40.0);
+    const RoadFrame f = road_->frameAt(0.5 * (s_a + s_b));
+    const Eigen::Vector2d c = f.at(side * (sidewalkOuter() + setback + depth / 2));
+    for (double u = -1; u <= 1; u += 0.5)
+      for (double v = -1; v <= 1; v += 0.5)
+        if (!freeTerrain(c + u * length / 2 * f.tangent + v * depth / 2 * f.normal, 1.0)) return;
+    buildings_.push_back({c, f.heading, length / 2, depth / 2});
+    stuff(Shape::kBox, c, height / 2, f.heading, length / 2, depth / 2, height / 2, kBuilding, remission(kBuilding));
+  }
+
   void stretch(double s_a, double s_b, int side) {
+    if (rng_.bernoulli(o_.objects.building_probability)) backgroundBuilding(s_a, s_b, side);
     const auto& layout = road_->layout(0.5 * (s_a + s_b), side);
     const double outer = sidewalkOuter();
     // Parallel parking in the strip.
