@@ -1,0 +1,16 @@
+# The stage services of the streaming pipeline (services/volume_sampler, inference, tracker,
+# metrics_sink); read by pls4d::service::loadStageServiceOptions. Every key is required.
+# Which stage configs they run comes from pipeline.yaml, as for `pls4d run`.
+stage_services:
+  # Before its first write a stage waits this long for a reader of its output (the launch
+  # starts consumers first; lossless topics are volatile, so nothing written earlier is kept).
+  wait_for_readers_s: 10.0
+  volume_sampler:
+    # How long the sampler holds a new scan for the predictions of the past scans of its window
+    # (from pls4d/labelled_scan). When they are late it builds the volume anyway, with the
+    # window cut at the newest scan still without predictions (pipeline::VolumeStage), logs it
+    # and publishes a StageTiming "volume_sampler.feedback_late".
+    feedback_timeout_ms: 500
+  inference:
+    # Oracle backend only: how long a volume waits for the ground truth of its frames.
+    ground_truth_timeout_ms: 5000

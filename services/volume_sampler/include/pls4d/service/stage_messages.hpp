@@ -1,0 +1,51 @@
+#pragma once
+// The one place where the pipeline stages' library types meet the DDS message types, so that
+// every service maps its message in and out exactly as the all-in-one runner passes objects
+// (pls4d::pipeline::Pipeline): the conversions are lossless (float stays float), which is what
+// makes the six-process chain give bit-identical predictions.
+#include <cstdint>
+#include <vector>
+
+#include "pls4d/alignment/aligned_scan.hpp"
+#include "pls4d/core/label_config.hpp"
+#include "pls4d/model/inference.hpp"
+#include "pls4d/pipeline/track_stage.hpp"
+#include "pls4d/transport/messages.hpp"
+#include "pls4d/volume/scan_predictions.hpp"
+#include "pls4d/volume/volume.hpp"
+
+namespace pls4d::service {
+
+// AlignedScan message -> the sampler's input. pose_in_origin is recomputed as the Aligner does
+// (translation minus origin, in double), the stamp is the header's sensor stamp.
+alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg);
+
+// Volume <-> Volume4D. The message carries xyz + t, the sources and z_sensor as the single
+// feature; frames/scan_begin are rebuilt from t (the window is consecutive frames, VolumeStage
+// clears it otherwise). Labels are not carried (the oracle reads pls4d/ground_truth).
+transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Header header);
+// Throws pls4d::Error (kMismatch) naming the field when array sizes disagree.
+volume::Volume toVolume(const transport::Volume4D& msg);
+
+// Network outputs with the volume's geometry, so the tracker needs only this one message.
+transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
+                                         transport::Header header);
+// The volume (without z_sensor and labels) and the outputs back. Throws pls4d::Error (kMismatch).
+volume::Volume toVolume(const transport::NetworkOutput& msg);
+model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
+
+// The tracker's answer: semantic_class = the predicted learning class of each raw point (which
+// the labels encode as learning_map_inv of it), instance_id = the persistent id, objectness and
+// confidence. It is also the sampler's feedback (objectness, class).
+transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, transport::Header header);
+volume::ScanPredictions toPredictions(const transport::LabelledScan& msg);
+// SemanticKITTI labels (raw semantic | instance << 16) of a LabelledScan message.
+// Throws pls4d::Error (kMismatch) when the arrays differ in size.
+std::vector<std::uint32_t> toRawLabels(const transport::LabelledScan& msg, const LabelConfig& labels);
+
+// Bytes of the per-point arrays of a message (what DDS moves per sample, headers aside).
+std::size_t payloadBytes(const transport::Volume4D& m);
+std::size_t payloadBytes(const transport::NetworkOutput& m);
+std::size_t payloadBytes(const transport::LabelledScan& m);
+
+}  // namespace pls4d::service

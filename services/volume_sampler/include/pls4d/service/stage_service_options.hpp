@@ -1,0 +1,17 @@
+#pragma once
+#include <string>
+
+namespace pls4d::service {
+
+// Options of the stage services; values in config/stage_services.yaml.
+struct StageServiceOptions {
+  double wait_for_readers_s = 10.0;     // wait for a reader of the output before the first write
+  int feedback_timeout_ms = 500;        // sampler: wait for past scans' predictions, then cut the window
+  int ground_truth_timeout_ms = 5000;   // inference (oracle): wait for the frames' ground truth
+};
+
+// Section `stage_services`. Error(kIo) for a missing file, Error(kConfig) naming
+// "<file>: stage_services.<field>" for missing, unknown or out-of-range values.
+StageServiceOptions loadStageServiceOptions(const std::string& path);
+
+}  // namespace pls4d::service

@@ -1,0 +1,130 @@
+// volume_sampler: AlignedScan -> Volume4D through pipeline::VolumeStage, fed back the tracker's
+// predictions (pls4d/labelled_scan). A scan is held until the predictions of the past scans of
+// its window are in, at most feedback_timeout_ms; then VolumeStage cuts the window (see
+// services/README.md, "The feedback loop").
+#include <algorithm>
+#include <deque>
+#include <set>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/pipeline/volume_stage.hpp"
+#include "pls4d/service/logging.hpp"
+#include "pls4d/service/main_loop.hpp"
+#include "pls4d/service/options.hpp"
+#include "pls4d/service/stage_messages.hpp"
+#include "pls4d/service/stage_service_options.hpp"
+#include "pls4d/service/stage_timer.hpp"
+#include "pls4d/transport/environment.hpp"
+#include "pls4d/transport/reader.hpp"
+#include "pls4d/transport/writer.hpp"
+
+using namespace pls4d;
+using Clock = std::chrono::steady_clock;
+
+int main(int argc, char** argv) {
+  service::ShutdownWatcher shutdown;  // before any thread
+  CLI::App app{"volume_sampler: 4D volumes of pls4d/aligned_scan with the tracker's feedback, on pls4d/volume"};
+  service::CommonCli cli;
+  service::addCommonOptions(app, cli);
+  std::string pipeline_file = configPath("pipeline.yaml"), stage_file = configPath("stage_services.yaml");
+  int timeout_override = -1;
+  app.add_option("--pipeline-config", pipeline_file, "pipeline YAML naming the stage configs")->capture_default_str();
+  app.add_option("--stage-config", stage_file, "stage services YAML")->capture_default_str();
+  app.add_option("--feedback-timeout-ms", timeout_override, "override volume_sampler.feedback_timeout_ms");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto common = service::resolveCommonOptions(cli);
+    service::setupLogging("volume_sampler", common.log_level);
+    const auto options = pipeline::loadPipelineOptions(pipeline_file);
+    auto stage_options = service::loadStageServiceOptions(stage_file);
+    if (timeout_override >= 0) stage_options.feedback_timeout_ms = timeout_override;
+    const auto timeout = std::chrono::milliseconds(stage_options.feedback_timeout_ms);
+    pipeline::VolumeStage stage(options.volume);
+    const auto tau = static_cast<FrameIndex>(options.volume.tau);
+
+    transport::prepareTransport();
+    transport::Participant participant(common.domain);
+    const auto config = transport::loadDefaultTransportConfig();
+    transport::Topic<transport::AlignedScan> in_topic(participant, config.topic("aligned_scan").name);
+    transport::Topic<transport::LabelledScan> fb_topic(participant, config.topic("labelled_scan").name);
+    transport::Topic<transport::Volume4D> out_topic(participant, config.topic("volume").name);
+    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
+    transport::Reader<transport::AlignedScan> scans(in_topic, config.topicProfile("aligned_scan"), common.sensor_id);
+    transport::Reader<transport::LabelledScan> feedback(fb_topic, config.topicProfile("labelled_scan"),
+                                                       common.sensor_id);
+    transport::Writer<transport::Volume4D> volumes(out_topic, config.topicProfile("volume"), common.sensor_id);
+    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
+                                                      common.sensor_id);
+    transport::WaitSet waitset(participant);
+    waitset.attach(scans);
+    waitset.attach(feedback);
+    service::StageTimer timer("volume_sampler");
+    std::deque<std::pair<transport::AlignedScan, Clock::time_point>> pending;
+    std::set<FrameIndex> awaiting;  // frames sent on whose predictions the next volumes depend
+    SequenceId awaiting_sequence;
+    std::size_t built = 0, late = 0, payload = 0, volume_points = 0;
+    bool first = true;
+    spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms", common.sensor_id, tau, timeout.count());
+
+    const int rc = service::runMainLoop(
+        shutdown, waitset,
+        [&] {
+          for (auto& fb : feedback.take(16)) {
+            if (fb.header.sequence == awaiting_sequence) awaiting.erase(fb.header.frame);
+            stage.setPredictions({fb.header.sequence, fb.header.frame}, service::toPredictions(fb));
+          }
+          for (auto& s : scans.take(8)) pending.emplace_back(std::move(s), Clock::now());
+          while (!pending.empty()) {
+            const auto& [msg, arrived] = pending.front();
+            const FrameIndex f = msg.header.frame;
+            std::size_t missing = 0;
+            if (msg.header.sequence == awaiting_sequence)
+              for (FrameIndex a : awaiting) missing += (a < f && f - a < tau) ? 1 : 0;
+            const auto waited = Clock::now() - arrived;
+            if (missing > 0 && waited < timeout) break;  // wait for the feedback (or the timeout)
+            timer.received();
+            if (missing > 0) {
+              ++late;
+              spdlog::warn("frame {}: predictions of {} past scan(s) not in after {} ms: window cut", f, missing,
+                           timeout.count());
+              transport::StageTiming t;
+              t.header = msg.header;
+              t.stage = "volume_sampler.feedback_late";
+              t.processing_ms = std::chrono::duration<double, std::milli>(waited).count();
+              timings.write(t);
+            }
+            const volume::Volume volume = stage.build(service::toAlignedScan(msg));
+            if (msg.header.sequence != awaiting_sequence) awaiting.clear();
+            awaiting_sequence = msg.header.sequence;
+            awaiting.insert(f);
+            while (!awaiting.empty() && *awaiting.begin() + tau <= f) awaiting.erase(awaiting.begin());
+            auto out = service::toVolumeMessage(volume, msg.header);
+            const auto timing = timer.finish(out.header);
+            if (first && !volumes.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(
+                                                      stage_options.wait_for_readers_s * 1000))))
+              spdlog::warn("no reader on {} yet: publishing anyway", volumes.topicName());
+            first = false;
+            volumes.write(out);
+            payload += service::payloadBytes(out);
+            volume_points += volume.size();
+            if (common.publish_timing) timings.write(timing);
+            ++built;
+            spdlog::debug("frame {}: volume of {} scans, {} points", f, out.num_scans, volume.size());
+            pending.pop_front();
+          }
+          return true;
+        },
+        std::chrono::milliseconds(std::clamp<long>(stage_options.feedback_timeout_ms / 4, 1, 50)));
+    spdlog::info("processed {} frames ({} with late feedback); mean volume {} points, {} bytes published per frame", built,
+                 late, built ? volume_points / built : 0, built ? payload / built : 0);
+    return rc;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}

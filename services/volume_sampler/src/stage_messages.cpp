@@ -1,0 +1,195 @@
+#include "pls4d/service/stage_messages.hpp"
+
+#include <string>
+
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::service {
+namespace {
+
+void expectSize(std::size_t got, std::size_t want, const std::string& where) {
+  if (got != want) {
+    throw Error(ErrorCode::kMismatch, where, std::to_string(got) + " values, expected " + std::to_string(want));
+  }
+}
+
+// frames[o] and scan_begin from the per-point offsets t (points are ordered by offset).
+void rebuildWindow(volume::Volume& v, FrameIndex current, std::uint32_t num_scans) {
+  const std::size_t scans = std::max<std::size_t>(num_scans, 1);
+  v.frames.clear();
+  v.scan_begin.assign(scans + 1, 0);
+  std::vector<std::size_t> counts(scans, 0);
+  for (float t : v.t) {
+    const auto o = static_cast<std::size_t>(t);
+    if (o >= scans) throw Error(ErrorCode::kMismatch, "Volume4D.xyzt", "offset " + std::to_string(o) + " >= num_scans");
+    ++counts[o];
+  }
+  for (std::size_t o = 0; o < scans; ++o) {
+    v.frames.push_back(current >= o ? current - static_cast<FrameIndex>(o) : 0);
+    v.scan_begin[o + 1] = v.scan_begin[o] + counts[o];
+    if (o > 0 && counts[o] == 0) v.skipped_offsets.push_back(static_cast<int>(o));
+  }
+}
+
+void splitXyzt(const std::vector<float>& xyzt, volume::Volume& v) {
+  const std::size_t n = xyzt.size() / 4;
+  v.xyz.resize(n * 3);
+  v.t.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    v.xyz[i * 3 + 0] = xyzt[i * 4 + 0];
+    v.xyz[i * 3 + 1] = xyzt[i * 4 + 1];
+    v.xyz[i * 3 + 2] = xyzt[i * 4 + 2];
+    v.t[i] = xyzt[i * 4 + 3];
+  }
+}
+
+std::vector<float> joinXyzt(const volume::Volume& v) {
+  const std::size_t n = v.size();
+  std::vector<float> xyzt(n * 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    xyzt[i * 4 + 0] = v.xyz[i * 3 + 0];
+    xyzt[i * 4 + 1] = v.xyz[i * 3 + 1];
+    xyzt[i * 4 + 2] = v.xyz[i * 3 + 2];
+    xyzt[i * 4 + 3] = v.t[i];
+  }
+  return xyzt;
+}
+
+}  // namespace
+
+alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg) {
+  expectSize(msg.sensor_z.size(), msg.cloud.size(), "AlignedScan.sensor_z");
+  alignment::AlignedScan s;
+  s.id = {msg.header.sequence, msg.header.frame};
+  s.world_points = msg.cloud;
+  s.sensor_z = msg.sensor_z;
+  s.pose = msg.pose;
+  s.origin = msg.origin;
+  s.pose_in_origin = msg.pose;
+  s.pose_in_origin.translation() = msg.pose.translation() - msg.origin;  // as Aligner::align
+  s.stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
+  return s;
+}
+
+transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Header header) {
+  transport::Volume4D m;
+  m.header = std::move(header);
+  m.num_scans = static_cast<std::uint32_t>(volume.frames.size());
+  m.xyzt = joinXyzt(volume);
+  m.source_frame.assign(volume.source_frame.begin(), volume.source_frame.end());
+  m.source_index = volume.source_index;
+  m.feature_dim = 1;
+  m.features = volume.z_sensor;
+  return m;
+}
+
+volume::Volume toVolume(const transport::Volume4D& msg) {
+  const std::size_t n = msg.xyzt.size() / 4;
+  expectSize(msg.xyzt.size(), n * 4, "Volume4D.xyzt");
+  expectSize(msg.source_frame.size(), n, "Volume4D.source_frame");
+  expectSize(msg.source_index.size(), n, "Volume4D.source_index");
+  if (msg.feature_dim != 1) throw Error(ErrorCode::kMismatch, "Volume4D.feature_dim", "expected 1 (z_sensor)");
+  expectSize(msg.features.size(), n, "Volume4D.features");
+  volume::Volume v;
+  v.sequence = msg.header.sequence;
+  splitXyzt(msg.xyzt, v);
+  v.z_sensor = msg.features;
+  v.source_frame.assign(msg.source_frame.begin(), msg.source_frame.end());
+  v.source_index = msg.source_index;
+  rebuildWindow(v, msg.header.frame, msg.num_scans);
+  return v;
+}
+
+transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
+                                         transport::Header header) {
+  const std::size_t n = volume.size();
+  expectSize(out.size(), n, "NetworkOutput.objectness");
+  transport::NetworkOutput m;
+  m.header = std::move(header);
+  m.xyzt = joinXyzt(volume);
+  m.source_frame.assign(volume.source_frame.begin(), volume.source_frame.end());
+  m.source_index = volume.source_index;
+  m.semantic_class = out.semantic;
+  m.class_probability = out.semantic_probability;
+  m.objectness = out.objectness;
+  m.embedding_dim = static_cast<std::uint32_t>(out.embedding_dim);
+  m.embedding = out.embedding;
+  m.variance_dim = n > 0 ? static_cast<std::uint32_t>(out.variance.size() / n) : 0;
+  m.variance = out.variance;
+  return m;
+}
+
+volume::Volume toVolume(const transport::NetworkOutput& msg) {
+  const std::size_t n = msg.xyzt.size() / 4;
+  expectSize(msg.source_frame.size(), n, "NetworkOutput.source_frame");
+  expectSize(msg.source_index.size(), n, "NetworkOutput.source_index");
+  volume::Volume v;
+  v.sequence = msg.header.sequence;
+  splitXyzt(msg.xyzt, v);
+  v.source_frame.assign(msg.source_frame.begin(), msg.source_frame.end());
+  v.source_index = msg.source_index;
+  std::uint32_t scans = 1;
+  for (float t : v.t) scans = std::max(scans, static_cast<std::uint32_t>(t) + 1);
+  rebuildWindow(v, msg.header.frame, scans);
+  return v;
+}
+
+model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
+  const std::size_t n = msg.objectness.size();
+  expectSize(msg.semantic_class.size(), n, "NetworkOutput.semantic_class");
+  expectSize(msg.class_probability.size(), n, "NetworkOutput.class_probability");
+  expectSize(msg.embedding.size(), n * msg.embedding_dim, "NetworkOutput.embedding");
+  expectSize(msg.variance.size(), n * msg.variance_dim, "NetworkOutput.variance");
+  model::NetworkOutput out;
+  out.embedding_dim = static_cast<int>(msg.embedding_dim);
+  out.semantic = msg.semantic_class;
+  out.semantic_probability = msg.class_probability;
+  out.objectness = msg.objectness;
+  out.embedding = msg.embedding;
+  out.variance = msg.variance;
+  return out;
+}
+
+transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, transport::Header header) {
+  const std::size_t m = out.scan.labels.size();
+  transport::LabelledScan msg;
+  msg.header = std::move(header);
+  msg.semantic_class = out.feedback.learning_class;
+  msg.instance_id.resize(m);
+  for (std::size_t i = 0; i < m; ++i) msg.instance_id[i] = instanceOf(out.scan.labels[i]);
+  msg.objectness = out.scan.objectness;
+  msg.confidence = out.scan.confidence;
+  return msg;
+}
+
+volume::ScanPredictions toPredictions(const transport::LabelledScan& msg) {
+  expectSize(msg.objectness.size(), msg.semantic_class.size(), "LabelledScan.objectness");
+  return {msg.objectness, msg.semantic_class};
+}
+
+std::vector<std::uint32_t> toRawLabels(const transport::LabelledScan& msg, const LabelConfig& labels) {
+  expectSize(msg.instance_id.size(), msg.semantic_class.size(), "LabelledScan.instance_id");
+  std::vector<std::uint32_t> raw(msg.semantic_class.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) raw[i] = encodeLabel(labels.toRaw(msg.semantic_class[i]), msg.instance_id[i]);
+  return raw;
+}
+
+template <typename T>
+static std::size_t bytes(const std::vector<T>& v) {
+  return v.size() * sizeof(T);
+}
+
+std::size_t payloadBytes(const transport::Volume4D& m) {
+  return bytes(m.xyzt) + bytes(m.source_frame) + bytes(m.source_index) + bytes(m.features);
+}
+
+std::size_t payloadBytes(const transport::NetworkOutput& m) {
+  return bytes(m.xyzt) + bytes(m.source_frame) + bytes(m.source_index) + bytes(m.semantic_class) +
+         bytes(m.class_probability) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance);
+}
+
+std::size_t payloadBytes(const transport::LabelledScan& m) {
+  return bytes(m.semantic_class) + bytes(m.instance_id) + bytes(m.objectness) + bytes(m.confidence);
+}
+
+}  // namespace pls4d::service
