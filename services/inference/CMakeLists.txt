@@ -1,0 +1,3 @@
+# inference: pls4d/volume (+ pls4d/ground_truth for the oracle) -> pls4d/network_output.
+add_executable(inference main.cpp)
+target_link_libraries(inference PRIVATE pls4d::stage_messages pls4d::service_common pls4d_warnings)

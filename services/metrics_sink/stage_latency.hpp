@@ -1,0 +1,34 @@
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pls4d/transport/messages.hpp"
+
+namespace pls4d::metrics_sink {
+
+// Per-stage figures of a sequence from the stage traces of the labelled scans: processing
+// (publish - receipt in the stage) and latency (sensor stamp to the stage's publish), plus the
+// end-to-end latency at the sink.
+class StageLatency {
+ public:
+  void add(const transport::Header& header, std::int64_t received_ns);
+  void countLate() { ++late_; }
+  std::size_t frames() const { return end_to_end_ms_.size(); }
+  nlohmann::json toJson() const;
+  std::string formatTable() const;
+
+ private:
+  std::vector<std::string> order_;  // stages in pipeline order
+  std::map<std::string, std::vector<double>> processing_ms_, latency_ms_;
+  std::vector<double> end_to_end_ms_;
+  std::size_t late_ = 0;
+  std::int64_t first_ns_ = 0, last_ns_ = 0;  // receipt of the first and last scan
+};
+
+// p-th percentile (0..100, nearest rank) of v; 0 for an empty v.
+double percentile(std::vector<double> v, double p);
+
+}  // namespace pls4d::metrics_sink

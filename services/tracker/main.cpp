@@ -1,0 +1,88 @@
+// tracker: NetworkOutput -> LabelledScan through pipeline::TrackStage (4D clustering and
+// persistent ids; `tracking.tracker` in the tracking YAML swaps in the Kalman baseline). The
+// LabelledScan is both the result and the sampler's feedback (objectness, class per raw point).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/pipeline/track_stage.hpp"
+#include "pls4d/service/logging.hpp"
+#include "pls4d/service/main_loop.hpp"
+#include "pls4d/service/options.hpp"
+#include "pls4d/service/stage_messages.hpp"
+#include "pls4d/service/stage_service_options.hpp"
+#include "pls4d/service/stage_timer.hpp"
+#include "pls4d/tracking/tracking_options.hpp"
+#include "pls4d/transport/environment.hpp"
+#include "pls4d/transport/reader.hpp"
+#include "pls4d/transport/writer.hpp"
+
+using namespace pls4d;
+
+int main(int argc, char** argv) {
+  service::ShutdownWatcher shutdown;  // before any thread
+  CLI::App app{"tracker: cluster pls4d/network_output in 4D, give persistent ids, publish pls4d/labelled_scan"};
+  service::CommonCli cli;
+  service::addCommonOptions(app, cli);
+  std::string pipeline_file = configPath("pipeline.yaml"), stage_file = configPath("stage_services.yaml");
+  std::string tracking_file;
+  app.add_option("--pipeline-config", pipeline_file, "pipeline YAML naming the stage configs")->capture_default_str();
+  app.add_option("--stage-config", stage_file, "stage services YAML")->capture_default_str();
+  app.add_option("--tracking-config", tracking_file, "override the pipeline's tracking YAML (e.g. tracker: kalman)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto common = service::resolveCommonOptions(cli);
+    service::setupLogging("tracker", common.log_level);
+    auto options = pipeline::loadPipelineOptions(pipeline_file);
+    if (!tracking_file.empty()) options.tracking = tracking::loadTrackerOptions(tracking_file);
+    const auto stage_options = service::loadStageServiceOptions(stage_file);
+    const LabelConfig labels = LabelConfig::load(options.label_config);
+    pipeline::TrackStage stage(options.clustering, options.tracking, labels);
+
+    transport::prepareTransport();
+    transport::Participant participant(common.domain);
+    const auto config = transport::loadDefaultTransportConfig();
+    transport::Topic<transport::NetworkOutput> in_topic(participant, config.topic("network_output").name);
+    transport::Topic<transport::LabelledScan> out_topic(participant, config.topic("labelled_scan").name);
+    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
+    transport::Reader<transport::NetworkOutput> inputs(in_topic, config.topicProfile("network_output"),
+                                                       common.sensor_id);
+    transport::Writer<transport::LabelledScan> scans(out_topic, config.topicProfile("labelled_scan"), common.sensor_id);
+    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
+                                                      common.sensor_id);
+    transport::WaitSet waitset(participant);
+    waitset.attach(inputs);
+    service::StageTimer timer("tracker");
+    std::size_t done = 0, payload = 0;
+    bool first = true;
+    spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
+
+    const int rc = service::runMainLoop(shutdown, waitset, [&] {
+      for (auto& msg : inputs.take(4)) {
+        timer.received();
+        const volume::Volume volume = service::toVolume(msg);
+        const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
+        const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
+        auto out = service::toLabelledMessage(result, std::move(msg.header));
+        const auto timing = timer.finish(out.header);
+        // Two readers: the sampler (feedback) and the metrics sink.
+        if (first && !scans.waitForReaders(
+                         2, std::chrono::milliseconds(static_cast<long>(stage_options.wait_for_readers_s * 1000))))
+          spdlog::warn("fewer than 2 readers on {}: publishing anyway", scans.topicName());
+        first = false;
+        scans.write(out);
+        payload += service::payloadBytes(out);
+        if (common.publish_timing) timings.write(timing);
+        ++done;
+      }
+      return true;
+    });
+    spdlog::info("processed {} frames; {} bytes published per frame", done, done ? payload / done : 0);
+    return rc;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}
