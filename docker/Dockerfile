@@ -1,0 +1,30 @@
+# pls4d services image. Build from the repository root:
+#   docker build -f docker/Dockerfile -t pls4d .
+# Both stages install the packages of scripts/packages.txt with scripts/setup (the single list);
+# the runtime stage then only receives the built binaries.
+FROM debian:12 AS build
+ENV DEBIAN_FRONTEND=noninteractive
+RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
+COPY scripts/ scripts/
+RUN scripts/setup && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPLS4D_BUILD_TESTS=OFF -DPLS4D_BUILD_BENCHMARKS=OFF \
+ && cmake --build /build --target pls4d scan_ingest ego_align volume_sampler inference tracker metrics_sink \
+ && mkdir -p /opt/pls4d/bin \
+ && for s in scan_ingest ego_align volume_sampler inference tracker metrics_sink; do \
+      cp /build/services/$s/$s /opt/pls4d/bin/; done \
+ && cp /build/services/pls4d/pls4d /opt/pls4d/bin/
+
+FROM debian:12 AS runtime
+ENV DEBIAN_FRONTEND=noninteractive
+COPY scripts/ /opt/pls4d/scripts/
+RUN /opt/pls4d/scripts/setup && rm -rf /var/lib/apt/lists/*
+COPY --from=build /opt/pls4d/bin/ /opt/pls4d/bin/
+COPY config/ /opt/pls4d/config/
+# The compose file mounts its own config folder over this one.
+ENV PATH=/opt/pls4d/bin:$PATH \
+    PLS4D_CONFIG_DIR=/opt/pls4d/config \
+    CYCLONEDDS_URI=file:///opt/pls4d/config/cyclonedds.xml
+WORKDIR /work
+CMD ["pls4d", "--help"]

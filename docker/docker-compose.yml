@@ -1,0 +1,43 @@
+# The six pls4d services for one sequence (docker/Dockerfile image). DDS stays on loopback:
+# every service uses the host network and config/cyclonedds.xml pins Cyclone to `lo`.
+#   DATASET=/path/to/kitti SEQUENCE=08 docker-compose -f docker/docker-compose.yml up
+# The consumers start first; scan_ingest waits for its reader (scan_ingest.wait_for_readers_s).
+version: "3.8"
+
+x-service: &service
+  image: pls4d:latest
+  network_mode: host
+  environment:
+    PLS4D_CONFIG_DIR: /opt/pls4d/config
+    CYCLONEDDS_URI: file:///opt/pls4d/config/cyclonedds.xml
+  volumes:
+    - ../config:/opt/pls4d/config:ro
+    - ${DATASET:-../data}:/data:ro
+    - ${OUT:-../out/compose}:/out
+  stop_signal: SIGTERM
+  restart: "no"
+
+services:
+  metrics_sink:
+    <<: *service
+    command: ["metrics_sink", "--out", "/out", "--report-dir", "/out/metrics"]
+  tracker:
+    <<: *service
+    command: ["tracker"]
+    depends_on: [metrics_sink]
+  inference:
+    <<: *service
+    command: ["inference"]
+    depends_on: [tracker]
+  volume_sampler:
+    <<: *service
+    command: ["volume_sampler"]
+    depends_on: [inference]
+  ego_align:
+    <<: *service
+    command: ["ego_align", "/data/sequences/${SEQUENCE:-08}"]
+    depends_on: [volume_sampler]
+  scan_ingest:
+    <<: *service
+    command: ["scan_ingest", "/data/sequences/${SEQUENCE:-08}"]
+    depends_on: [ego_align]

@@ -1,0 +1,10 @@
+# `pls4d run` vs the six services (scripts/launch) as separate processes on small synthetic
+# sequences: bit-identical predictions (oracle, Kalman swap, two sensors, network).
+if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
+   AND TARGET scan_ingest AND TARGET ego_align)
+  pls4d_add_test(chain_test LABEL integration TIMEOUT 600
+    SOURCES chain_test.cpp
+    LIBS pls4d::core)
+  target_compile_definitions(chain_test PRIVATE PLS4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(chain_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align)
+endif()

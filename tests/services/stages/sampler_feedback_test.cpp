@@ -1,0 +1,152 @@
+// The feedback loop's timeout with a real volume_sampler process: feedback withheld, the sampler
+// still publishes after feedback_timeout_ms with a shorter window (and says so on
+// pls4d/stage_timing); feedback given, the window is whole again.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/alignment/aligner.hpp"
+#include "pls4d/testing/test_paths.hpp"
+#include "pls4d/transport/environment.hpp"
+#include "pls4d/transport/reader.hpp"
+#include "pls4d/transport/waitset.hpp"
+#include "pls4d/transport/writer.hpp"
+
+extern char** environ;
+
+namespace pls4d {
+namespace {
+
+constexpr std::uint32_t kTestDomain = 17;
+constexpr int kTimeoutMs = 300;
+using Clock = std::chrono::steady_clock;
+
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+transport::AlignedScan alignedScan(alignment::Aligner& aligner, FrameIndex frame, const std::string& sensor) {
+  std::mt19937 rng(100 + frame);
+  std::uniform_real_distribution<float> u(-20.f, 20.f);
+  PointCloud cloud(3000);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    float* p = cloud.data() + i * PointCloud::kStride;
+    p[0] = u(rng), p[1] = u(rng), p[2] = u(rng) * 0.1f, p[3] = 0.5f;
+  }
+  Pose pose = Pose::Identity();
+  pose.translation() = Eigen::Vector3d(1.0 * frame, 0.0, 0.0);
+  const auto a = aligner.align({"00", frame}, cloud, pose, 0.1 * frame);
+  transport::AlignedScan m;
+  m.header.sensor_id = sensor;
+  m.header.sequence = "00";
+  m.header.frame = frame;
+  m.cloud = a.world_points;
+  m.sensor_z = a.sensor_z;
+  m.pose = a.pose;
+  m.origin = a.origin;
+  return m;
+}
+
+transport::LabelledScan feedbackFor(const transport::AlignedScan& scan) {
+  transport::LabelledScan fb;
+  fb.header = scan.header;
+  const std::size_t n = scan.cloud.size();
+  fb.semantic_class.assign(n, 1);  // car: a thing
+  fb.instance_id.assign(n, 0);
+  fb.objectness.assign(n, 0.5f);
+  fb.confidence.assign(n, 1.f);
+  return fb;
+}
+
+TEST(SamplerFeedbackTest, PublishesAShorterWindowAfterTheTimeoutAndTheWholeWindowWithFeedback) {
+  transport::prepareTransport();
+  const std::string sensor = "sampler_feedback_test_" + std::to_string(getpid());
+  transport::Participant participant(kTestDomain);
+  const auto config = transport::loadDefaultTransportConfig();
+  transport::Topic<transport::AlignedScan> in_topic(participant, config.topic("aligned_scan").name);
+  transport::Topic<transport::LabelledScan> fb_topic(participant, config.topic("labelled_scan").name);
+  transport::Topic<transport::Volume4D> out_topic(participant, config.topic("volume").name);
+  transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
+  transport::Writer<transport::AlignedScan> scans(in_topic, config.topicProfile("aligned_scan"), sensor);
+  transport::Writer<transport::LabelledScan> feedback(fb_topic, config.topicProfile("labelled_scan"), sensor);
+  transport::Reader<transport::Volume4D> volumes(out_topic, config.topicProfile("volume"), sensor);
+  transport::Reader<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"), sensor);
+
+  const auto bin = testing::binaryDir() / "services" / "volume_sampler" / "volume_sampler";
+  Child sampler({bin.string(), "--domain", std::to_string(kTestDomain), "--sensor", sensor, "--log-level", "warn",
+                 "--feedback-timeout-ms", std::to_string(kTimeoutMs)});
+  ASSERT_TRUE(sampler.started());
+  ASSERT_TRUE(scans.waitForReaders(1, std::chrono::seconds(30)));
+  ASSERT_TRUE(feedback.waitForReaders(1, std::chrono::seconds(30)));
+  ASSERT_TRUE(volumes.waitForWriters(1, std::chrono::seconds(30)));
+
+  transport::WaitSet ws(participant);
+  ws.attach(volumes);
+  auto next = [&]() -> std::optional<transport::Volume4D> {
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (Clock::now() < deadline) {
+      if (auto v = volumes.takeOne()) return v;
+      ws.wait(std::chrono::milliseconds(50));
+    }
+    return std::nullopt;
+  };
+  alignment::Aligner aligner;
+  std::vector<transport::AlignedScan> sent;
+  for (FrameIndex f = 0; f < 3; ++f) sent.push_back(alignedScan(aligner, f, sensor));
+
+  scans.write(sent[0]);
+  const auto v0 = next();
+  ASSERT_TRUE(v0);
+  EXPECT_EQ(v0->num_scans, 1u);
+
+  // Frame 0's predictions withheld: frame 1 waits for them, then goes out alone.
+  const auto t1 = Clock::now();
+  scans.write(sent[1]);
+  const auto v1 = next();
+  ASSERT_TRUE(v1);
+  const auto waited_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  EXPECT_EQ(v1->header.frame, 1u);
+  EXPECT_EQ(v1->num_scans, 1u) << "window not cut";
+  EXPECT_GE(waited_ms, kTimeoutMs * 0.9) << "published before the feedback timeout";
+  bool late_reported = false;
+  for (int i = 0; i < 40 && !late_reported; ++i) {
+    for (const auto& t : timings.take(64))
+      late_reported = late_reported || (t.stage == "volume_sampler.feedback_late" && t.header.frame == 1);
+    if (!late_reported) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_TRUE(late_reported);
+
+  // Feedback of frames 0 and 1 given: frame 2's volume holds the whole window.
+  feedback.write(feedbackFor(sent[0]));
+  feedback.write(feedbackFor(sent[1]));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  scans.write(sent[2]);
+  const auto v2 = next();
+  ASSERT_TRUE(v2);
+  EXPECT_EQ(v2->num_scans, 3u);
+  EXPECT_GT(v2->source_frame.size(), sent[2].cloud.size()) << "no past points sampled";
+}
+
+}  // namespace
+}  // namespace pls4d

@@ -1,0 +1,150 @@
+#include "pls4d/service/stage_messages.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::service {
+namespace {
+
+// A seeded volume of three scans (offsets 0, 1, 2) of frames 7, 6, 5.
+volume::Volume randomVolume(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-30.f, 30.f);
+  volume::Volume v;
+  v.sequence = "04";
+  v.frames = {7, 6, 5};
+  v.scan_begin = {0};
+  for (int o = 0; o < 3; ++o) {
+    const int n = 50 + 10 * o;
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) v.xyz.push_back(u(rng));
+      v.t.push_back(static_cast<float>(o));
+      v.z_sensor.push_back(u(rng));
+      v.source_frame.push_back(7 - o);
+      v.source_index.push_back(static_cast<std::uint32_t>(i * 3));
+    }
+    v.scan_begin.push_back(v.t.size());
+  }
+  return v;
+}
+
+transport::Header header() {
+  transport::Header h;
+  h.sensor_id = "lidar";
+  h.sequence = "04";
+  h.frame = 7;
+  return h;
+}
+
+TEST(StageMessagesTest, VolumeSurvivesTheVolumeMessageExactly) {
+  const auto v = randomVolume(1);
+  const auto back = toVolume(toVolumeMessage(v, header()));
+  EXPECT_EQ(back.sequence, v.sequence);
+  EXPECT_EQ(back.xyz, v.xyz);
+  EXPECT_EQ(back.t, v.t);
+  EXPECT_EQ(back.z_sensor, v.z_sensor);
+  EXPECT_EQ(back.source_frame, v.source_frame);
+  EXPECT_EQ(back.source_index, v.source_index);
+  EXPECT_EQ(back.frames, v.frames);
+  EXPECT_EQ(back.scan_begin, v.scan_begin);
+  EXPECT_EQ(back.currentSize(), v.currentSize());
+}
+
+TEST(StageMessagesTest, NetworkOutputCarriesTheVolumeGeometryAndEveryOutput) {
+  const auto v = randomVolume(2);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  model::NetworkOutput out;
+  out.embedding_dim = 3;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out.semantic.push_back(static_cast<std::uint8_t>(1 + i % 19));
+    out.semantic_probability.push_back(u(rng));
+    out.objectness.push_back(u(rng));
+    for (int k = 0; k < 3; ++k) out.embedding.push_back(u(rng));
+    for (int k = 0; k < 7; ++k) out.variance.push_back(u(rng));
+  }
+  const auto msg = toOutputMessage(v, out, header());
+  EXPECT_EQ(msg.variance_dim, 7u);
+  const auto back = toNetworkOutput(msg);
+  EXPECT_EQ(back.semantic, out.semantic);
+  EXPECT_EQ(back.semantic_probability, out.semantic_probability);
+  EXPECT_EQ(back.objectness, out.objectness);
+  EXPECT_EQ(back.embedding, out.embedding);
+  EXPECT_EQ(back.variance, out.variance);
+  const auto geometry = toVolume(msg);
+  EXPECT_EQ(geometry.xyz, v.xyz);
+  EXPECT_EQ(geometry.frames, v.frames);
+  EXPECT_EQ(geometry.currentSize(), v.currentSize());
+}
+
+TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
+  const LabelConfig labels = LabelConfig::loadDefault();
+  pipeline::TrackOutput out;
+  std::mt19937 rng(4);
+  for (int i = 0; i < 200; ++i) {
+    const int c = static_cast<int>(rng() % 20);
+    const std::uint32_t inst = labels.isThing(c) ? rng() % 5 : 0;
+    out.scan.labels.push_back(encodeLabel(labels.toRaw(c), inst));
+    out.scan.objectness.push_back(static_cast<float>(rng() % 100) / 100.f);
+    out.scan.confidence.push_back(1.f);
+    out.feedback.learning_class.push_back(static_cast<std::uint8_t>(c));
+    out.feedback.objectness.push_back(out.scan.objectness.back());
+  }
+  const auto msg = toLabelledMessage(out, header());
+  EXPECT_EQ(toRawLabels(msg, labels), out.scan.labels);
+  const auto fb = toPredictions(msg);
+  EXPECT_EQ(fb.learning_class, out.feedback.learning_class);
+  EXPECT_EQ(fb.objectness, out.feedback.objectness);
+}
+
+TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
+  auto msg = toVolumeMessage(randomVolume(5), header());
+  msg.source_index.pop_back();
+  EXPECT_THROW(toVolume(msg), Error);
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.feature_dim = 2;
+  EXPECT_THROW(toVolume(msg), Error);
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.num_scans = 2;  // points at offset 2 beyond the window
+  EXPECT_THROW(toVolume(msg), Error);
+}
+
+TEST(StageMessagesTest, RejectsOutputAndLabelMessagesWithMismatchedArrays) {
+  const auto v = randomVolume(6);
+  model::NetworkOutput out;
+  out.semantic.assign(v.size(), 1);
+  out.semantic_probability.assign(v.size(), 1.f);
+  out.objectness.assign(v.size(), 0.5f);
+  auto msg = toOutputMessage(v, out, header());
+  msg.class_probability.pop_back();
+  EXPECT_THROW(toNetworkOutput(msg), Error);
+  out.objectness.pop_back();
+  EXPECT_THROW(toOutputMessage(v, out, header()), Error);
+  transport::LabelledScan scan;
+  scan.semantic_class = {1, 2};
+  scan.instance_id = {0};
+  scan.objectness = {0.f, 0.f};
+  EXPECT_THROW(toRawLabels(scan, LabelConfig::loadDefault()), Error);
+  scan.objectness = {0.f};
+  EXPECT_THROW(toPredictions(scan), Error);
+}
+
+TEST(StageMessagesTest, AlignedScanMessageRestoresThePoseInTheOrigin) {
+  transport::AlignedScan msg;
+  msg.header = header();
+  msg.cloud = PointCloud(3);
+  msg.sensor_z = {1.f, 2.f, 3.f};
+  msg.pose.translation() = Eigen::Vector3d(1000.5, -20.25, 3.0);
+  msg.origin = Eigen::Vector3d(990.0, -10.0, 1.0);
+  const auto s = toAlignedScan(msg);
+  EXPECT_EQ(s.sensorPosition(), Eigen::Vector3d(10.5, -10.25, 2.0));
+  EXPECT_EQ(s.id.frame, 7u);
+  msg.sensor_z.pop_back();
+  EXPECT_THROW(toAlignedScan(msg), Error);
+}
+
+}  // namespace
+}  // namespace pls4d::service

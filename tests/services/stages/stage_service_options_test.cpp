@@ -1,0 +1,72 @@
+#include "pls4d/service/stage_service_options.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/testing/test_paths.hpp"
+
+namespace pls4d::service {
+namespace {
+
+std::string writeYaml(const testing::TempDir& dir, const std::string& text) {
+  const auto path = (dir.path() / "stage.yaml").string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kValid = R"(stage_services:
+  wait_for_readers_s: 2.5
+  volume_sampler: {feedback_timeout_ms: 120}
+  inference: {ground_truth_timeout_ms: 900}
+)";
+
+TEST(StageServiceOptionsTest, LoadsTheShippedFile) {
+  const auto o = loadStageServiceOptions(configPath("stage_services.yaml"));
+  EXPECT_GT(o.feedback_timeout_ms, 0);
+  EXPECT_GT(o.wait_for_readers_s, 0.0);
+}
+
+TEST(StageServiceOptionsTest, ReadsEveryField) {
+  testing::TempDir dir;
+  const auto o = loadStageServiceOptions(writeYaml(dir, kValid));
+  EXPECT_DOUBLE_EQ(o.wait_for_readers_s, 2.5);
+  EXPECT_EQ(o.feedback_timeout_ms, 120);
+  EXPECT_EQ(o.ground_truth_timeout_ms, 900);
+}
+
+void expectConfigError(const std::string& text, const std::string& field) {
+  testing::TempDir dir;
+  try {
+    loadStageServiceOptions(writeYaml(dir, text));
+    FAIL() << "no error for " << field;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(StageServiceOptionsTest, RejectsBadFilesNamingTheField) {
+  std::string text = kValid;
+  expectConfigError(text + "  extra: 1\n", "stage_services.extra");
+  expectConfigError(std::string(kValid).replace(std::string(kValid).find("120"), 3, "-5"), "feedback_timeout_ms");
+  expectConfigError(std::string(kValid).replace(std::string(kValid).find("2.5"), 3, "abc"), "wait_for_readers_s");
+  expectConfigError("stage_services:\n  wait_for_readers_s: 1\n  inference: {ground_truth_timeout_ms: 1}\n",
+                    "volume_sampler");
+  expectConfigError("other: 1\n", "stage_services");
+  expectConfigError("stage_services: [1\n", "YAML");
+}
+
+TEST(StageServiceOptionsTest, MissingFileIsAnIoError) {
+  try {
+    loadStageServiceOptions("/nonexistent/stage.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIo);
+  }
+}
+
+}  // namespace
+}  // namespace pls4d::service
