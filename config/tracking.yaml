@@ -6,6 +6,9 @@ tracking:
   tracker: association
   # An instance with fewer points than this in a scan is written as instance 0 in that scan.
   min_output_points: 25
+  # First track id; above 20 so the reference MOTSA/PTQ evaluator (ids past 4D-PLS's offset
+  # of 20 are instances) and `pls4d eval --metrics mots` count every track.
+  first_track_id: 21
   association:
     min_iou: 0.5              # a match needs IoU > this
     min_previous_points: 25   # previous instance needs > this many shared points

@@ -257,3 +257,20 @@ TEST(VolumeAssociationTest, RejectsMissingFieldsAndUnknownClasses) {
 }
 
 }  // namespace pls4d::tracking
+
+namespace pls4d::tracking {
+
+TEST(VolumeAssociationTest, IdsStartAtFirstTrackId) {
+  std::vector<test::MovingObject> objects(2);
+  objects[0].start = {-10, -5, 0}, objects[0].velocity = {0.5f, 0, 0};
+  objects[1].start = {10, 5, 0}, objects[1].velocity = {-0.5f, 0, 0};
+  std::vector<test::Scan> scans = {test::makeScan(objects, 0, 200, 3)};
+  TrackerOptions o;
+  o.first_track_id = 21;
+  auto tracker = association(o);
+  const auto v = test::makeVolume(scans, 0, 4, 0.4, 5);
+  const auto r = tracker->track(v.input("00", 0));
+  EXPECT_EQ(idsOf(r), (std::set<std::uint32_t>{21, 22}));
+}
+
+}  // namespace pls4d::tracking

@@ -14,6 +14,7 @@ const char* kValid = R"(
 tracking:
   tracker: kalman
   min_output_points: 10
+  first_track_id: 5
   association: {min_iou: 0.4, min_previous_points: 5, min_current_points: 6, max_age: 2}
   kalman:
     gate_m: 3.0
@@ -60,6 +61,7 @@ TEST(TrackingOptionsTest, ParsesEveryField) {
   const auto o = parseTrackerOptions(kValid, "test.yaml");
   EXPECT_EQ(o.tracker, TrackerKind::kKalman);
   EXPECT_EQ(o.min_output_points, 10);
+  EXPECT_EQ(o.first_track_id, 5);
   EXPECT_DOUBLE_EQ(o.association.min_iou, 0.4);
   EXPECT_EQ(o.association.min_previous_points, 5);
   EXPECT_EQ(o.association.min_current_points, 6);
@@ -98,6 +100,8 @@ TEST(TrackingOptionsTest, RejectsBadValues) {
   expectConfigError(replaced(kValid, "tracker: kalman", "tracker: sort"), "tracker");
   expectConfigError(replaced(kValid, "min_iou: 0.4", "min_iou: 1.5"), "min_iou");
   expectConfigError(replaced(kValid, "min_output_points: 10", "min_output_points: -1"), "min_output_points");
+  expectConfigError(replaced(kValid, "first_track_id: 5", "first_track_id: 0"), "first_track_id");
+  expectConfigError(replaced(kValid, "first_track_id: 5", "first_track_id: 70000"), "first_track_id");
   expectConfigError(replaced(kValid, "gate_m: 3.0", "gate_m: 0"), "gate_m");
   expectConfigError(replaced(kValid, "min_hits: 3", "min_hits: 0"), "min_hits");
   expectConfigError(replaced(kValid, "max_age: 4", "max_age: many"), "max_age");

@@ -10,7 +10,7 @@
 namespace pls4d::tracking {
 
 KalmanTracker::KalmanTracker(const TrackerOptions& options, const LabelConfig& labels)
-    : options_(options), raw_lut_(detail::rawLut(labels)) {
+    : options_(options), raw_lut_(detail::rawLut(labels)), ids_(static_cast<std::uint32_t>(options.first_track_id)) {
   validate(options_, "TrackerOptions");
 }
 

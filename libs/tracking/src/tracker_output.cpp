@@ -21,12 +21,12 @@ void validateInput(const TrackerInput& in, bool need_xyz) {
 }
 
 std::uint32_t IdAllocator::next(const std::function<bool(std::uint32_t)>& in_use) {
-  for (std::uint32_t tries = 0; tries < 0xFFFFu; ++tries) {
+  for (std::uint32_t tries = 0; tries <= 0xFFFFu - first_; ++tries) {
     const std::uint32_t id = next_;
-    next_ = next_ == 0xFFFFu ? 1u : next_ + 1u;
+    next_ = next_ == 0xFFFFu ? first_ : next_ + 1u;
     if (!in_use(id)) return id;
   }
-  throw Error(ErrorCode::kInvalidArgument, "tracker", "all 65535 instance ids are in use");
+  throw Error(ErrorCode::kInvalidArgument, "tracker", "all instance ids " + std::to_string(first_) + "..65535 are in use");
 }
 
 bool SequenceGuard::startsNewSequence(const TrackerInput& in) {

@@ -15,10 +15,12 @@ void validateInput(const TrackerInput& input, bool need_xyz);
 // Ids 1..65535 (the 16 instance bits of a label); after the last it wraps, skipping ids in use.
 class IdAllocator {
  public:
+  explicit IdAllocator(std::uint32_t first = 1) : first_(first), next_(first) {}
   std::uint32_t next(const std::function<bool(std::uint32_t)>& in_use);
 
  private:
-  std::uint32_t next_ = 1;
+  std::uint32_t first_;
+  std::uint32_t next_;
 };
 
 // Detects a new sequence (returns true: caller resets) and rejects frames that do not increase.

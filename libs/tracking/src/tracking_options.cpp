@@ -18,6 +18,7 @@ void validate(const TrackerOptions& o, const std::string& where) {
     if (!(v > 0.0) || !std::isfinite(v)) fail(field, "must be a positive number");
   };
   if (o.min_output_points < 0) fail("min_output_points", "must be >= 0");
+  if (o.first_track_id < 1 || o.first_track_id > 0xFFFF) fail("first_track_id", "must be in 1..65535");
   const auto& a = o.association;
   if (!(a.min_iou >= 0.0 && a.min_iou < 1.0)) fail("association.min_iou", "must be in [0, 1)");
   if (a.min_previous_points < 0) fail("association.min_previous_points", "must be >= 0");
@@ -50,6 +51,7 @@ TrackerOptions parseTrackerOptions(const std::string& yaml_text, const std::stri
     throw Error(ErrorCode::kConfig, where + ".tracker", "'" + kind + "' is not association or kalman");
   }
   o.min_output_points = s.get<int>("min_output_points");
+  o.first_track_id = s.get<int>("first_track_id");
   s.get<YAML::Node>("association");
   s.get<YAML::Node>("kalman");
   s.rejectUnknown();

@@ -35,6 +35,9 @@ struct TrackerOptions {
   TrackerKind tracker = TrackerKind::kAssociation;
   // Output: an instance with fewer points than this in a scan is written as instance 0 there.
   int min_output_points = 25;
+  // First track id handed out (ids wrap at 65535 back to it). Above 20 by default: the
+  // reference MOTSA/PTQ evaluator (MOPTEval) counts only predicted ids past 4D-PLS's offset of 20.
+  int first_track_id = 21;
   AssociationOptions association;
   KalmanOptions kalman;
 };
