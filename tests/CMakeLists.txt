@@ -28,7 +28,9 @@ function(pls4d_add_test name)
 endfunction()
 
 # Each library's tests live in tests/<lib>/; folders not there yet are skipped.
-foreach(dir core kitti synth metrics alignment volume clustering tracking model transport pipeline services)
+set(PLS4D_TEST_DIRS core kitti synth metrics alignment volume clustering tracking model transport pipeline services
+    CACHE STRING "Test folders to build (all by default; a subset speeds up work on one library)")
+foreach(dir ${PLS4D_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
