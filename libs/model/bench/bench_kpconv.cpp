@@ -141,7 +141,8 @@ int main(int argc, char** argv) {
   torch::manual_seed(0);
   const torch::Tensor support = torch::rand({a.n, 3}) * side;
   std::vector<Eigen::Vector3f> pts(static_cast<std::size_t>(a.n));
-  std::memcpy(pts.data(), support.data_ptr<float>(), sizeof(float) * 3 * static_cast<std::size_t>(a.n));
+  const float* sp = support.data_ptr<float>();
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = Eigen::Vector3f(sp[3 * i], sp[3 * i + 1], sp[3 * i + 2]);
   PyramidOptions one_level;
   one_level.first_grid = grid;
   one_level.max_neighbors = {static_cast<int>(a.h)};
@@ -175,7 +176,10 @@ int main(int argc, char** argv) {
         .max()
         .item<double>();
   }();
-  std::vector<double> tf, tn, tfb, tnb;
+  // Floor: the one dense GEMM [N, K*Cin] x [K*Cin, Cout] that any formulation has to do.
+  const torch::Tensor dense_a = torch::randn({a.n, a.k * a.cin});
+  const torch::Tensor dense_b = torch::randn({a.k * a.cin, a.cout});
+  std::vector<double> tf, tn, tfb, tnb, tg;
   forward(pls4d::model::kpconv);  // warm-up
   forward(pls4d::model::kpconvNaive);
   for (int r = 0; r < a.repeats; ++r) {  // interleaved so that load changes hit both alike
@@ -183,6 +187,7 @@ int main(int argc, char** argv) {
     tn.push_back(millis([&] { forward(pls4d::model::kpconvNaive); }));
     tfb.push_back(millis([&] { forward_backward(pls4d::model::kpconv); }));
     tnb.push_back(millis([&] { forward_backward(pls4d::model::kpconvNaive); }));
+    tg.push_back(millis([&] { torch::mm(dense_a, dense_b); }));
   }
 
   // Pyramid build of a 4-scan volume, reference (paper) and CPU (cpu_small) settings.
@@ -205,7 +210,8 @@ int main(int argc, char** argv) {
     pyramids.push_back({{"config", name}, {"build_ms", median(times)}, {"level_sizes", sizes}});
   }
 
-  const double mf = median(tf), mn = median(tn), mfb = median(tfb), mnb = median(tnb);
+  const double mf = median(tf), mn = median(tn), mfb = median(tfb), mnb = median(tnb), mg = median(tg);
+  const double gflop = 2.0 * static_cast<double>(a.n * a.k * a.cin * a.cout) * 1e-9;
   std::printf("KPConv N=%lld H=%lld K=%lld %lld->%lld, %d threads, %d runs (shadow share %.2f, max |fused-naive| %.2e)\n",
               static_cast<long long>(a.n), static_cast<long long>(a.h), static_cast<long long>(a.k),
               static_cast<long long>(a.cin), static_cast<long long>(a.cout), a.threads, a.repeats, shadow_share,
@@ -213,6 +219,8 @@ int main(int argc, char** argv) {
   std::printf("  %-18s %12s %12s %8s\n", "pass", "fused ms", "naive ms", "ratio");
   std::printf("  %-18s %12.1f %12.1f %7.1fx\n", "forward", mf, mn, mn / mf);
   std::printf("  %-18s %12.1f %12.1f %7.1fx\n", "forward+backward", mfb, mnb, mnb / mfb);
+  std::printf("  %-18s %12.1f ms (%.0f GFLOP/s): fused forward = %.1fx of it\n", "dense GEMM floor", mg,
+              gflop / (mg * 1e-3), mf / mg);
   std::printf("Point pyramid of a %zu-point volume (%s)\n", volume.size(), a.scans.empty() ? "synthetic" : "scans");
   for (const auto& p : pyramids) {
     std::printf("  %-10s %8.1f ms  levels %s\n", p["config"].get<std::string>().c_str(), p["build_ms"].get<double>(),
@@ -223,6 +231,7 @@ int main(int argc, char** argv) {
       {"repeats", a.repeats}, {"shadow_share", shadow_share}, {"max_abs_diff", max_diff},
       {"forward_ms", {{"fused", mf}, {"naive", mn}, {"ratio", mn / mf}}},
       {"forward_backward_ms", {{"fused", mfb}, {"naive", mnb}, {"ratio", mnb / mfb}}},
+      {"gemm_floor_ms", mg}, {"gemm_gflops", gflop / (mg * 1e-3)},
       {"volume_points", volume.size()}, {"pyramid", pyramids}};
   if (!a.json.empty()) std::ofstream(a.json) << out.dump(2) << "\n";
   std::cout << out.dump() << std::endl;

@@ -7,8 +7,8 @@
 #include <string>
 #include <thread>
 
-#include "grid_subsample.hpp"
 #include "pls4d/core/error.hpp"
+#include "pls4d/volume/grid_subsample.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -106,6 +106,27 @@ std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen
   return out;
 }
 
+struct Subsampled {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<int64_t> assignment;
+};
+
+// The project's one grid subsampler (pls4d::volume, barycentre per voxel, first-occurrence order).
+Subsampled subsample(const std::vector<Eigen::Vector3f>& points, float grid) {
+  volume::GridInput input;
+  input.xyz = points.front().data();  // Vector3f is three packed floats
+  input.count = points.size();
+  input.xyz_stride = 3;
+  const auto result = volume::gridSubsample(input, grid);
+  Subsampled out;
+  out.points.resize(result.size());
+  for (std::size_t v = 0; v < result.size(); ++v) {
+    out.points[v] = Eigen::Vector3f(result.points[3 * v], result.points[3 * v + 1], result.points[3 * v + 2]);
+  }
+  out.assignment.assign(result.point_to_voxel.begin(), result.point_to_voxel.end());
+  return out;
+}
+
 }  // namespace
 
 void validatePyramidOptions(const PyramidOptions& o) {
@@ -143,7 +164,7 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
     level.max_neighbors = options.max_neighbors[l];
     if (l == 0) {
       if (options.subsample_input) {
-        auto sample = detail::gridSubsample(points, grid);
+        auto sample = subsample(points, grid);
         level.points = std::move(sample.points);
         pyramid.input_to_level0 = std::move(sample.assignment);
       } else {
@@ -152,7 +173,7 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
         for (std::size_t i = 0; i < points.size(); ++i) pyramid.input_to_level0[i] = static_cast<int64_t>(i);
       }
     } else {
-      level.points = detail::gridSubsample(pyramid.levels[l - 1].points, grid).points;
+      level.points = subsample(pyramid.levels[l - 1].points, grid).points;
     }
     adaptors.push_back(std::make_unique<CloudAdaptor>(CloudAdaptor{level.points}));
     owned.push_back(std::make_unique<KdTree>(3, *adaptors.back(), nanoflann::KDTreeSingleIndexAdaptorParams(10)));
