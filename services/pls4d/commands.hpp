@@ -16,5 +16,6 @@ struct Command {
 Command addSynthCommand(CLI::App& parent);
 Command addEvalCommand(CLI::App& parent);
 Command addTrainCommand(CLI::App& parent);
+Command addRunCommand(CLI::App& parent);
 
 }  // namespace pls4d::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       pls4d::cli::addSynthCommand(app),
       pls4d::cli::addEvalCommand(app),
       pls4d::cli::addTrainCommand(app),
+      pls4d::cli::addRunCommand(app),
   };
   CLI11_PARSE(app, argc, argv);
   try {

@@ -1,0 +1,41 @@
+#pragma once
+#include <string>
+
+#include "pls4d/alignment/alignment_options.hpp"
+#include "pls4d/clustering/clustering_options.hpp"
+#include "pls4d/tracking/tracking_options.hpp"
+#include "pls4d/volume/volume_options.hpp"
+
+namespace pls4d::pipeline {
+
+// Which stage produces the per-point network outputs.
+enum class BackendKind {
+  kNetwork,  // the trained KPConv network (checkpoint)
+  kOracle,   // outputs constructed from ground truth: an upper bound of everything but the network
+};
+
+// Everything the chain needs; config/pipeline.yaml names the per-stage files (the single source
+// of their values), paths relative to the folder of pipeline.yaml.
+struct PipelineOptions {
+  std::string label_config;  // semantic-kitti.yaml
+  alignment::AlignmentOptions alignment;
+  volume::VolumeOptions volume;
+  clustering::ClusteringOptions clustering;
+  tracking::TrackerOptions tracking;
+  BackendKind backend = BackendKind::kNetwork;
+  std::string checkpoint;    // network backend: the model file
+  int threads = 2;           // torch/BLAS threads of the network
+  std::string device = "cpu";
+  std::string source;        // the pipeline.yaml read
+};
+
+// Reads `pipeline:` of a YAML file and the stage files it names. Throws pls4d::Error (kIo,
+// kConfig) naming the file and the key.
+PipelineOptions loadPipelineOptions(const std::string& path);
+// config/pipeline.yaml from defaultConfigDir().
+PipelineOptions loadDefaultPipelineOptions();
+
+BackendKind parseBackend(const std::string& name, const std::string& where);
+const char* toString(BackendKind kind);
+
+}  // namespace pls4d::pipeline

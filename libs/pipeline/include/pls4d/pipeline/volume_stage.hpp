@@ -1,0 +1,43 @@
+#pragma once
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "pls4d/alignment/aligned_scan.hpp"
+#include "pls4d/volume/scan_predictions.hpp"
+#include "pls4d/volume/volume.hpp"
+#include "pls4d/volume/volume_builder.hpp"
+
+namespace pls4d::pipeline {
+
+// The sampler stage: keeps the last tau - 1 aligned scans of the sequence and, fed back by the
+// tracker stage, the predictions made for them; builds the 4D volume of each new scan.
+// A past scan joins a volume only once its predictions are in (the sampler needs them); the
+// window is cut at the newest past scan still without them, so a late prediction shrinks the
+// window to the scans before it instead of stalling the stream.
+class VolumeStage {
+ public:
+  explicit VolumeStage(const volume::VolumeOptions& options);
+
+  // The volume of `current` (a new sequence, or a frame not following the last one, clears the
+  // window); `current` is kept for later volumes. Labels, when given, go into Volume::labels.
+  volume::Volume build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels = {});
+  // Feedback: what was predicted for `frame` (per raw point). Frames no longer kept are ignored.
+  void setPredictions(const FrameId& frame, volume::ScanPredictions predictions);
+  // Past scans of the window still waiting for their predictions.
+  std::vector<FrameIndex> waitingFor() const;
+  void reset() { window_.clear(); }
+  const volume::VolumeOptions& options() const { return builder_.options(); }
+
+ private:
+  struct Entry {
+    alignment::AlignedScan scan;
+    std::optional<std::vector<std::uint32_t>> labels;
+    std::optional<volume::ScanPredictions> predictions;
+  };
+  volume::VolumeBuilder builder_;
+  std::deque<Entry> window_;  // front = newest
+};
+
+}  // namespace pls4d::pipeline

@@ -1,0 +1,59 @@
+#include "pls4d/pipeline/track_stage.hpp"
+
+#include "pls4d/core/error.hpp"
+
+namespace pls4d::pipeline {
+
+TrackStage::TrackStage(const clustering::ClusteringOptions& clustering, const tracking::TrackerOptions& tracking,
+                       const LabelConfig& labels)
+    : clusterer_(clustering), tracker_(tracking::CreateTracker(tracking, labels)) {}
+
+TrackOutput TrackStage::process(const volume::Volume& volume, const model::NetworkOutput& outputs, double stamp) {
+  const std::size_t n = volume.size();
+  if (outputs.size() != n || outputs.semantic.size() != n) {
+    throw Error(ErrorCode::kMismatch, "track stage",
+                "network outputs for " + std::to_string(outputs.size()) + " points, volume has " + std::to_string(n));
+  }
+  clustering::ClusterInput in;
+  in.num_points = n;
+  in.xyz = volume.xyz.data();
+  in.time = volume.t.data();
+  in.embedding = outputs.embedding.data();
+  in.embedding_dim = static_cast<std::size_t>(outputs.embedding_dim);
+  in.variance = outputs.variance.data();
+  in.objectness = outputs.objectness.data();
+  in.semantic = outputs.semantic.data();
+  const clustering::ClusterResult clusters = clusterer_.cluster(in);
+
+  tracking::TrackerInput tin;
+  tin.sequence = volume.sequence;
+  tin.current_frame = volume.frames.at(0);
+  tin.num_points = n;
+  tin.source_frame = volume.source_frame.data();
+  tin.source_index = volume.source_index.data();
+  tin.instance = clusters.instance.data();
+  tin.semantic = outputs.semantic.data();
+  tin.xyz = volume.xyz.data();
+  const tracking::TrackResult tracks = tracker_->track(tin);
+
+  // The current scan is taken whole into the volume, at [0, currentSize()).
+  const std::size_t m = volume.currentSize();
+  TrackOutput out;
+  out.scan.id = {volume.sequence, tin.current_frame};
+  out.scan.stamp = stamp;
+  out.scan.labels = tracking::scanLabels(tin, tracks, tin.current_frame, m);
+  out.scan.objectness.assign(m, 0.0f);
+  out.scan.confidence.assign(m, 0.0f);
+  out.feedback.objectness.assign(m, 0.0f);
+  out.feedback.learning_class.assign(m, 0);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::uint32_t raw = volume.source_index[i];
+    out.scan.objectness[raw] = outputs.objectness[i];
+    out.scan.confidence[raw] = outputs.semantic_probability.empty() ? 1.0f : outputs.semantic_probability[i];
+    out.feedback.objectness[raw] = outputs.objectness[i];
+    out.feedback.learning_class[raw] = outputs.semantic[i];
+  }
+  return out;
+}
+
+}  // namespace pls4d::pipeline

@@ -1,0 +1,49 @@
+#include "pls4d/pipeline/volume_stage.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace pls4d::pipeline {
+
+VolumeStage::VolumeStage(const volume::VolumeOptions& options) : builder_(options) {}
+
+volume::Volume VolumeStage::build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
+  const bool continues = !window_.empty() && window_.front().scan.id.sequence == current.id.sequence &&
+                         window_.front().scan.id.frame + 1 == current.id.frame;
+  if (!continues) window_.clear();
+
+  window_.push_front(Entry{std::move(current), std::move(labels), std::nullopt});
+  const auto tau = static_cast<std::size_t>(builder_.options().tau);
+  while (window_.size() > tau) window_.pop_back();
+
+  std::vector<volume::WindowScan> scans;
+  scans.push_back({&window_.front().scan, nullptr, window_.front().labels ? &*window_.front().labels : nullptr});
+  for (std::size_t o = 1; o < window_.size(); ++o) {
+    const Entry& e = window_[o];
+    if (!e.predictions) {
+      spdlog::warn("volume: frame {} has no predictions yet; volume of frame {} uses {} past scan(s)", e.scan.id.frame,
+                   window_.front().scan.id.frame, o - 1);
+      break;
+    }
+    scans.push_back({&e.scan, &*e.predictions, e.labels ? &*e.labels : nullptr});
+  }
+  return builder_.build(scans);
+}
+
+void VolumeStage::setPredictions(const FrameId& frame, volume::ScanPredictions predictions) {
+  for (Entry& e : window_) {
+    if (e.scan.id == frame) {
+      e.predictions = std::move(predictions);
+      return;
+    }
+  }
+}
+
+std::vector<FrameIndex> VolumeStage::waitingFor() const {
+  std::vector<FrameIndex> frames;
+  // The newest scan is the one being processed; it needs no predictions yet.
+  for (std::size_t o = 1; o < window_.size(); ++o)
+    if (!window_[o].predictions) frames.push_back(window_[o].scan.id.frame);
+  return frames;
+}
+
+}  // namespace pls4d::pipeline

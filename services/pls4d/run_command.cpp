@@ -1,0 +1,130 @@
+// pls4d run: the whole chain in one process over a SemanticKITTI-layout dataset, writing
+// predictions as the official tools read them and the metrics at the end.
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/metrics/evaluator.hpp"
+#include "pls4d/metrics/report.hpp"
+#include "pls4d/pipeline/pipeline.hpp"
+
+namespace pls4d::cli {
+namespace {
+
+struct RunArgs {
+  std::string dataset;
+  std::string sequences;
+  std::string config = configPath("pipeline.yaml");
+  std::string out = "out/run";
+  std::string backend;
+  std::string checkpoint;
+  std::string metrics_config = configPath("metrics.yaml");
+  int max_frames = 0;
+};
+
+std::vector<std::string> splitList(const std::string& list) {
+  std::vector<std::string> items;
+  std::string item;
+  for (char c : list + ",") {
+    if (c == ',') {
+      if (!item.empty()) items.push_back(item);
+      item.clear();
+    } else if (c != ' ') {
+      item += c;
+    }
+  }
+  return items;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int runPipeline(const RunArgs& args) {
+  auto options = pipeline::loadPipelineOptions(args.config);
+  if (!args.backend.empty()) options.backend = pipeline::parseBackend(args.backend, "--backend");
+  if (!args.checkpoint.empty()) options.checkpoint = args.checkpoint;
+  auto chain = pipeline::Pipeline::create(options);
+
+  const kitti::Dataset dataset(args.dataset);
+  const auto ids = args.sequences.empty() ? dataset.sequenceIds() : splitList(args.sequences);
+  metrics::Evaluator evaluator(chain.labels(), metrics::loadMetricsOptions(args.metrics_config));
+  bool have_ground_truth = true;
+  std::vector<double> total_ms, inference_ms;
+  std::size_t frames_done = 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  auto last_log = t_start;
+
+  for (const auto& id : ids) {
+    const kitti::Sequence seq = dataset.sequence(id);
+    const std::size_t n = args.max_frames > 0 ? std::min<std::size_t>(seq.size(), args.max_frames) : seq.size();
+    have_ground_truth = have_ground_truth && seq.hasLabels();
+    for (std::size_t i = 0; i < n; ++i) {
+      const kitti::Frame frame = seq.frame(i);
+      const pipeline::LabelledScan scan = chain.process(frame);
+      kitti::writePrediction(args.out, id, frame.id.frame, scan.labels);
+      if (seq.hasLabels()) evaluator.addFrame(id, frame.labels, scan.labels, seq.labelPath(i).string(), "prediction");
+      total_ms.push_back(scan.timings.totalMs());
+      inference_ms.push_back(scan.timings.inference_ms);
+      ++frames_done;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_log > std::chrono::seconds(5) || (i + 1 == n)) {
+        spdlog::info("run: sequence {} frame {}/{}: {} points, volume {} points, {:.0f} ms (network {:.0f} ms)", id,
+                     i + 1, n, scan.timings.scan_points, scan.timings.volume_points, scan.timings.totalMs(),
+                     scan.timings.inference_ms);
+        last_log = now;
+      }
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  spdlog::info("run: {} frames in {:.1f} s, median {:.0f} ms per scan (network {:.0f} ms); predictions in {}",
+               frames_done, seconds, median(total_ms), median(inference_ms),
+               (std::filesystem::path(args.out) / "sequences").string());
+
+  if (have_ground_truth && frames_done > 0) {
+    const auto summary = evaluator.summary();
+    std::fputs(metrics::formatText(summary).c_str(), stdout);
+    nlohmann::json j = metrics::toJson(summary);
+    j["run"] = {{"frames", frames_done},
+                {"seconds", seconds},
+                {"median_ms_per_scan", median(total_ms)},
+                {"median_network_ms", median(inference_ms)},
+                {"backend", pipeline::toString(options.backend)},
+                {"predictions", (std::filesystem::path(args.out) / "sequences").string()}};
+    const auto json_path = std::filesystem::path(args.out) / "metrics.json";
+    std::ofstream(json_path) << j.dump(2) << "\n";
+    std::printf("predictions: %s\nmetrics (JSON): %s\n", (std::filesystem::path(args.out) / "sequences").c_str(),
+                json_path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addRunCommand(CLI::App& parent) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* app = parent.add_subcommand("run", "Run the whole 4D panoptic pipeline in one process over a dataset");
+  app->add_option("--dataset", args->dataset, "SemanticKITTI-layout root (ROOT/sequences/NN)")->required();
+  app->add_option("--sequences", args->sequences, "comma-separated sequence names (default: all)");
+  app->add_option("--config", args->config, "pipeline configuration")->capture_default_str();
+  app->add_option("--out", args->out, "output root: OUT/sequences/NN/predictions/NNNNNN.label")->capture_default_str();
+  app->add_option("--backend", args->backend, "override the config's backend: network | oracle");
+  app->add_option("--checkpoint", args->checkpoint, "override the config's model checkpoint");
+  app->add_option("--metrics-config", args->metrics_config, "metrics configuration")->capture_default_str();
+  app->add_option("--max-frames", args->max_frames, "at most this many frames per sequence (0 = all)");
+  return {app, [args] { return runPipeline(*args); }};
+}
+
+}  // namespace pls4d::cli

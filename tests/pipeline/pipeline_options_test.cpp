@@ -1,0 +1,79 @@
+#include "pls4d/pipeline/pipeline_options.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/testing/test_paths.hpp"
+
+namespace pls4d::pipeline {
+namespace {
+
+std::string writeConfig(const testing::TempDir& dir, const std::string& body) {
+  const auto path = (dir.path() / "pipeline.yaml").string();
+  std::ofstream(path) << body;
+  return path;
+}
+
+std::string shippedBody(const std::string& extra = "", const std::string& backend = "network") {
+  const std::string c = defaultConfigDir();
+  return "pipeline:\n  labels: " + c + "/semantic-kitti.yaml\n  volume: " + c + "/volume.yaml\n  clustering: " + c +
+         "/clustering.yaml\n  tracking: " + c + "/tracking.yaml\n  backend: " + backend +
+         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n" + extra;
+}
+
+}  // namespace
+
+TEST(PipelineOptionsTest, ShippedConfigLoadsEveryStage) {
+  const auto o = loadDefaultPipelineOptions();
+  EXPECT_EQ(o.backend, BackendKind::kNetwork);
+  EXPECT_EQ(o.volume.tau, 4);
+  EXPECT_EQ(o.volume.strategy, volume::Strategy::kImportance);
+  EXPECT_FLOAT_EQ(o.clustering.seed_min_objectness, 0.7f);
+  EXPECT_EQ(o.tracking.tracker, tracking::TrackerKind::kAssociation);
+  EXPECT_NE(o.checkpoint.find("model/"), std::string::npos);
+}
+
+TEST(PipelineOptionsTest, RelativePathsResolveAgainstTheFilesFolder) {
+  testing::TempDir dir;
+  const auto o = loadPipelineOptions(writeConfig(dir, shippedBody()));
+  EXPECT_EQ(o.checkpoint, (dir.path() / "model.pt").string());
+}
+
+TEST(PipelineOptionsTest, UnknownKeyIsNamed) {
+  testing::TempDir dir;
+  try {
+    loadPipelineOptions(writeConfig(dir, shippedBody("  batch: 4\n")));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("pipeline.batch"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineOptionsTest, UnknownBackendIsNamed) {
+  testing::TempDir dir;
+  try {
+    loadPipelineOptions(writeConfig(dir, shippedBody("", "magic")));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("backend 'magic'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineOptionsTest, MissingStageFileIsIoError) {
+  testing::TempDir dir;
+  std::string body = shippedBody();
+  body.replace(body.find(defaultConfigDir() + "/tracking.yaml"), (defaultConfigDir() + "/tracking.yaml").size(),
+               "/nonexistent/tracking.yaml");
+  try {
+    loadPipelineOptions(writeConfig(dir, body));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/tracking.yaml"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace pls4d::pipeline
