@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
