@@ -7,5 +7,5 @@ pls4d_add_test(kpconv_pyramid_test LABEL unit SOURCES kpconv_pyramid_test.cpp kp
 pls4d_add_test(network_config_test LABEL unit SOURCES network_config_test.cpp LIBS pls4d::model)
 pls4d_add_test(network_model_test LABEL unit SOURCES network_model_test.cpp LIBS pls4d::model)
 target_precompile_headers(network_model_test REUSE_FROM kpconv_op_test)
-pls4d_add_test(network_overfit_test LABEL integration SOURCES network_overfit_test.cpp LIBS pls4d::model)
+pls4d_add_test(network_overfit_test LABEL unit SOURCES network_overfit_test.cpp LIBS pls4d::model)
 target_precompile_headers(network_overfit_test REUSE_FROM kpconv_op_test)

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <cstdio>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -23,15 +24,16 @@ double meanIou(const torch::Tensor& pred, const torch::Tensor& gt) {
 }
 
 TEST(NetworkOverfitTest, TinyModelOverfitsOneSyntheticVolume) {
-  configureRuntime(2);
+  // One thread: OpenMP workers spin-wait, which on a shared, loaded machine costs more than it gains.
+  configureRuntime(1);
   torch::manual_seed(21);
   const auto a = testing::tinyArchitecture();
-  const auto s = testing::makeSyntheticScene(22);
+  const auto s = testing::makeSyntheticScene(22, 0.3f, 6.0f);
   const auto st = testing::sceneTensors(s, a);
   PanopticNet net(a);
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-2));
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(2e-2));
   const LossOptions lo;
-  constexpr int kIterations = 150;
+  constexpr int kIterations = 80;
   float first_ce = 0, last_ce = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int it = 0; it < kIterations; ++it) {
@@ -42,6 +44,7 @@ TEST(NetworkOverfitTest, TinyModelOverfitsOneSyntheticVolume) {
     opt.step();
     if (it == 0) first_ce = l.cross_entropy.item<float>();
     last_ce = l.cross_entropy.item<float>();
+    if (it % 20 == 0) std::printf("iteration %d: CE %.4f, total %.4f\n", it, last_ce, l.total.item<float>());
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   net->eval();

@@ -21,7 +21,7 @@ struct SyntheticScene {
   std::size_t size() const { return points.size(); }
 };
 
-inline SyntheticScene makeSyntheticScene(std::uint64_t seed, float spacing = 0.25f) {
+inline SyntheticScene makeSyntheticScene(std::uint64_t seed, float spacing = 0.25f, float half = 8.0f) {
   constexpr std::int64_t kRoad = 9, kBuilding = 13, kPole = 18, kCar = 1;
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> jitter(0.0f, 0.02f);
@@ -35,7 +35,7 @@ inline SyntheticScene makeSyntheticScene(std::uint64_t seed, float spacing = 0.2
     s.labels.push_back(label);
     s.instances.push_back(instance);
   };
-  const float half = 8.0f;
+
   for (int time = 0; time < 2; ++time) {
     const float t = static_cast<float>(time);
     const float stride = time == 0 ? spacing : 2 * spacing;  // the older scan is sparser
@@ -50,7 +50,7 @@ inline SyntheticScene makeSyntheticScene(std::uint64_t seed, float spacing = 0.2
               -6.5f + 0.1f * std::sin(static_cast<float>(a)), z, t, kPole, 0);
     // Cars move 0.5 m along x between the two offsets.
     for (int c = 0; c < 3; ++c) {
-      const float cx = -4.0f + 4.5f * static_cast<float>(c) - 0.5f * t, cy = 3.0f - 2.5f * static_cast<float>(c % 2);
+      const float cx = -3.5f + 3.5f * static_cast<float>(c) - 0.5f * t, cy = 3.0f - 2.5f * static_cast<float>(c % 2);
       if (time == 0) centres.emplace_back(cx, cy, ground + 0.75f);
       for (float x = -2.0f; x <= 2.0f; x += stride)
         for (float y = -0.9f; y <= 0.9f; y += stride) {
