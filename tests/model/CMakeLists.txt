@@ -9,3 +9,4 @@ pls4d_add_test(network_model_test LABEL unit SOURCES network_model_test.cpp LIBS
 target_precompile_headers(network_model_test REUSE_FROM kpconv_op_test)
 pls4d_add_test(network_overfit_test LABEL unit SOURCES network_overfit_test.cpp LIBS pls4d::model)
 target_precompile_headers(network_overfit_test REUSE_FROM kpconv_op_test)
+pls4d_add_test(network_trainer_test LABEL realdata SOURCES network_trainer_test.cpp LIBS pls4d::model_train nlohmann_json::nlohmann_json)

@@ -1,0 +1,64 @@
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/trainer.hpp"
+#include "pls4d/testing/test_paths.hpp"
+
+namespace pls4d::model {
+namespace {
+
+TrainConfig quickConfig() {
+  auto c = loadTrainConfig(configPath("train.yaml"));
+  c.model = "tiny_test";
+  c.iterations = 6;
+  c.pretrain_iterations = 3;
+  c.log_every = 2;
+  c.validate_every = 3;
+  c.checkpoint_every = 3;
+  c.validation_volumes = 1;
+  c.max_points = 2000;
+  c.threads = 1;
+  return c;
+}
+
+TEST(TrainerTest, MissingDatasetIsAnErrorNamingIt) {
+  pls4d::testing::TempDir out("pls4d-train");
+  TrainRequest req;
+  req.train.push_back({"/nonexistent/kitti", {}, {}});
+  req.out_dir = out.path().string();
+  try {
+    train(quickConfig(), req);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/kitti"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrainerTest, TrainsValidatesCheckpointsAndResumesOnRealFrames) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  pls4d::testing::TempDir out("pls4d-train");
+  TrainRequest req;
+  req.train.push_back({root.string(), {"00"}, {}});
+  req.validation.push_back({root.string(), {"04"}, {}});
+  req.out_dir = out.path().string();
+  auto c = quickConfig();
+  const auto first = train(c, req);
+  EXPECT_EQ(first.iterations, 6);
+  EXPECT_GE(first.best_s_cls, 0.0);
+  EXPECT_TRUE(std::filesystem::exists(out.path() / "best.pt"));
+  EXPECT_TRUE(std::isfinite(first.last_loss));
+  c.iterations = 8;
+  const auto second = train(c, req);
+  EXPECT_EQ(second.iterations, 8);
+  const auto meta = nlohmann::json::parse(readCheckpointInfo(second.checkpoint).metadata);
+  EXPECT_EQ(meta.at("iteration").get<int>(), 8);
+}
+
+}  // namespace
+}  // namespace pls4d::model
