@@ -116,6 +116,9 @@ int main(int argc, char** argv) {
             ++built;
             spdlog::debug("frame {}: volume of {} scans, {} points", f, out.num_scans, volume.size());
             pending.pop_front();
+            // The next scan's wait starts when it reaches the head: a burst queued behind a slow
+            // frame must not time out for the time it spent queued.
+            if (!pending.empty()) pending.front().second = std::max(pending.front().second, Clock::now());
           }
           return true;
         },
