@@ -2,7 +2,7 @@
 # libs/model/include/pls4d/model/train_config.hpp. Optimiser and losses as the reference code.
 train:
   model: cpu_small          # config/model/<name>.yaml or a path
-  learning_rate: 0.01
+  learning_rate: 0.002      # reference 0.01 with batches of several crops; one ~1.5k-voxel crop per step diverges less at 0.002
   momentum: 0.98
   weight_decay: 0.001
   gradient_clip: 100.0      # by value

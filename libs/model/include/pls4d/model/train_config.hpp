@@ -12,8 +12,9 @@ struct TrainConfig {
   // Architecture YAML: a path, or a name under config/model/ ("cpu_small").
   std::string model = "cpu_small";
 
-  // SGD as the reference: lr 1e-2, momentum 0.98, weight decay 1e-3, gradient clipping by value.
-  double learning_rate = 1e-2;
+  // SGD as the reference (momentum 0.98, weight decay 1e-3, gradient clipping by value) but lr
+  // 2e-3 instead of 1e-2: one crop per step here, several per batch in the reference.
+  double learning_rate = 2e-3;
   double momentum = 0.98;
   double weight_decay = 1e-3;
   double gradient_clip = 100.0;
