@@ -7,6 +7,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <numeric>
 #include <random>
@@ -114,6 +115,25 @@ double cpuMs() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
+// FNV-1a over the per-point instance ids and the instance records: equal checksums before and
+// after an optimisation mean identical clustering output on this volume.
+std::uint64_t checksum(const clustering::ClusterResult& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xFFu)) * 1099511628211ull;
+  };
+  for (const auto id : r.instance) mix(id);
+  for (const auto& k : r.instances) {
+    std::uint32_t obj = 0;
+    std::memcpy(&obj, &k.mean_objectness, sizeof obj);
+    mix(k.size);
+    mix(k.seed);
+    mix(static_cast<std::uint64_t>(k.majority_class));
+    mix(obj);
+  }
+  return h;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -161,6 +181,7 @@ int main(int argc, char** argv) {
 
   std::vector<double> c_cluster, c_assoc, c_total;
   std::size_t seeds = 0, evaluations = 0;
+  std::uint64_t gaussian_checksum = 0, reference_checksum = 0;
   std::vector<double> t_cluster, t_reference, t_assoc, t_kalman, t_total;
   std::size_t instances = 0, reference_instances = 0, tracks = 0, things = 0;
   for (int r = 0; r < reps; ++r) {
@@ -172,11 +193,14 @@ int main(int argc, char** argv) {
     seeds = result.seeds_tried;
     evaluations = result.evaluations;
     instances = result.instances.size();
+    gaussian_checksum = checksum(result);
     cur.instance = result.instance;
 
     t0 = std::chrono::steady_clock::now();
-    reference_instances = reference.cluster(cur.clusterInput(true)).instances.size();
+    const auto reference_result = reference.cluster(cur.clusterInput(true));
     t_reference.push_back(msSince(t0));
+    reference_instances = reference_result.instances.size();
+    reference_checksum = checksum(reference_result);
 
     tracking::TrackerOptions to;
     auto tracker = tracking::CreateTracker(to, labels);
@@ -210,6 +234,8 @@ int main(int argc, char** argv) {
   std::printf("  %-34s %10.3f %10.3f   (%zu tracked)\n", "association (4D volumes)", ma, ca, tracks);
   std::printf("  %-34s %10.3f\n", "kalman baseline (single scan)", mk);
   std::printf("  %-34s %10.3f %10.3f   (target <= 10 ms)\n", "total (clustering + association)", mt, ct);
+  std::printf("  output checksums: gaussian %016llx, reference_sum %016llx\n", static_cast<unsigned long long>(gaussian_checksum),
+              static_cast<unsigned long long>(reference_checksum));
 
   nlohmann::json j = {{"bench", "bench_cluster_track"},       {"points", cur.size()},      {"thing_points", things},
                       {"objects", objects},                   {"embedding_dim", dim},      {"reps", reps}, {"mallopt", !no_mallopt},
@@ -217,7 +243,8 @@ int main(int argc, char** argv) {
                       {"clustering_reference_ms", mr}, {"reference_instances", reference_instances},        {"reference_over_gaussian", mr / mc},
                       {"association_ms", ma},                 {"kalman_ms", mk},           {"total_ms", mt},
                       {"clustering_cpu_ms", cc},              {"association_cpu_ms", ca},  {"total_cpu_ms", ct},
-                      {"seeds_tried", seeds},                 {"evaluations", evaluations}};
+                      {"seeds_tried", seeds},                 {"evaluations", evaluations},
+                      {"gaussian_checksum", gaussian_checksum}, {"reference_checksum", reference_checksum}};
   if (!json_path.empty()) {
     std::ofstream(json_path) << j.dump(2) << "\n";
   } else {
