@@ -36,6 +36,10 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   // Pass 1: points the memory holds. Rows: remembered alive tracks (row 0: none / stuff).
   // Dense id -> row table (ids are 16-bit) instead of a hash map: this loop sees every point.
   if (row_of_id_.empty()) row_of_id_.assign(0x10000, -1);
+  // Likewise a dense alive flag per id: a hash lookup per remembered point was a third of the
+  // association's time (measured).
+  if (alive_.empty()) alive_.assign(0x10000, 0);
+  for (const auto& kv : misses_) alive_[kv.first & 0xFFFFu] = 1;
   std::vector<std::uint32_t> track_of_row{0};
   // Intersections counted straight into a (alive tracks + 1) x (local instances + 1) matrix.
   Eigen::MatrixXi inter = Eigen::MatrixXi::Zero(static_cast<Eigen::Index>(misses_.size() + 1), static_cast<Eigen::Index>(cols));
@@ -43,7 +47,9 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   const std::vector<std::uint32_t>* labels = nullptr;
   std::size_t cached = 0;
   FrameIndex oldest = in.current_frame;
+  std::vector<int> volume_size(cols, 0);  // counted here to spare a pass over the points
   for (std::size_t i = 0; i < n; ++i) {
+    ++volume_size[in.instance[i]];
     const FrameIndex f = in.source_frame[i];
     if (max_index.empty() || max_index[cached].first != f) {
       cached = static_cast<std::size_t>(std::find_if(max_index.begin(), max_index.end(), [f](const auto& m) { return m.first == f; }) -
@@ -58,7 +64,7 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
     if (labels == nullptr || idx >= labels->size()) continue;
     std::uint32_t prev = (*labels)[idx];
     if (prev == kAbsent) continue;
-    if (prev != 0 && !misses_.count(prev)) prev = 0;  // ended tracks are never revived
+    if (prev > 0xFFFFu || !alive_[prev]) prev = 0;  // ended tracks are never revived
     std::uint32_t row = 0;
     if (prev != 0) {
       std::int32_t& r = row_of_id_[prev];
@@ -71,6 +77,7 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
     ++inter(row, in.instance[i]);
   }
   for (std::size_t r = 1; r < track_of_row.size(); ++r) row_of_id_[track_of_row[r]] = -1;
+  for (const auto& kv : misses_) alive_[kv.first & 0xFFFFu] = 0;
 
   // Sizes on the shared points.
   const std::size_t rows = track_of_row.size();
@@ -116,8 +123,6 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
     if (matched_local[c]) misses_[track_of_local[c]] = 0;
 
   // New tracks for unmatched instances big enough ever to be written out (saves 16-bit ids).
-  std::vector<int> volume_size(cols, 0);
-  for (std::size_t i = 0; i < n; ++i) ++volume_size[in.instance[i]];
   TrackResult result;
   for (std::size_t c = 1; c < cols; ++c) {
     if (!matched_local[c] && volume_size[c] > 0 && volume_size[c] >= options_.min_output_points) {

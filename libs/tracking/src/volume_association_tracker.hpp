@@ -38,6 +38,7 @@ class VolumeAssociationTracker : public TrackerInterface {
   // alive track id -> steps since its last match
   std::unordered_map<std::uint32_t, int> misses_;
   std::vector<std::int32_t> row_of_id_;  // scratch: track id -> row, -1 between calls
+  std::vector<std::uint8_t> alive_;      // scratch: 1 for ids in misses_ during a call, else 0
 };
 
 }  // namespace pls4d::tracking
