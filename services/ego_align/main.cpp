@@ -1,5 +1,7 @@
 // ego_align: RawScan -> AlignedScan. Poses come from the replayed sequence's poses.txt (the
 // pose source of a SemanticKITTI replay); pls4d::alignment does the work.
+#include <chrono>
+
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -25,6 +27,11 @@ int main(int argc, char** argv) {
   std::string sequence_dir, alignment_file = configPath("volume.yaml");
   app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder with poses.txt and calib.txt")->required();
   app.add_option("--alignment-config", alignment_file, "YAML with section `alignment`");
+  // Same role as stage_services.yaml's wait_for_readers_s; a flag, so ego_align needs no
+  // pipeline (libtorch) dependency for one number.
+  double wait_s = 10.0;
+  app.add_option("--wait-for-readers-s", wait_s, "wait this long for a pls4d/aligned_scan reader before the first write")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
@@ -48,6 +55,7 @@ int main(int argc, char** argv) {
     transport::WaitSet waitset(participant);
     waitset.attach(scans);
     service::StageTimer timer("ego_align");
+    bool first = true;
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
     return service::runMainLoop(shutdown, waitset, [&] {
       for (auto& scan : scans.take(4)) {
@@ -62,6 +70,10 @@ int main(int argc, char** argv) {
         out.pose = result.pose;
         out.origin = result.origin;
         const auto timing = timer.finish(out.header);
+        // Discovery is asynchronous: a scan written before the sampler matched would be lost.
+        if (first && !aligned.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(wait_s * 1000))))
+          spdlog::warn("no reader on {} yet: publishing anyway", aligned.topicName());
+        first = false;
         aligned.write(out);
         if (common.publish_timing) timings.write(timing);
       }

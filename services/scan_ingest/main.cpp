@@ -1,5 +1,6 @@
 // scan_ingest: replays a SemanticKITTI-layout sequence as RawScan (and GroundTruthLabels) at a
 // fixed rate, or as fast as the lossless pipeline takes it (the writer blocks: backpressure).
+#include <chrono>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -25,14 +26,18 @@ int main(int argc, char** argv) {
   service::addCommonOptions(app, cli);
   std::string sequence_dir, options_file = configPath("scan_ingest.yaml");
   double rate = -1.0;
+  int gt_readers = -1;
   app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder")->required();
   app.add_option("--ingest-config", options_file, "scan_ingest YAML");
   app.add_option("--rate", rate, "Hz; 0 = as fast as the pipeline takes it (default from YAML)");
+  app.add_option("--ground-truth-readers", gt_readers,
+                 "readers of pls4d/ground_truth to wait for (default from YAML; 2 with the oracle)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
     auto options = scan_ingest::loadIngestOptions(options_file);
     if (rate >= 0.0) options.rate_hz = rate;
+    if (gt_readers >= 0) options.ground_truth_readers = gt_readers;
     service::setupLogging("scan_ingest", common.log_level);
     const auto sequence = kitti::Sequence::open(sequence_dir);
 
@@ -48,8 +53,19 @@ int main(int argc, char** argv) {
     transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
                                                       common.sensor_id);
     const auto wait = std::chrono::milliseconds(static_cast<long>(options.wait_for_readers_s * 1000));
-    if (!scans.waitForReaders(1, wait)) spdlog::warn("no reader on {} yet: publishing anyway", scans.topicName());
-
+    // Discovery is asynchronous: every consumer must have matched before the first frame, or
+    // the frame is lost on these volatile topics (the oracle then fails on missing ground truth).
+    // Waited for in slices so that SIGTERM during the wait still ends the process at once.
+    const bool gt = options.publish_ground_truth && sequence.hasLabels() && options.ground_truth_readers > 0;
+    const auto deadline = std::chrono::steady_clock::now() + wait;
+    const auto matched = [&] {
+      return scans.matchedReaders() >= 1 && (!gt || labels.matchedReaders() >= options.ground_truth_readers);
+    };
+    while (!matched() && !shutdown.requested() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!matched())
+      spdlog::warn("{} reader(s) on {}, {} of {} on {}: publishing anyway", scans.matchedReaders(), scans.topicName(),
+                   labels.matchedReaders(), gt ? options.ground_truth_readers : 0, labels.topicName());
     spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
     service::StageTimer timer("scan_ingest");

@@ -27,10 +27,16 @@ TEST(IngestOptionsTest, ShippedYamlLoads) {
   const auto o = loadIngestOptions(configPath("scan_ingest.yaml"));
   EXPECT_GE(o.rate_hz, 0.0);
   EXPECT_GE(o.wait_for_readers_s, 0.0);
+  EXPECT_GE(o.ground_truth_readers, 0);
 }
 
 TEST(IngestOptionsTest, RejectsNegativeRate) {
   EXPECT_NE(errorOf("scan_ingest: {rate_hz: -1}\n").find("scan_ingest.rate_hz"), std::string::npos);
+}
+
+TEST(IngestOptionsTest, RejectsNegativeGroundTruthReaders) {
+  EXPECT_NE(errorOf("scan_ingest: {ground_truth_readers: -1}\n").find("scan_ingest.ground_truth_readers"),
+            std::string::npos);
 }
 
 TEST(IngestOptionsTest, RejectsUnknownKey) {
