@@ -1,11 +1,14 @@
 // pls4d eval: scores predictions against SemanticKITTI ground truth (LSTQ, PQ, MOTSA/PTQ).
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
@@ -24,22 +27,62 @@ struct EvalArgs {
   std::string dataset, predictions, sequences, split, data_cfg, metrics_cfg, metrics = "lstq,pq,mots", format = "text",
                                                                              output;
   int min_inst_points = -1;
+  double progress_every = 2.0;  // seconds between progress lines
 };
 
-std::vector<std::string> splitList(const std::string& s) {
+// "8,09" -> {"08", "09"}; empty or repeated entries are errors (a repeated sequence would be
+// scored twice).
+std::vector<std::string> parseSequences(const std::string& s) {
   std::vector<std::string> out;
+  std::set<std::string> seen;
   std::stringstream ss(s);
-  for (std::string w; std::getline(ss, w, ',');)
-    if (!w.empty()) out.push_back(w.size() < 2 ? "0" + w : w);
+  for (std::string w; std::getline(ss, w, ',');) {
+    if (w.empty()) continue;
+    if (w.size() < 2) w = "0" + w;
+    if (!seen.insert(w).second) throw Error(ErrorCode::kInvalidArgument, "--sequences", "sequence " + w + " listed twice");
+    out.push_back(w);
+  }
+  if (out.empty()) throw Error(ErrorCode::kInvalidArgument, "--sequences", "no sequence in '" + s + "'");
   return out;
 }
 
-std::size_t countLabelFiles(const fs::path& dir) {
-  std::size_t n = 0;
-  if (!fs::is_directory(dir)) return 0;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".label") ++n;
-  return n;
+// Every frame of the sequence needs its prediction file and no file may be left over; checked
+// before scoring so a bad submission fails in seconds, naming the first offending file.
+void checkPredictionFiles(const fs::path& pred_root, const kitti::Sequence& s) {
+  const fs::path dir = pred_root / "sequences" / s.id() / "predictions";
+  if (!fs::is_directory(dir)) {
+    throw Error(ErrorCode::kIo, dir.string(),
+                "predictions folder not found (expected " + std::to_string(s.size()) + " files NNNNNN.label)");
+  }
+  std::size_t found = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".label") continue;
+    ++found;
+    const std::string stem = e.path().stem().string();
+    const bool numbered = stem.size() == 6 && stem.find_first_not_of("0123456789") == std::string::npos;
+    if (!numbered || std::stoul(stem) >= s.size()) {
+      throw Error(ErrorCode::kMismatch, e.path().string(),
+                  "prediction for no frame of sequence " + s.id() + " (" + std::to_string(s.size()) + " frames)");
+    }
+  }
+  if (found == s.size()) return;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const fs::path p = kitti::predictionPath(pred_root, s.id(), static_cast<FrameIndex>(i));
+    if (!fs::exists(p)) {
+      throw Error(ErrorCode::kMismatch, p.string(),
+                  "missing prediction file: " + std::to_string(found) + " prediction files for " +
+                      std::to_string(s.size()) + " frames");
+    }
+  }
+}
+
+void writeReport(const std::string& text, const std::string& output) {
+  if (output.empty()) {
+    std::cout << text << std::flush;
+    return;
+  }
+  std::ofstream out(output);
+  if (!out || !(out << text) || !out.flush()) throw Error(ErrorCode::kIo, output, "cannot write the report");
 }
 
 int runEval(const EvalArgs& a) {
@@ -50,21 +93,17 @@ int runEval(const EvalArgs& a) {
   metrics::Evaluator ev(labels, options, metrics::MetricSet::parse(a.metrics));
 
   const kitti::Dataset dataset(a.dataset);
-  const auto seqs = a.sequences.empty() ? labels.split(a.split.empty() ? "valid" : a.split) : splitList(a.sequences);
+  const auto seqs = a.sequences.empty() ? labels.split(a.split.empty() ? "valid" : a.split) : parseSequences(a.sequences);
   std::vector<kitti::Sequence> opened;
   std::size_t total = 0;
   for (const auto& id : seqs) {
     opened.push_back(dataset.sequence(id));
     const auto& s = opened.back();
-    if (!s.hasLabels()) throw Error(ErrorCode::kMismatch, (s.dir() / "labels").string(), "ground-truth labels missing");
-    const fs::path pred_dir = fs::path(a.predictions) / "sequences" / id / "predictions";
-    const std::size_t n = countLabelFiles(pred_dir);
-    if (n != s.size()) {
-      throw Error(ErrorCode::kMismatch, pred_dir.string(),
-                  std::to_string(n) + " prediction files for " + std::to_string(s.size()) + " frames");
-    }
+    if (!s.hasLabels()) throw Error(ErrorCode::kIo, (s.dir() / "labels").string(), "ground-truth labels folder missing");
+    checkPredictionFiles(a.predictions, s);
     total += s.size();
   }
+  spdlog::info("eval: {} sequences, {} frames", opened.size(), total);
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
   std::size_t done = 0;
@@ -76,23 +115,23 @@ int runEval(const EvalArgs& a) {
                   kitti::predictionPath(a.predictions, s.id(), static_cast<FrameIndex>(i)).string());
       ++done;
       const auto now = std::chrono::steady_clock::now();
-      if (now - last_report > std::chrono::seconds(2)) {  // progress only on long runs
-        spdlog::info("eval: {}/{} frames (sequence {})", done, total, s.id());
+      if (std::chrono::duration<double>(now - last_report).count() >= a.progress_every && done < total) {
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        const double rate = static_cast<double>(done) / elapsed;
+        spdlog::info("eval: {}/{} frames (sequence {}), {:.1f} frames/s, about {:.0f} s left", done, total, s.id(),
+                     rate, static_cast<double>(total - done) / rate);
         last_report = now;
       }
     }
   }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  spdlog::info("eval: {} frames scored in {:.2f} s", done, elapsed);
   const auto summary = ev.summary();
   std::string text;
   if (a.format == "json") text = metrics::toJson(summary).dump(2) + "\n";
   else if (a.format == "markdown") text = metrics::formatMarkdown(summary);
   else text = metrics::formatText(summary);
-  if (a.output.empty()) {
-    std::cout << text;
-  } else {
-    std::ofstream out(a.output);
-    if (!out || !(out << text)) throw Error(ErrorCode::kIo, a.output, "cannot write the report");
-  }
+  writeReport(text, a.output);
   return 0;
 }
 
@@ -101,19 +140,43 @@ int runEval(const EvalArgs& a) {
 Command addEvalCommand(CLI::App& parent) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* app = parent.add_subcommand("eval", "score predictions: LSTQ, single-scan PQ, MOTSA/PTQ");
+  app->footer(
+      "Reads ground truth DATASET/sequences/NN/labels/NNNNNN.label and predictions\n"
+      "PREDICTIONS/sequences/NN/predictions/NNNNNN.label (uint32 per point: semantic id | instance id << 16,\n"
+      "one file per frame). Logs go to stderr, the report to stdout or --output.\n"
+      "Exit status: 0 scored, 2 bad input (the message names the file or option), 1 usage.\n"
+      "Example: pls4d eval --dataset /data/kitti --predictions out --sequences 08 --format json --output m.json");
   app->add_option("--dataset", args->dataset, "SemanticKITTI root (ROOT/sequences/NN/labels)")->required();
   app->add_option("--predictions", args->predictions, "root of ROOT/sequences/NN/predictions/*.label")->required();
-  auto* seq = app->add_option("--sequences", args->sequences, "comma-separated sequences, e.g. 08,09");
+  auto* seq = app->add_option("--sequences", args->sequences, "comma-separated sequences, e.g. 08,09 (8 = 08)");
   app->add_option("--split", args->split, "split of the data config (train, valid, test); default valid")
       ->excludes(seq);
   app->add_option("--data-cfg", args->data_cfg, "label config (default config/semantic-kitti.yaml)");
   app->add_option("--config", args->metrics_cfg, "metrics options (default config/metrics.yaml)");
-  app->add_option("--min-inst-points", args->min_inst_points, "LSTQ: ground-truth segments need more points")
+  app->add_option("--min-inst-points", args->min_inst_points,
+                  "LSTQ: ground-truth segments need more points (default lstq.min_inst_points of --config)")
       ->check(CLI::NonNegativeNumber);
-  app->add_option("--metrics", args->metrics, "any of lstq,pq,mots");
-  app->add_option("--format", args->format, "text, json or markdown")->check(CLI::IsMember({"text", "json", "markdown"}));
+  app->add_option("--metrics", args->metrics, "comma-separated subset of lstq,pq,mots")
+      ->capture_default_str();
+  app->add_option("--format", args->format, "text, json or markdown")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"text", "json", "markdown"}));
   app->add_option("--output", args->output, "write the report here instead of stdout");
-  return Command{app, [args] { return runEval(*args); }};
+  app->add_option("--progress-every", args->progress_every, "seconds between progress lines on stderr")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  return Command{app, [args] {
+                   // The report may go to stdout, so every log line (main's error line too) goes to stderr.
+                   spdlog::set_default_logger(spdlog::stderr_color_mt("pls4d-eval"));
+                   try {
+                     return runEval(*args);
+                   } catch (const Error&) {
+                     throw;
+                   } catch (const std::exception& e) {
+                     // Filesystem, allocation or library errors: reported like bad input, never a crash.
+                     throw Error(ErrorCode::kIo, "pls4d eval", e.what());
+                   }
+                 }};
 }
 
 }  // namespace pls4d::cli
