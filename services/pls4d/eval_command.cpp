@@ -144,8 +144,8 @@ Command addEvalCommand(CLI::App& parent) {
       "Reads ground truth DATASET/sequences/NN/labels/NNNNNN.label and predictions\n"
       "PREDICTIONS/sequences/NN/predictions/NNNNNN.label (uint32 per point: semantic id | instance id << 16,\n"
       "one file per frame). Logs go to stderr, the report to stdout or --output.\n"
-      "Exit status: 0 scored, 2 bad input (the message names the file or option), 1 usage.\n"
-      "Example: pls4d eval --dataset /data/kitti --predictions out --sequences 08 --format json --output m.json");
+      "Exit status: 0 scored, 2 bad input (the message names the file or option), other non-zero: usage error.\n"
+      "Example: pls4d eval --dataset /data/kitti --predictions out --sequences 08 --format json --output m.json\n");
   app->add_option("--dataset", args->dataset, "SemanticKITTI root (ROOT/sequences/NN/labels)")->required();
   app->add_option("--predictions", args->predictions, "root of ROOT/sequences/NN/predictions/*.label")->required();
   auto* seq = app->add_option("--sequences", args->sequences, "comma-separated sequences, e.g. 08,09 (8 = 08)");
