@@ -3,6 +3,7 @@
 add_library(pls4d_service_common STATIC
   src/logging.cpp
   src/main_loop.cpp
+  src/sample_guard.cpp
   src/options.cpp
   src/shutdown.cpp
   src/stage_timer.cpp)

@@ -1,9 +1,9 @@
 // ego_align: RawScan -> AlignedScan. Poses come from the replayed sequence's poses.txt (the
 // pose source of a SemanticKITTI replay); pls4d::alignment does the work.
-#include <chrono>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
+#include <chrono>
 
 #include "pls4d/alignment/aligner.hpp"
 #include "pls4d/core/error.hpp"
@@ -12,6 +12,7 @@
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/stage_timer.hpp"
 #include "pls4d/transport/environment.hpp"
 #include "pls4d/transport/reader.hpp"
@@ -30,7 +31,8 @@ int main(int argc, char** argv) {
   // Same role as stage_services.yaml's wait_for_readers_s; a flag, so ego_align needs no
   // pipeline (libtorch) dependency for one number.
   double wait_s = 10.0;
-  app.add_option("--wait-for-readers-s", wait_s, "wait this long for a pls4d/aligned_scan reader before the first write")
+  app.add_option("--wait-for-readers-s", wait_s,
+                 "wait this long for a pls4d/aligned_scan reader before the first write")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
@@ -48,34 +50,37 @@ int main(int argc, char** argv) {
     transport::Topic<transport::AlignedScan> out_topic(participant, config.topic("aligned_scan").name);
     transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
     transport::Reader<transport::RawScan> scans(in_topic, config.topicProfile("raw_scan"), common.sensor_id);
-    transport::Writer<transport::AlignedScan> aligned(out_topic, config.topicProfile("aligned_scan"),
-                                                      common.sensor_id);
+    transport::Writer<transport::AlignedScan> aligned(out_topic, config.topicProfile("aligned_scan"), common.sensor_id);
     transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
                                                       common.sensor_id);
     transport::WaitSet waitset(participant);
     waitset.attach(scans);
     service::StageTimer timer("ego_align");
+    service::SampleGuard guard("ego_align");
     bool first = true;
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
     return service::runMainLoop(shutdown, waitset, [&] {
       for (auto& scan : scans.take(4)) {
-        timer.received();
-        const FrameId id{scan.header.sequence, scan.header.frame};
-        const auto result = aligner.align(id, scan.cloud, poses, static_cast<double>(scan.header.sensor_stamp_ns) * 1e-9);
-        transport::AlignedScan out;
-        out.header = std::move(scan.header);
-        out.cloud = result.world_points;
-        out.cloud.time() = scan.cloud.time();
-        out.sensor_z = result.sensor_z;
-        out.pose = result.pose;
-        out.origin = result.origin;
-        const auto timing = timer.finish(out.header);
-        // Discovery is asynchronous: a scan written before the sampler matched would be lost.
-        if (first && !aligned.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(wait_s * 1000))))
-          spdlog::warn("no reader on {} yet: publishing anyway", aligned.topicName());
-        first = false;
-        aligned.write(out);
-        if (common.publish_timing) timings.write(timing);
+        guard.run(scans.topicName(), scan.header.sequence, scan.header.frame, [&] {
+          timer.received();
+          const FrameId id{scan.header.sequence, scan.header.frame};
+          const auto result =
+              aligner.align(id, scan.cloud, poses, static_cast<double>(scan.header.sensor_stamp_ns) * 1e-9);
+          transport::AlignedScan out;
+          out.header = std::move(scan.header);
+          out.cloud = result.world_points;
+          out.cloud.time() = scan.cloud.time();
+          out.sensor_z = result.sensor_z;
+          out.pose = result.pose;
+          out.origin = result.origin;
+          const auto timing = timer.finish(out.header);
+          // Discovery is asynchronous: a scan written before the sampler matched would be lost.
+          if (first && !aligned.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(wait_s * 1000))))
+            spdlog::warn("no reader on {} yet: publishing anyway", aligned.topicName());
+          first = false;
+          aligned.write(out);
+          if (common.publish_timing) timings.write(timing);
+        });
       }
       return true;
     });

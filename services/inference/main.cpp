@@ -1,12 +1,11 @@
 // inference: Volume4D -> NetworkOutput through pipeline::CreateInferenceBackend (the network,
 // or the oracle, which reads the volume points' ground truth from pls4d/ground_truth).
-#include <deque>
-#include <map>
-
 #include <malloc.h>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
+#include <deque>
+#include <map>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -14,6 +13,7 @@
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
   service::addCommonOptions(app, cli);
   std::string pipeline_file = configPath("pipeline.yaml"), stage_file = configPath("stage_services.yaml");
   std::string backend, checkpoint;
-  app.add_option("--pipeline-config", pipeline_file, "pipeline YAML (backend, checkpoint, threads)")->capture_default_str();
+  app.add_option("--pipeline-config", pipeline_file, "pipeline YAML (backend, checkpoint, threads)")
+      ->capture_default_str();
   app.add_option("--stage-config", stage_file, "stage services YAML")->capture_default_str();
   app.add_option("--backend", backend, "override the config's backend: network | oracle");
   app.add_option("--checkpoint", checkpoint, "override the config's model checkpoint");
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
     waitset.attach(volumes);
     if (truth) waitset.attach(*truth);
     service::StageTimer timer("inference");
+    service::SampleGuard guard("inference");
     std::map<FrameIndex, std::vector<std::uint32_t>> gt;  // ground truth of the current sequence
     SequenceId gt_sequence;
     std::deque<std::pair<transport::Volume4D, Clock::time_point>> pending;
@@ -107,31 +109,37 @@ int main(int argc, char** argv) {
           }
           for (auto& v : volumes.take(4)) pending.emplace_back(std::move(v), Clock::now());
           while (!pending.empty()) {
-            const auto& [msg, arrived] = pending.front();
-            volume::Volume volume = service::toVolume(msg);
-            if (oracle && (msg.header.sequence != gt_sequence || !fillLabels(volume, gt))) {
-              if (Clock::now() - arrived < std::chrono::milliseconds(stage_options.ground_truth_timeout_ms)) break;
-              throw Error(ErrorCode::kMismatch, "pls4d/ground_truth",
-                          "oracle backend: no ground truth for the volume of frame " +
-                              std::to_string(msg.header.frame) + " after " +
-                              std::to_string(stage_options.ground_truth_timeout_ms) + " ms");
+            try {
+              const auto& [msg, arrived] = pending.front();
+              volume::Volume volume = service::toVolume(msg);
+              if (oracle && (msg.header.sequence != gt_sequence || !fillLabels(volume, gt))) {
+                if (Clock::now() - arrived < std::chrono::milliseconds(stage_options.ground_truth_timeout_ms)) break;
+                throw Error(ErrorCode::kMismatch, "pls4d/ground_truth",
+                            "oracle backend: no ground truth for the volume of frame " +
+                                std::to_string(msg.header.frame) + " after " +
+                                std::to_string(stage_options.ground_truth_timeout_ms) + " ms");
+              }
+              timer.received();
+              const model::NetworkOutput result = model->infer(volume);
+              auto out = service::toOutputMessage(volume, result, msg.header);
+              const auto timing = timer.finish(out.header);
+              if (first && !outputs.waitForReaders(1, std::chrono::milliseconds(
+                                                          static_cast<long>(stage_options.wait_for_readers_s * 1000))))
+                spdlog::warn("no reader on {} yet: publishing anyway", outputs.topicName());
+              first = false;
+              outputs.write(out);
+              payload += service::payloadBytes(out);
+              if (common.publish_timing) timings.write(timing);
+              ++done;
+              // Past scans stay in later windows for tau - 1 frames; older ground truth is dropped.
+              const FrameIndex f = msg.header.frame;
+              while (!gt.empty() && gt.begin()->first + 16 < f) gt.erase(gt.begin());
+              pending.pop_front();
+            } catch (const Error& e) {  // a bad volume is dropped; the service goes on
+              guard.drop(volumes.topicName(), pending.front().first.header.sequence, pending.front().first.header.frame,
+                         e);
+              pending.pop_front();
             }
-            timer.received();
-            const model::NetworkOutput result = model->infer(volume);
-            auto out = service::toOutputMessage(volume, result, msg.header);
-            const auto timing = timer.finish(out.header);
-            if (first && !outputs.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(
-                                                      stage_options.wait_for_readers_s * 1000))))
-              spdlog::warn("no reader on {} yet: publishing anyway", outputs.topicName());
-            first = false;
-            outputs.write(out);
-            payload += service::payloadBytes(out);
-            if (common.publish_timing) timings.write(timing);
-            ++done;
-            // Past scans stay in later windows for tau - 1 frames; older ground truth is dropped.
-            const FrameIndex f = msg.header.frame;
-            while (!gt.empty() && gt.begin()->first + 16 < f) gt.erase(gt.begin());
-            pending.pop_front();
           }
           return true;
         },

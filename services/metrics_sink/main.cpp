@@ -2,12 +2,12 @@
 // (running LSTQ etc. on pls4d/metrics), gathers per-stage latency from the stage traces, writes
 // a report (JSON + table) at the end of each sequence and, with --out, the predictions in the
 // SemanticKITTI layout (kitti::writePrediction), as `pls4d run` does.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <map>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -18,6 +18,7 @@
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_timer.hpp"
 #include "pls4d/transport/environment.hpp"
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
     transport::Topic<transport::GroundTruthLabels> gt_topic(participant, config.topic("ground_truth").name);
     transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
     transport::Topic<transport::MetricsReport> report_topic(participant, config.topic("metrics").name);
-    transport::Reader<transport::LabelledScan> scans(scan_topic, config.topicProfile("labelled_scan"), common.sensor_id);
+    transport::Reader<transport::LabelledScan> scans(scan_topic, config.topicProfile("labelled_scan"),
+                                                     common.sensor_id);
     transport::Reader<transport::GroundTruthLabels> truth(gt_topic, config.topicProfile("ground_truth"),
                                                           common.sensor_id);
     transport::Reader<transport::StageTiming> stage_timings(timing_topic, config.topicProfile("stage_timing"),
@@ -131,8 +133,8 @@ int main(int argc, char** argv) {
       const auto summary = s.evaluator->summary();
       nlohmann::json j = {{"sensor", common.sensor_id}, {"sequence", s.id}, {"timing", s.latency.toJson()}};
       if (summary.frames > 0) j["metrics"] = metrics::toJson(summary);
-      const std::string text = (summary.frames > 0 ? metrics::formatText(summary) : std::string()) +
-                               s.latency.formatTable();
+      const std::string text =
+          (summary.frames > 0 ? metrics::formatText(summary) : std::string()) + s.latency.formatTable();
       const auto base = std::filesystem::path(report_dir) / ("sequence_" + s.id);
       std::ofstream(base.string() + ".json") << j.dump(2) << "\n";
       std::ofstream(base.string() + ".txt") << text;
@@ -141,31 +143,37 @@ int main(int argc, char** argv) {
       spdlog::info("sequence {}: report in {}.json", s.id, base.string());
     };
     SequenceId current;
+    service::SampleGuard guard("metrics_sink");
     spdlog::info("ready: sensor {}, predictions {}", common.sensor_id, out_root.empty() ? "not written" : out_root);
 
-    int rc = service::runMainLoop(shutdown, waitset, [&] {
-      for (auto& g : truth.take(16)) {
-        auto& s = state(g.header.sequence);
-        s.gt[g.header.frame] = std::move(g.labels);
-        evaluateReady(s);
-      }
-      for (auto& t : stage_timings.take(64))
-        if (t.stage == "volume_sampler.feedback_late") state(t.header.sequence).latency.countLate();
-      for (auto& msg : scans.take(8)) {
-        const auto now = service::nowNs();
-        if (!current.empty() && msg.header.sequence != current) writeReport(state(current));  // sequence ended
-        current = msg.header.sequence;
-        auto& s = state(current);
-        s.latency.add(msg.header, now);
-        auto raw = service::toRawLabels(msg, labels);
-        if (!out_root.empty()) kitti::writePrediction(out_root, current, msg.header.frame, raw);
-        s.pred[msg.header.frame] = std::move(raw);
-        last_header = msg.header;
-        evaluateReady(s);
-        ++received;
-      }
-      return expect_frames == 0 || received < expect_frames;
-    }, std::chrono::milliseconds(100));
+    int rc = service::runMainLoop(
+        shutdown, waitset,
+        [&] {
+          for (auto& g : truth.take(16)) {
+            auto& s = state(g.header.sequence);
+            s.gt[g.header.frame] = std::move(g.labels);
+            evaluateReady(s);
+          }
+          for (auto& t : stage_timings.take(64))
+            if (t.stage == "volume_sampler.feedback_late") state(t.header.sequence).latency.countLate();
+          for (auto& msg : scans.take(8)) {
+            guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
+              const auto now = service::nowNs();
+              if (!current.empty() && msg.header.sequence != current) writeReport(state(current));  // sequence ended
+              current = msg.header.sequence;
+              auto& s = state(current);
+              s.latency.add(msg.header, now);
+              auto raw = service::toRawLabels(msg, labels);
+              if (!out_root.empty()) kitti::writePrediction(out_root, current, msg.header.frame, raw);
+              s.pred[msg.header.frame] = std::move(raw);
+              last_header = msg.header;
+              evaluateReady(s);
+            });
+            ++received;  // a dropped scan still counts as seen, so the sink still ends
+          }
+          return expect_frames == 0 || received < expect_frames;
+        },
+        std::chrono::milliseconds(100));
     if (!current.empty()) writeReport(state(current));
     spdlog::info("processed {} frames", received);
     return rc;

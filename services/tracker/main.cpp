@@ -1,8 +1,9 @@
 // tracker: NetworkOutput -> LabelledScan through pipeline::TrackStage (4D clustering and
 // persistent ids; `tracking.tracker` in the tracking YAML swaps in the Kalman baseline). The
 // LabelledScan is both the result and the sampler's feedback (objectness, class per raw point).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -11,6 +12,7 @@
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -55,27 +57,30 @@ int main(int argc, char** argv) {
     transport::WaitSet waitset(participant);
     waitset.attach(inputs);
     service::StageTimer timer("tracker");
+    service::SampleGuard guard("tracker");
     std::size_t done = 0, payload = 0;
     bool first = true;
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
 
     const int rc = service::runMainLoop(shutdown, waitset, [&] {
       for (auto& msg : inputs.take(4)) {
-        timer.received();
-        const volume::Volume volume = service::toVolume(msg);
-        const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
-        const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
-        auto out = service::toLabelledMessage(result, std::move(msg.header));
-        const auto timing = timer.finish(out.header);
-        // Two readers: the sampler (feedback) and the metrics sink.
-        if (first && !scans.waitForReaders(
-                         2, std::chrono::milliseconds(static_cast<long>(stage_options.wait_for_readers_s * 1000))))
-          spdlog::warn("fewer than 2 readers on {}: publishing anyway", scans.topicName());
-        first = false;
-        scans.write(out);
-        payload += service::payloadBytes(out);
-        if (common.publish_timing) timings.write(timing);
-        ++done;
+        guard.run(in_topic.name(), msg.header.sequence, msg.header.frame, [&] {
+          timer.received();
+          const volume::Volume volume = service::toVolume(msg);
+          const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
+          const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
+          auto out = service::toLabelledMessage(result, std::move(msg.header));
+          const auto timing = timer.finish(out.header);
+          // Two readers: the sampler (feedback) and the metrics sink.
+          if (first && !scans.waitForReaders(
+                           2, std::chrono::milliseconds(static_cast<long>(stage_options.wait_for_readers_s * 1000))))
+            spdlog::warn("fewer than 2 readers on {}: publishing anyway", scans.topicName());
+          first = false;
+          scans.write(out);
+          payload += service::payloadBytes(out);
+          if (common.publish_timing) timings.write(timing);
+          ++done;
+        });
       }
       return true;
     });

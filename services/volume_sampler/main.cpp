@@ -2,12 +2,12 @@
 // predictions (pls4d/labelled_scan). A scan is held until the predictions of the past scans of
 // its window are in, at most feedback_timeout_ms; then VolumeStage cuts the window (see
 // services/README.md, "The feedback loop").
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <deque>
 #include <set>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -16,6 +16,7 @@
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
     transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
     transport::Reader<transport::AlignedScan> scans(in_topic, config.topicProfile("aligned_scan"), common.sensor_id);
     transport::Reader<transport::LabelledScan> feedback(fb_topic, config.topicProfile("labelled_scan"),
-                                                       common.sensor_id);
+                                                        common.sensor_id);
     transport::Writer<transport::Volume4D> volumes(out_topic, config.topicProfile("volume"), common.sensor_id);
     transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
                                                       common.sensor_id);
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
     waitset.attach(scans);
     waitset.attach(feedback);
     service::StageTimer timer("volume_sampler");
+    service::SampleGuard guard("volume_sampler");
     std::deque<std::pair<transport::AlignedScan, Clock::time_point>> pending;
     std::set<FrameIndex> awaiting;  // frames sent on whose predictions the next volumes depend
     SequenceId awaiting_sequence;
@@ -80,51 +82,57 @@ int main(int argc, char** argv) {
           }
           for (auto& s : scans.take(8)) pending.emplace_back(std::move(s), Clock::now());
           while (!pending.empty()) {
-            const auto& [msg, arrived] = pending.front();
-            const FrameIndex f = msg.header.frame;
-            std::size_t missing = 0;
-            if (msg.header.sequence == awaiting_sequence)
-              for (FrameIndex a : awaiting) missing += (a < f && f - a < tau) ? 1 : 0;
-            const auto waited = Clock::now() - arrived;
-            if (missing > 0 && waited < timeout) break;  // wait for the feedback (or the timeout)
-            timer.received();
-            if (missing > 0) {
-              ++late;
-              spdlog::warn("frame {}: predictions of {} past scan(s) not in after {} ms: window cut", f, missing,
-                           timeout.count());
-              transport::StageTiming t;
-              t.header = msg.header;
-              t.stage = "volume_sampler.feedback_late";
-              t.processing_ms = std::chrono::duration<double, std::milli>(waited).count();
-              timings.write(t);
+            try {
+              const auto& [msg, arrived] = pending.front();
+              const FrameIndex f = msg.header.frame;
+              std::size_t missing = 0;
+              if (msg.header.sequence == awaiting_sequence)
+                for (FrameIndex a : awaiting) missing += (a < f && f - a < tau) ? 1 : 0;
+              const auto waited = Clock::now() - arrived;
+              if (missing > 0 && waited < timeout) break;  // wait for the feedback (or the timeout)
+              timer.received();
+              if (missing > 0) {
+                ++late;
+                spdlog::warn("frame {}: predictions of {} past scan(s) not in after {} ms: window cut", f, missing,
+                             timeout.count());
+                transport::StageTiming t;
+                t.header = msg.header;
+                t.stage = "volume_sampler.feedback_late";
+                t.processing_ms = std::chrono::duration<double, std::milli>(waited).count();
+                timings.write(t);
+              }
+              const volume::Volume volume = stage.build(service::toAlignedScan(msg));
+              if (msg.header.sequence != awaiting_sequence) awaiting.clear();
+              awaiting_sequence = msg.header.sequence;
+              awaiting.insert(f);
+              while (!awaiting.empty() && *awaiting.begin() + tau <= f) awaiting.erase(awaiting.begin());
+              auto out = service::toVolumeMessage(volume, msg.header);
+              const auto timing = timer.finish(out.header);
+              if (first && !volumes.waitForReaders(1, std::chrono::milliseconds(
+                                                          static_cast<long>(stage_options.wait_for_readers_s * 1000))))
+                spdlog::warn("no reader on {} yet: publishing anyway", volumes.topicName());
+              first = false;
+              volumes.write(out);
+              payload += service::payloadBytes(out);
+              volume_points += volume.size();
+              if (common.publish_timing) timings.write(timing);
+              ++built;
+              spdlog::debug("frame {}: volume of {} scans, {} points", f, out.num_scans, volume.size());
+              pending.pop_front();
+              // The next scan's wait starts when it reaches the head: a burst queued behind a slow
+              // frame must not time out for the time it spent queued.
+              if (!pending.empty()) pending.front().second = std::max(pending.front().second, Clock::now());
+            } catch (const Error& e) {  // a bad scan is dropped; the service goes on
+              guard.drop(scans.topicName(), pending.front().first.header.sequence, pending.front().first.header.frame,
+                         e);
+              pending.pop_front();
             }
-            const volume::Volume volume = stage.build(service::toAlignedScan(msg));
-            if (msg.header.sequence != awaiting_sequence) awaiting.clear();
-            awaiting_sequence = msg.header.sequence;
-            awaiting.insert(f);
-            while (!awaiting.empty() && *awaiting.begin() + tau <= f) awaiting.erase(awaiting.begin());
-            auto out = service::toVolumeMessage(volume, msg.header);
-            const auto timing = timer.finish(out.header);
-            if (first && !volumes.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(
-                                                      stage_options.wait_for_readers_s * 1000))))
-              spdlog::warn("no reader on {} yet: publishing anyway", volumes.topicName());
-            first = false;
-            volumes.write(out);
-            payload += service::payloadBytes(out);
-            volume_points += volume.size();
-            if (common.publish_timing) timings.write(timing);
-            ++built;
-            spdlog::debug("frame {}: volume of {} scans, {} points", f, out.num_scans, volume.size());
-            pending.pop_front();
-            // The next scan's wait starts when it reaches the head: a burst queued behind a slow
-            // frame must not time out for the time it spent queued.
-            if (!pending.empty()) pending.front().second = std::max(pending.front().second, Clock::now());
           }
           return true;
         },
         std::chrono::milliseconds(std::clamp<long>(stage_options.feedback_timeout_ms / 4, 1, 50)));
-    spdlog::info("processed {} frames ({} with late feedback); mean volume {} points, {} bytes published per frame", built,
-                 late, built ? volume_points / built : 0, built ? payload / built : 0);
+    spdlog::info("processed {} frames ({} with late feedback); mean volume {} points, {} bytes published per frame",
+                 built, late, built ? volume_points / built : 0, built ? payload / built : 0);
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

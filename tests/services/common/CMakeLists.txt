@@ -1,5 +1,5 @@
 pls4d_add_test(service_common_test LABEL unit
-  SOURCES options_test.cpp stage_timer_test.cpp shutdown_test.cpp
+  SOURCES options_test.cpp stage_timer_test.cpp shutdown_test.cpp sample_guard_test.cpp
   LIBS pls4d::service_common)
 
 # The main loop needs DDS: loopback config only, test domain 17.
