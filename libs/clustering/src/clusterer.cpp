@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <memory>
 #include <limits>
 #include <utility>
 
@@ -34,13 +35,37 @@ struct CandidateCloud {
   }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CandidateCloud>, CandidateCloud, 3,
-                                                   std::uint32_t>;
+// One spatial block of the reordered candidates: a view of their contiguous xyz.
+struct BlockCloud {
+  const float* xyz = nullptr;
+  std::size_t size = 0;
+  std::array<float, 3> low{}, high{};
+  std::size_t kdtree_get_point_count() const { return size; }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return xyz[3 * i + dim]; }
+  template <class Bbox>
+  bool kdtree_get_bbox(Bbox& bbox) const {
+    for (std::size_t k = 0; k < 3; ++k) {
+      bbox[k].low = low[k];
+      bbox[k].high = high[k];
+    }
+    return true;
+  }
+};
 
-// Large leaves: the tree is built once per volume over ~20-30k candidates but queried only once
-// per seed (~50-100 times), so fewer levels to build outweigh longer leaf scans. Measured on
-// the bench volume (median thread CPU, build + queries): 4.5 ms at 64, 3.3 at 256, 2.9 at 1024
-// with queries growing; 256 keeps the queries as cheap as at 64.
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, BlockCloud>, BlockCloud, 3, std::uint32_t>;
+
+// A nanoflann tree per block: the Morton counting sort already did the top levels of the split
+// (4 x 4 blocks), which nanoflann would otherwise do with several passes over all points each.
+struct Block {
+  BlockCloud cloud;
+  std::uint32_t begin = 0;  // first reordered candidate of the block
+  std::unique_ptr<KdTree> tree;
+};
+
+// Large leaves: the trees are built once per volume over ~20-30k candidates but queried only
+// once per seed (~50-100 times), so fewer levels to build outweigh longer leaf scans (bench
+// volume, median thread CPU of the whole clustering: 32 -> 6.2, 64 -> 5.8, 256 -> 5.2,
+// 512 -> 5.6 ms, noisy on the shared machine).
 constexpr std::size_t kLeafSize = 256;
 
 // Seed order as one sortable integer: descending objectness, then ascending candidate index
@@ -73,7 +98,14 @@ void prefetchRow(const ClusterInput& in, std::size_t i) {
 // Candidates in Morton order of a 64 x 64 grid over their x-y bounding box (counting sort, two
 // passes): the tree build then splits mostly contiguous runs (predictable branches, local
 // memory), and the points of one gate lie close together. Returns each candidate's new place.
-std::vector<std::uint32_t> spatialOrder(const CandidateCloud& cloud) {
+struct SpatialOrder {
+  std::vector<std::uint32_t> slot;         // old compact index -> new
+  std::vector<std::uint32_t> block_begin;  // kBlocks + 1 offsets into the new order
+};
+constexpr std::uint32_t kBlockShift = 8;  // Morton code >> 8: 4 x 4 blocks of 16 x 16 cells
+constexpr std::uint32_t kBlocks = 16;
+
+SpatialOrder spatialOrder(const CandidateCloud& cloud) {
   constexpr int kBits = 6;
   constexpr std::uint32_t kCells = 1u << kBits;
   const std::size_t n = cloud.kdtree_get_point_count();
@@ -101,8 +133,11 @@ std::vector<std::uint32_t> spatialOrder(const CandidateCloud& cloud) {
     ++start[code[c] + 1];
   }
   for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  SpatialOrder order;
+  for (std::uint32_t b = 0; b <= kBlocks; ++b) order.block_begin.push_back(start[b << kBlockShift]);
   for (std::size_t c = 0; c < n; ++c) code[c] = start[code[c]]++;
-  return code;
+  order.slot = std::move(code);
+  return order;
 }
 
 }  // namespace
@@ -146,7 +181,8 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
   // Reorder the candidates spatially before building the tree; seed keys keep the volume order
   // for ties and are mapped through `slot`. Results do not depend on the order (the hit set is
   // exact; members are decided against the pool before any leaves it).
-  const std::vector<std::uint32_t> slot = spatialOrder(cloud);  // old compact index -> new
+  const SpatialOrder order = spatialOrder(cloud);
+  const std::vector<std::uint32_t>& slot = order.slot;
   {
     std::vector<std::uint32_t> sorted(cand.size());
     std::vector<float> xyz(cloud.xyz.size());
@@ -158,11 +194,29 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
     cloud.xyz.swap(xyz);
   }
 
-  KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
-  tree.buildIndex();
+  std::vector<Block> blocks;
+  blocks.reserve(kBlocks);  // never reallocated: each tree refers to its block's cloud
+  for (std::uint32_t b = 0; b < kBlocks; ++b) {
+    const std::uint32_t begin = order.block_begin[b], end = order.block_begin[b + 1];
+    if (begin == end) continue;
+    Block block;
+    block.begin = begin;
+    block.cloud.xyz = &cloud.xyz[3 * static_cast<std::size_t>(begin)];
+    block.cloud.size = end - begin;
+    block.cloud.low.fill(std::numeric_limits<float>::infinity());
+    block.cloud.high.fill(-std::numeric_limits<float>::infinity());
+    for (std::size_t c = 0; c < block.cloud.size; ++c)
+      for (std::size_t k = 0; k < 3; ++k) {
+        block.cloud.low[k] = std::min(block.cloud.low[k], block.cloud.xyz[3 * c + k]);
+        block.cloud.high[k] = std::max(block.cloud.high[k], block.cloud.xyz[3 * c + k]);
+      }
+    blocks.push_back(std::move(block));
+    // Built (by the constructor, once) after the move: the tree keeps a reference to its cloud.
+    blocks.back().tree = std::make_unique<KdTree>(3, blocks.back().cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+  }
 
   std::vector<std::uint8_t> taken(cand.size(), 0);
-  std::vector<std::pair<std::uint32_t, float>> hits;
+  std::vector<std::pair<std::uint32_t, float>> hits, block_hits;
   std::vector<std::uint32_t> members;
   const float gate2 = options_.gate_radius_m * options_.gate_radius_m;  // nanoflann takes r^2 for L2
   nanoflann::SearchParams params(32, 0.0f, false);
@@ -176,7 +230,18 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
     ++result.seeds_tried;
     const SeedGaussian gaussian(in, options_, seed);
     hits.clear();
-    tree.radiusSearch(&cloud.xyz[3 * s], gate2, hits, params);
+    const float* q = &cloud.xyz[3 * static_cast<std::size_t>(s)];
+    for (const Block& block : blocks) {
+      // Skip blocks whose box lies at or beyond the gate: none of their points could be hits.
+      float box2 = 0.0f;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const float gap = std::max({block.cloud.low[k] - q[k], 0.0f, q[k] - block.cloud.high[k]});
+        box2 += gap * gap;
+      }
+      if (!(box2 < gate2)) continue;
+      block.tree->radiusSearch(q, gate2, block_hits, params);
+      for (const auto& hit : block_hits) hits.emplace_back(hit.first + block.begin, hit.second);
+    }
     members.clear();
     members.push_back(s);
     result.evaluations += hits.size();
