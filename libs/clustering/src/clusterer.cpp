@@ -64,8 +64,8 @@ struct Block {
 
 // Large leaves: the trees are built once per volume over ~20-30k candidates but queried only
 // once per seed (~50-100 times), so fewer levels to build outweigh longer leaf scans (bench
-// volume, median thread CPU of the whole clustering: 32 -> 6.2, 64 -> 5.8, 256 -> 5.2,
-// 512 -> 5.6 ms, noisy on the shared machine).
+// volume, whole clustering, thread CPU, mean of two medians: 32 -> 6.3, 64 -> 5.8, 128 -> 6.4,
+// 256 -> 5.2, 512 -> 5.6 ms; noisy on the shared machine).
 constexpr std::size_t kLeafSize = 256;
 
 // Seed order as one sortable integer: descending objectness, then ascending candidate index
