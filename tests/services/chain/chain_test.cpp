@@ -70,11 +70,15 @@ class ChainTest : public ::testing::Test {
                (config_ / "pipeline.yaml").string() + " " + extra + " > " + out.string() + ".log 2>&1");
   }
 
+  // Each test has its own DDS domain (and a per-process partition), so tests that ctest runs in
+  // parallel, or other suites on the shared test domain 17, never see each other's samples or
+  // slow each other's discovery. `exec setpriv --pdeathsig` ties the launch to this process:
+  // if the test dies (timeout, crash), launch gets SIGTERM and stops its services.
   std::string launchCommand(const std::string& sequence, const fs::path& out, const std::string& sensor,
-                            const std::string& extra = "--backend oracle") {
-    return std::string(PLS4D_SOURCE_DIR) + "/scripts/launch --dataset " + dataset_.string() + " --sequence " +
+                            int domain, const std::string& extra = "--backend oracle") {
+    return "exec setpriv --pdeathsig TERM " + std::string(PLS4D_SOURCE_DIR) + "/scripts/launch --dataset " + dataset_.string() + " --sequence " +
            sequence + " --out " + out.string() + " --build " + bin_.string() + " --config-dir " + config_.string() +
-           " --sensor " + sensor + "_" + std::to_string(getpid()) + " --domain 17 --rate 0 " + extra + " > " +
+           " --sensor " + sensor + "_" + std::to_string(getpid()) + " --domain " + std::to_string(domain) + " --rate 0 " + extra + " > " +
            out.string() + ".log 2>&1";
   }
 
@@ -111,7 +115,7 @@ class ChainTest : public ::testing::Test {
 TEST_F(ChainTest, SixServicesGiveBitIdenticalPredictionsToTheAllInOneRunner) {
   synth(1);
   ASSERT_EQ(runner(tmp_.path() / "run"), 0) << readFile(tmp_.path() / "run.log");
-  ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "chain")), 0)
+  ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "chain", 61)), 0)
       << readFile(tmp_.path() / "services.log");
   expectIdentical(tmp_.path() / "run", tmp_.path() / "services", "00");
   EXPECT_TRUE(hasInstances(tmp_.path() / "services", "00")) << "no instance in any frame: a vacuous comparison";
@@ -122,7 +126,7 @@ TEST_F(ChainTest, KalmanTrackerIsAConfigurationChangeAndProducesLabels) {
   synth(1);
   replaceInFile(config_ / "tracking.yaml", "tracker: *association", "tracker: kalman");
   ASSERT_EQ(runner(tmp_.path() / "run"), 0) << readFile(tmp_.path() / "run.log");
-  ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "kalman")), 0)
+  ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "kalman", 62)), 0)
       << readFile(tmp_.path() / "services.log");
   EXPECT_NE(readFile(tmp_.path() / "services" / "logs" / "tracker.log").find("tracker kalman"), std::string::npos);
   expectIdentical(tmp_.path() / "run", tmp_.path() / "services", "00");
@@ -131,16 +135,19 @@ TEST_F(ChainTest, KalmanTrackerIsAConfigurationChangeAndProducesLabels) {
 
 TEST_F(ChainTest, TwoSensorsAreEachServedByTheirOwnWorkers) {
   synth(2);
-  ASSERT_EQ(runner(tmp_.path() / "run"), 0) << readFile(tmp_.path() / "run.log");
+  // One runner per stream: a runner given both sequences carries tracker state (the id
+  // allocator) from 00 into 01, while sensor b's chain only ever sees 01.
+  ASSERT_EQ(runner(tmp_.path() / "run_a", "--backend oracle --sequences 00"), 0) << readFile(tmp_.path() / "run_a.log");
+  ASSERT_EQ(runner(tmp_.path() / "run_b", "--backend oracle --sequences 01"), 0) << readFile(tmp_.path() / "run_b.log");
   int rc_a = -1, rc_b = -1;
-  std::thread a([&] { rc_a = run(launchCommand("00", tmp_.path() / "a", "sensor_a")); });
-  std::thread b([&] { rc_b = run(launchCommand("01", tmp_.path() / "b", "sensor_b")); });
+  std::thread a([&] { rc_a = run(launchCommand("00", tmp_.path() / "a", "sensor_a", 63)); });
+  std::thread b([&] { rc_b = run(launchCommand("01", tmp_.path() / "b", "sensor_b", 63)); });
   a.join();
   b.join();
   ASSERT_EQ(rc_a, 0) << readFile(tmp_.path() / "a.log");
   ASSERT_EQ(rc_b, 0) << readFile(tmp_.path() / "b.log");
-  expectIdentical(tmp_.path() / "run", tmp_.path() / "a", "00");
-  expectIdentical(tmp_.path() / "run", tmp_.path() / "b", "01");
+  expectIdentical(tmp_.path() / "run_a", tmp_.path() / "a", "00");
+  expectIdentical(tmp_.path() / "run_b", tmp_.path() / "b", "01");
   EXPECT_FALSE(fs::exists(tmp_.path() / "a" / "sequences" / "01")) << "sensor a's sink saw sensor b's stream";
   EXPECT_FALSE(fs::exists(tmp_.path() / "b" / "sequences" / "00")) << "sensor b's sink saw sensor a's stream";
   const std::string each = "processed " + std::to_string(kFrames) + " frames";
@@ -165,7 +172,7 @@ TEST_F(ChainTest, NetworkBackendGivesBitIdenticalPredictionsToo) {
   }
   const std::string backend = "--backend network --checkpoint " + checkpoint;
   ASSERT_EQ(runner(tmp_.path() / "run", backend), 0) << readFile(tmp_.path() / "run.log");
-  ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "network", backend)), 0)
+  ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "network", 64, backend)), 0)
       << readFile(tmp_.path() / "services.log");
   expectIdentical(tmp_.path() / "run", tmp_.path() / "services", "00");
 }

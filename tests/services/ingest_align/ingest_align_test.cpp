@@ -66,7 +66,7 @@ TEST(IngestAlignTest, RealSequenceArrivesAlignedFrameByFrame) {
   ASSERT_TRUE(align.started());
   ASSERT_TRUE(reader.waitForWriters(1, std::chrono::seconds(20)));
   std::vector<std::string> ingest_args = {(bin / "scan_ingest" / "scan_ingest").string(), dir.string(), "--rate",
-                                          "0"};
+                                          "0", "--ground-truth-readers", "0"};
   ingest_args.insert(ingest_args.end(), common.begin(), common.end());
   Child ingest(ingest_args);
   ASSERT_TRUE(ingest.started());

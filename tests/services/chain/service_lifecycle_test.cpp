@@ -1,0 +1,98 @@
+// Every service binary answers --help, and a running one exits with status 0 soon after SIGTERM
+// (the launch script and container runtimes stop services that way).
+#include <unistd.h>
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/core/paths.hpp"
+#include "pls4d/testing/test_paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pls4d {
+namespace {
+
+constexpr int kDomain = 65;  // own domain: no other suite's participants
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class ServiceLifecycleTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  // ego_align and scan_ingest need a sequence folder: two synthetic frames.
+  void synth() {
+    const auto pls4d = testing::binaryDir() / "services" / "pls4d" / "pls4d";
+    ASSERT_EQ(run(pls4d.string() + " synth --out " + (tmp_.path() / "data").string() + " --sequences 1 --frames 2 > " +
+                  (tmp_.path() / "synth.log").string() + " 2>&1"),
+              0)
+        << readFile(tmp_.path() / "synth.log");
+  }
+
+  std::string binary() const {
+    return (testing::binaryDir() / "services" / GetParam() / GetParam()).string();
+  }
+  // Arguments that start the service for real (it then waits for data).
+  std::string arguments() const {
+    const std::string name = GetParam();
+    const std::string common = " --domain " + std::to_string(kDomain) + " --sensor lifecycle_" +
+                               std::to_string(getpid()) + "_" + name;
+    const std::string seq = (tmp_.path() / "data" / "sequences" / "00").string();
+    if (name == "scan_ingest") return seq + common + " --rate 0";  // waits for its readers
+    if (name == "ego_align") return seq + common;
+    if (name == "inference") return common + " --backend oracle";
+    if (name == "metrics_sink") return common + " --out " + (tmp_.path() / ("out_" + name)).string();
+    return common;
+  }
+
+  testing::TempDir tmp_{"pls4d-lifecycle"};
+};
+
+TEST_P(ServiceLifecycleTest, AnswersHelp) {
+  const auto log = tmp_.path() / (std::string(GetParam()) + "_help.log");
+  ASSERT_EQ(run(binary() + " --help > " + log.string() + " 2>&1"), 0) << readFile(log);
+  EXPECT_NE(readFile(log).find("--domain"), std::string::npos) << readFile(log);
+}
+
+TEST_P(ServiceLifecycleTest, ExitsCleanlyOnSigterm) {
+  const std::string name = GetParam();
+  if (name == "scan_ingest" || name == "ego_align") {
+    ASSERT_NO_FATAL_FAILURE(synth());
+  }
+  const auto log = tmp_.path() / (std::string(GetParam()) + ".log");
+  // Start, wait until the service has set up DDS (its first log line after the participant;
+  // scan_ingest logs nothing while it waits for readers: 5 s at most), SIGTERM it and report its
+  // exit status; a service still running 10 s after SIGTERM is killed (status 124): a failure.
+  const std::string script =
+      "timeout -s KILL 30 bash -c '" + binary() + " " + arguments() + " > " + log.string() +
+      " 2>&1 & pid=$!; for i in $(seq 50); do grep -q \"ready\\|aligning\" " + log.string() +
+      " && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done; sleep 0.3; kill -TERM $pid; "
+      "timeout 10 tail --pid=$pid -f /dev/null || { kill -KILL $pid; exit 124; }; wait $pid'";
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(run(script), 0) << readFile(log);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(25));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllServices, ServiceLifecycleTest,
+                         ::testing::Values("scan_ingest", "ego_align", "volume_sampler", "inference", "tracker",
+                                           "metrics_sink"));
+
+}  // namespace
+}  // namespace pls4d
