@@ -216,3 +216,22 @@ TEST(ClustererTest, RejectsInvalidOptionsAndMissingInputs) {
 }
 
 }  // namespace pls4d::clustering
+
+namespace pls4d::clustering {
+
+TEST(ClustererTest, BadSeedVarianceErrorNamesTheVolumeIndex) {
+  Tiny t;
+  t.add(5.0f, 0.0f, 1.0f, 9);  // stuff: not a candidate, so candidate and volume indices differ
+  t.add(0.0f, 0.0f, 1.0f);
+  t.add(0.1f, 0.0f, 0.2f);
+  t.variance[5 * 1 + 0] = -1.0f;  // seed (volume point 1), embedding variance
+  try {
+    Clusterer(ClusteringOptions{}).cluster(t.input());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("variance[1][0]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace pls4d::clustering

@@ -12,6 +12,10 @@
 namespace pls4d::clustering {
 
 SeedGaussian::SeedGaussian(const ClusterInput& input, const ClusteringOptions& options, std::size_t seed)
+    : SeedGaussian(input, options, seed, input.variance + seed * input.varianceStride(), seed) {}
+
+SeedGaussian::SeedGaussian(const ClusterInput& input, const ClusteringOptions& options, std::size_t seed, const float* seed_variance,
+                           std::size_t reported_seed)
     : input_(input),
       kind_(options.membership),
       use_embedding_(options.use_embedding),
@@ -23,15 +27,15 @@ SeedGaussian::SeedGaussian(const ClusterInput& input, const ClusteringOptions& o
   const std::size_t stride = input.varianceStride();
   const std::size_t d = input.embedding_dim;
   inv_var_.assign(stride, 0.0f);
-  const float* s2 = input.variance + seed * stride;
+  const float* s2 = seed_variance;
   auto take = [&](std::size_t k) {
     if (!(s2[k] >= 0.0f) || !std::isfinite(s2[k])) {
-      throw Error(ErrorCode::kInvalidArgument, "ClusterInput.variance[" + std::to_string(seed) + "][" + std::to_string(k) + "]",
+      throw Error(ErrorCode::kInvalidArgument, "ClusterInput.variance[" + std::to_string(reported_seed) + "][" + std::to_string(k) + "]",
                   "seed variance must be finite and >= 0, got " + std::to_string(s2[k]));
     }
     const float v = s2[k] + options.variance_epsilon;
     if (!(v > 0.0f)) {
-      throw Error(ErrorCode::kInvalidArgument, "ClusterInput.variance[" + std::to_string(seed) + "][" + std::to_string(k) + "]",
+      throw Error(ErrorCode::kInvalidArgument, "ClusterInput.variance[" + std::to_string(reported_seed) + "][" + std::to_string(k) + "]",
                   "zero variance with variance_epsilon 0");
     }
     inv_var_[k] = 1.0f / v;

@@ -13,6 +13,11 @@ class SeedGaussian {
  public:
   // Throws pls4d::Error(kInvalidArgument) when a variance of the seed is negative or not finite.
   SeedGaussian(const ClusterInput& input, const ClusteringOptions& options, std::size_t seed);
+  // The same over a repacked copy of the points (the clusterer's candidates in spatial order):
+  // the seed's variances are read from `seed_variance` (embedding_dim + 4 values) instead of
+  // input.variance, and errors name the seed as `reported_seed` (its index in the volume).
+  SeedGaussian(const ClusterInput& input, const ClusteringOptions& options, std::size_t seed, const float* seed_variance,
+               std::size_t reported_seed);
 
   // Membership probability of `point` under this seed.
   float probability(std::size_t point) const;
