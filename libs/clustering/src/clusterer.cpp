@@ -268,8 +268,9 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
     members.clear();
     members.push_back(s);
     result.evaluations += hits.size();
-    // Hits come in tree order, i.e. scattered over the volume's arrays: fetch the rows a few
-    // hits ahead so that the membership test does not wait on memory (measured: most of it).
+    // Hits come in tree order, scattered over the rows: fetch the rows a few hits ahead so that
+    // the membership test waits less on memory (one timed run, before the repacking: membership
+    // tests 3.5 -> 2.0 ms at 32-d; noisy).
     const std::size_t num_hits = hits.size();
     for (std::size_t h = 0; h < num_hits; ++h) {
       if (h + kPrefetch < num_hits) prefetchRow(rows, row(hits[h + kPrefetch].first));
