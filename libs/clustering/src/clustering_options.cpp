@@ -6,7 +6,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
-#include "yaml_section.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::clustering {
 
@@ -27,8 +27,8 @@ void validate(const ClusteringOptions& o, const std::string& where) {
 }
 
 ClusteringOptions parseClusteringOptions(const std::string& yaml_text, const std::string& source) {
-  const YAML::Node root = detail::parseYaml(yaml_text, source);
-  detail::YamlSection s(root["clustering"], source + ": clustering");
+  const YAML::Node root = yaml::parseYaml(yaml_text, source);
+  yaml::YamlSection s(root["clustering"], source + ": clustering");
   ClusteringOptions o;
   const auto membership = s.get<std::string>("membership");
   if (membership == "gaussian") {

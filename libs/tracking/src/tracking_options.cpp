@@ -6,7 +6,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
-#include "yaml_section.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::tracking {
 
@@ -38,9 +38,9 @@ void validate(const TrackerOptions& o, const std::string& where) {
 }
 
 TrackerOptions parseTrackerOptions(const std::string& yaml_text, const std::string& source) {
-  const YAML::Node root = detail::parseYaml(yaml_text, source);
+  const YAML::Node root = yaml::parseYaml(yaml_text, source);
   const std::string where = source + ": tracking";
-  detail::YamlSection s(root["tracking"], where);
+  yaml::YamlSection s(root["tracking"], where);
   TrackerOptions o;
   const auto kind = s.get<std::string>("tracker");
   if (kind == "association") {
@@ -56,14 +56,14 @@ TrackerOptions parseTrackerOptions(const std::string& yaml_text, const std::stri
   s.get<YAML::Node>("kalman");
   s.rejectUnknown();
 
-  detail::YamlSection a(root["tracking"]["association"], where + ".association");
+  yaml::YamlSection a(root["tracking"]["association"], where + ".association");
   o.association.min_iou = a.get<double>("min_iou");
   o.association.min_previous_points = a.get<int>("min_previous_points");
   o.association.min_current_points = a.get<int>("min_current_points");
   o.association.max_age = a.get<int>("max_age");
   a.rejectUnknown();
 
-  detail::YamlSection k(root["tracking"]["kalman"], where + ".kalman");
+  yaml::YamlSection k(root["tracking"]["kalman"], where + ".kalman");
   auto& ko = o.kalman;
   ko.gate_m = k.get<double>("gate_m");
   ko.min_hits = k.get<int>("min_hits");

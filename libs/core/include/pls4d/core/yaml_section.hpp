@@ -6,7 +6,7 @@
 
 #include "pls4d/core/error.hpp"
 
-namespace pls4d::tracking::detail {
+namespace pls4d::yaml {
 
 // Reads one mapping of an options file: every field must be present (the YAML is the single
 // source of values) and unknown keys are errors (catches typos). Errors name file and key.
@@ -55,4 +55,4 @@ inline YAML::Node parseYaml(const std::string& text, const std::string& source) 
   }
 }
 
-}  // namespace pls4d::tracking::detail
+}  // namespace pls4d::yaml
