@@ -2,16 +2,16 @@
 # libs/model/include/pls4d/model/train_config.hpp. Optimiser and losses as the reference code.
 train:
   model: cpu_small          # config/model/<name>.yaml or a path
-  learning_rate: 0.002      # reference 0.01 with batches of several crops; one ~1.5k-voxel crop per step diverges less at 0.002
+  learning_rate: 0.002      # reference 0.01 with batches of several crops; one crop per step is stable at 0.002
   momentum: 0.98
   weight_decay: 0.001
   gradient_clip: 100.0      # by value
   lr_decay_per_1000: 0.9
-  iterations: 20000
-  pretrain_iterations: 2000 # cross-entropy + objectness only
+  iterations: 16000
+  pretrain_iterations: 1500 # cross-entropy + objectness only
   tau: 4                    # scans per 4D volume
   objectness_sigma: 1.0     # m, ground-truth objectness Gaussian
-  sphere_radius: 6.0        # m, class-balanced crop
+  sphere_radius: 25.0       # m, class-balanced crop: ~14k voxels of a 4-scan volume (batch norm sees volume-like statistics)
   max_points: 20000         # per crop after subsampling
   rotate_z: true
   scale_min: 0.8
@@ -19,7 +19,7 @@ train:
   flip_x: true
   noise_sigma: 0.001        # m
   log_every: 10
-  validate_every: 500
+  validate_every: 1000
   checkpoint_every: 500
   validation_volumes: 8
   threads: 2

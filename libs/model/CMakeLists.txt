@@ -13,7 +13,7 @@ endforeach()
 
 pls4d_add_library(model
   SOURCES
-    src/runtime.cpp
+    src/runtime.cpp src/blas_kernels.cpp
     src/kpconv_op.cpp
     src/kernel_points.cpp
     src/point_pyramid.cpp
@@ -25,7 +25,7 @@ pls4d_add_library(model
 target_precompile_headers(pls4d_model PRIVATE <torch/torch.h>)
 # Torch-free sources skip the PCH so they compile in seconds.
 set_source_files_properties(
-    src/kernel_points.cpp src/point_pyramid.cpp
+    src/kernel_points.cpp src/point_pyramid.cpp src/blas_kernels.cpp
     src/architecture.cpp src/train_config.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 

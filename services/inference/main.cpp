@@ -9,6 +9,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/model/blas_kernels.hpp"
 #include "pls4d/pipeline/inference_backend.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -44,6 +45,7 @@ bool fillLabels(volume::Volume& v, const std::map<FrameIndex, std::vector<std::u
 }  // namespace
 
 int main(int argc, char** argv) {
+  pls4d::model::useFastBlasKernels(argv);  // before anything else: it may re-execute the process
   // glibc would map and unmap every large tensor buffer (environment notes: page faults dominate).
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, -1);

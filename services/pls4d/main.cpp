@@ -6,8 +6,10 @@
 
 #include "commands.hpp"
 #include "pls4d/core/error.hpp"
+#include "pls4d/model/blas_kernels.hpp"
 
 int main(int argc, char** argv) {
+  pls4d::model::useFastBlasKernels(argv);  // before anything else: it may re-execute the process
   CLI::App app{"pls4d: 4D panoptic LiDAR segmentation (Aygun, Osep et al., CVPR 2021)"};
   app.require_subcommand(1);
   const std::vector<pls4d::cli::Command> commands = {

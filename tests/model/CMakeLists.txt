@@ -4,6 +4,7 @@ pls4d_add_test(kpconv_op_test LABEL unit SOURCES kpconv_op_test.cpp LIBS pls4d::
 target_precompile_headers(kpconv_op_test PRIVATE <torch/torch.h>)
 pls4d_add_test(kpconv_pyramid_test LABEL unit SOURCES kpconv_pyramid_test.cpp kpconv_kernel_points_test.cpp
   LIBS pls4d::model)
+pls4d_add_test(blas_kernels_test LABEL unit SOURCES blas_kernels_test.cpp LIBS pls4d::model)
 pls4d_add_test(network_config_test LABEL unit SOURCES network_config_test.cpp LIBS pls4d::model)
 pls4d_add_test(network_model_test LABEL unit SOURCES network_model_test.cpp LIBS pls4d::model)
 target_precompile_headers(network_model_test REUSE_FROM kpconv_op_test)

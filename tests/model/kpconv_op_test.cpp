@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <string>
+
 #include "pls4d/core/error.hpp"
 #include "pls4d/model/kernel_points.hpp"
 #include "pls4d/model/kpconv_op.hpp"
@@ -15,7 +17,8 @@ struct Problem {
   double extent = 0.3;
 };
 
-Problem makeProblem(int64_t m, int64_t n, int64_t h, int64_t cin, int64_t cout, torch::Dtype dtype, uint64_t seed) {
+Problem makeProblem(int64_t m, int64_t n, int64_t h, int64_t cin, int64_t cout, torch::Dtype dtype, uint64_t seed,
+                    int64_t kernel_points = 15) {
   torch::manual_seed(seed);
   const auto opts = torch::TensorOptions().dtype(dtype);
   Problem p;
@@ -26,12 +29,12 @@ Problem makeProblem(int64_t m, int64_t n, int64_t h, int64_t cin, int64_t cout, 
   p.neighbors.masked_fill_(shadow, n);
   p.neighbors[m - 1].fill_(n);
   p.features = torch::randn({n, cin}, opts);
-  const auto kp = rigidKernelPoints(15, 0.25f, seed);
-  p.kernel = torch::empty({15, 3}, opts);
-  for (int64_t k = 0; k < 15; ++k) {
+  const auto kp = rigidKernelPoints(static_cast<int>(kernel_points), 0.25f, seed);
+  p.kernel = torch::empty({kernel_points, 3}, opts);
+  for (int64_t k = 0; k < kernel_points; ++k) {
     for (int64_t a = 0; a < 3; ++a) p.kernel[k][a] = kp[static_cast<std::size_t>(k)][a];
   }
-  p.weights = torch::randn({15, cin, cout}, opts);
+  p.weights = torch::randn({kernel_points, cin, cout}, opts);
   return p;
 }
 
@@ -77,6 +80,43 @@ TEST(KPConvOpTest, MatchesNaiveWhenQueriesSpanManyBlocksAndThreads) {
   naive.backward(grad_out);
   EXPECT_TRUE(torch::allclose(fused, naive, 1e-4, 1e-4));
   EXPECT_TRUE(torch::allclose(f.grad(), f2.grad(), 1e-4, 1e-4));
+}
+
+// Forward and both gradients of the fused operator against the naive one.
+void expectFusedMatchesNaive(const Problem& p, bool weights_need_grad) {
+  const auto grad_out = torch::randn({p.query.size(0), p.weights.size(2)}, p.features.options());
+  torch::Tensor out[2], gf[2], gw[2];
+  for (int fused = 0; fused < 2; ++fused) {
+    const auto f = p.features.clone().requires_grad_(true);
+    const auto w = p.weights.clone().requires_grad_(weights_need_grad);
+    out[fused] = run(fused == 1, p, f, w);
+    out[fused].backward(grad_out);
+    gf[fused] = f.grad();
+    gw[fused] = w.grad();
+  }
+  EXPECT_TRUE(torch::allclose(out[1], out[0], 1e-4, 1e-4)) << (out[1] - out[0]).abs().max();
+  EXPECT_TRUE(torch::allclose(gf[1], gf[0], 1e-4, 1e-4)) << (gf[1] - gf[0]).abs().max();
+  ASSERT_EQ(gw[1].defined(), weights_need_grad);
+  if (weights_need_grad) {
+    EXPECT_TRUE(torch::allclose(gw[1], gw[0], 1e-3, 1e-4)) << (gw[1] - gw[0]).abs().max();
+  }
+}
+
+TEST(KPConvOpTest, MatchesNaiveOverSeveralChunks) {
+  torch::set_num_threads(2);
+  // K * Cin = 600: the 8 MB chunk holds 3495 queries, so 8000 queries take three chunks.
+  const auto p = makeProblem(8000, 3000, 10, 40, 6, torch::kFloat, 5);
+  expectFusedMatchesNaive(p, true);
+  expectFusedMatchesNaive(p, false);  // no weight gradient: no forward buffer kept
+}
+
+TEST(KPConvOpTest, MatchesNaiveForKernelSizesOnBothSidesOfTheVectorLanes) {
+  // Up to 16 kernel points fill the AVX-512 lanes (where the CPU has them); 17 take the scalar
+  // path; an odd channel count leaves a remainder in the channel loops.
+  for (const int64_t k : {1, 7, 16, 17}) {
+    SCOPED_TRACE("kernel points " + std::to_string(k));
+    expectFusedMatchesNaive(makeProblem(400, 250, 12, 3, 5, torch::kFloat, 6, k), true);
+  }
 }
 
 TEST(KPConvOpTest, PassesFiniteDifferenceCheckInDouble) {

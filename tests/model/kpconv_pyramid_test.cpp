@@ -185,6 +185,42 @@ TEST(PointPyramidTest, GivesTheSameResultWithOneAndTwoThreads) {
   }
 }
 
+double meanStep(const std::vector<Eigen::Vector3f>& pts, const std::vector<std::size_t>& order) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < order.size(); ++i) sum += (pts[order[i]] - pts[order[i - 1]]).norm();
+  return sum / static_cast<double>(order.size() - 1);
+}
+
+TEST(SpatialOrderTest, IsAPermutationThatKeepsNeighboursClose) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.0f, 10.0f);
+  std::vector<Eigen::Vector3f> pts(20000);
+  for (auto& p : pts) p = Eigen::Vector3f(u(rng), u(rng), u(rng));
+  const auto order = spatialOrder(pts, 0.1f);
+  ASSERT_EQ(order.size(), pts.size());
+  std::vector<bool> seen(pts.size(), false);
+  for (const auto i : order) {
+    ASSERT_LT(i, pts.size());
+    ASSERT_FALSE(seen[i]);
+    seen[i] = true;
+  }
+  std::vector<std::size_t> identity(pts.size());
+  for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = i;
+  // Random order: consecutive points are ~5 m apart; along the curve mostly within a few cells.
+  EXPECT_LT(meanStep(pts, order), 0.1 * meanStep(pts, identity));
+  EXPECT_EQ(spatialOrder(pts, 0.1f), order);  // deterministic
+  EXPECT_THROW(spatialOrder(pts, 0.0f), Error);
+  EXPECT_TRUE(spatialOrder({}, 0.1f).empty());
+}
+
+TEST(SpatialOrderTest, PyramidLevelsComeInSpatialOrder) {
+  const auto pyramid = buildPointPyramid(scene(8000, 6), smallOptions());
+  for (const auto& level : pyramid.levels) {
+    const auto order = spatialOrder(level.points, level.grid);
+    for (std::size_t i = 0; i < order.size(); ++i) ASSERT_EQ(order[i], i) << "grid " << level.grid;
+  }
+}
+
 TEST(PointPyramidTest, RejectsBadOptionsAndInput) {
   const auto pts = scene(100, 9);
   auto bad = smallOptions();

@@ -21,6 +21,7 @@
 
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
+#include "pls4d/model/blas_kernels.hpp"
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/inference.hpp"
 #include "pls4d/model/runtime.hpp"
@@ -113,6 +114,7 @@ model::NetworkInput realVolume(const Args& args, std::size_t& current_points) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  pls4d::model::useFastBlasKernels(argv);
   Args args;
   try {
     args = parse(argc, argv);

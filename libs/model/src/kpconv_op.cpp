@@ -5,7 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <vector>
+#include <type_traits>
+#include <utility>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "pls4d/core/error.hpp"
 
@@ -16,9 +21,8 @@ using torch::Tensor;
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
-// Queries per block: the [block, K*Cin] buffer (15 x 64 channels: 480 KB) stays in L2 and the
-// block GEMM is still large enough for OpenBLAS to run near peak.
-constexpr int64_t kBlock = 128;
+// Queries per parallel task: enough work per task (about 0.1 ms) to hide the scheduling.
+constexpr int64_t kGrain = 64;
 
 void check(bool ok, const std::string& field, const std::string& msg) {
   if (!ok) throw Error(ErrorCode::kInvalidArgument, "kpconv: " + field, msg);
@@ -32,8 +36,8 @@ std::string shapeOf(const Tensor& t) {
 
 void validate(const Tensor& query, const Tensor& support, const Tensor& neighbors, const Tensor& features,
               const Tensor& kernel_points, const Tensor& weights, double extent) {
-  for (const auto& [t, name] : {std::pair{&query, "query"}, std::pair{&support, "support"},
-                                std::pair{&kernel_points, "kernel_points"}}) {
+  for (const auto& [t, name] :
+       {std::pair{&query, "query"}, std::pair{&support, "support"}, std::pair{&kernel_points, "kernel_points"}}) {
     check(t->defined() && t->dim() == 2 && t->size(1) == 3, name, "must be [*,3], got " + shapeOf(*t));
   }
   check(neighbors.defined() && neighbors.dim() == 2 && neighbors.size(0) == query.size(0), "neighbors",
@@ -59,15 +63,6 @@ void validate(const Tensor& query, const Tensor& support, const Tensor& neighbor
   }
 }
 
-// One non-zero influence: query row (local to the block), support point, kernel point, weight.
-template <typename T>
-struct Influence {
-  int32_t row;
-  int32_t kernel;
-  int64_t support;
-  T weight;
-};
-
 // The raw inputs of one call, contiguous.
 template <typename T>
 struct Inputs {
@@ -80,108 +75,220 @@ struct Inputs {
   T extent;
 };
 
-// Fills buf [rows, K*Cin] with sum_h influence(h,k) * features[nb(h)] for queries [begin, end)
-// (paper Eq. 1 before the weight product) and, if wanted, records the non-zero influences.
-// A neighbour is near few of the K kernel points (extent 1.2 grid vs kernel radius 1.65 grid),
-// so only those rows get the Cin-wide axpy; nothing of size M x H x K x Cin is formed.
-template <typename T>
-void gatherBlock(const Inputs<T>& in, int64_t begin, int64_t end, T* buf, std::vector<Influence<T>>* record) {
-  const int64_t kc = in.k * in.cin;
-  std::fill(buf, buf + (end - begin) * kc, T(0));
+// Calls fn(support, kernel, weight) for every non-zero influence max(0, 1 - |y - q - x_k| / extent)
+// of query m's neighbours y. A neighbour lies within `extent` of 1-2 of the K kernel points
+// (extent 1.2 grid, kernel radius 1.65 grid), so the callers' Cin-wide work is done only there
+// and nothing of size M x H x K x Cin is formed.
+template <typename T, typename Fn>
+void visitInfluences(const Inputs<T>& in, int64_t m, Fn&& fn) {
   const T inv_extent = T(1) / in.extent;
   const T extent_sq = in.extent * in.extent;
-  for (int64_t m = begin; m < end; ++m) {
-    const T* q = in.query + m * 3;
-    T* row = buf + (m - begin) * kc;
-    for (int64_t j = 0; j < in.h; ++j) {
-      const int64_t s = in.neighbors[m * in.h + j];
-      if (s >= in.n) continue;  // shadow neighbour: influence 0
-      const T dx = in.support[s * 3] - q[0], dy = in.support[s * 3 + 1] - q[1], dz = in.support[s * 3 + 2] - q[2];
-      const T* f = in.features + s * in.cin;
-      for (int64_t kp = 0; kp < in.k; ++kp) {
-        const T ex = dx - in.kernel[kp * 3], ey = dy - in.kernel[kp * 3 + 1], ez = dz - in.kernel[kp * 3 + 2];
-        const T d2 = ex * ex + ey * ey + ez * ez;
-        if (d2 >= extent_sq) continue;
-        const T w = T(1) - std::sqrt(d2) * inv_extent;
-        T* out = row + kp * in.cin;
-        for (int64_t c = 0; c < in.cin; ++c) out[c] += w * f[c];
-        if (record) record->push_back({static_cast<int32_t>(m - begin), static_cast<int32_t>(kp), s, w});
-      }
+  const T* q = in.query + m * 3;
+  const int64_t* nb = in.neighbors + m * in.h;
+  for (int64_t j = 0; j < in.h; ++j) {
+    const int64_t s = nb[j];
+    if (s >= in.n) continue;  // shadow neighbour: influence 0
+    const T dx = in.support[s * 3] - q[0], dy = in.support[s * 3 + 1] - q[1], dz = in.support[s * 3 + 2] - q[2];
+    for (int64_t kp = 0; kp < in.k; ++kp) {
+      const T ex = dx - in.kernel[kp * 3], ey = dy - in.kernel[kp * 3 + 1], ez = dz - in.kernel[kp * 3 + 2];
+      const T d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 < extent_sq) fn(s, kp, T(1) - std::sqrt(d2) * inv_extent);
     }
   }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PLS4D_KPCONV_AVX512 1
+#define PLS4D_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,fma")))
+
+// The same for float and K <= 16 with AVX-512: the K kernel points sit in the 16 lanes, so the
+// distance test of one neighbour is 7 vector instructions instead of K scalar branches (2.3x on
+// the whole gather; the test dominated it). Lanes >= K hold far-away points: influence 0.
+struct KernelLanes {
+  alignas(64) float x[16], y[16], z[16];
+  explicit KernelLanes(const Inputs<float>& in) {
+    for (int64_t kp = 0; kp < 16; ++kp) {
+      const bool real = kp < in.k;
+      x[kp] = real ? in.kernel[kp * 3] : 1e30f;
+      y[kp] = real ? in.kernel[kp * 3 + 1] : 1e30f;
+      z[kp] = real ? in.kernel[kp * 3 + 2] : 1e30f;
+    }
+  }
+};
+
+// GCC 12's avx512fintrin.h trips -Wmaybe-uninitialized on its own _mm512_undefined_ps().
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <typename Fn>
+PLS4D_TARGET_AVX512 void visitInfluencesAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m, Fn&& fn) {
+  const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
+  const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
+  const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
+  alignas(64) float weight[16];
+  const float* q = in.query + m * 3;
+  const int64_t* nb = in.neighbors + m * in.h;
+  for (int64_t j = 0; j < in.h; ++j) {
+    const int64_t s = nb[j];
+    if (s >= in.n) continue;
+    const float* y = in.support + s * 3;
+    const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
+    const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
+    const __m512 ez = _mm512_sub_ps(_mm512_set1_ps(y[2] - q[2]), kz);
+    const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
+    unsigned mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
+    if (!mask) continue;
+    _mm512_store_ps(weight, _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one));
+    do {
+      const int kp = __builtin_ctz(mask);
+      mask &= mask - 1;
+      fn(s, static_cast<int64_t>(kp), weight[kp]);
+    } while (mask);
+  }
+}
+#pragma GCC diagnostic pop
+
+bool cpuHasAvx512() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("fma");
+  }();
+  return yes;
+}
+#endif
+
+// Runs body(visit) with visit(m, fn) the fastest influence visitor for these inputs. The bodies'
+// Cin-wide loops are inlined into the AVX-512 visitor and vectorised for it.
+template <typename T, typename Body>
+void withVisitor(const Inputs<T>& in, Body&& body) {
+#ifdef PLS4D_KPCONV_AVX512
+  if constexpr (std::is_same_v<T, float>) {
+    if (in.k <= 16 && cpuHasAvx512()) {
+      const KernelLanes lanes(in);
+      body([&](int64_t m, auto&& fn) { visitInfluencesAvx512(in, lanes, m, fn); });
+      return;
+    }
+  }
+#endif
+  body([&](int64_t m, auto&& fn) { visitInfluences(in, m, fn); });
+}
+
+// buf [end - begin, K*Cin] = sum_h influence(h,k) * features[nb(h)] for queries [begin, end)
+// (paper Eq. 1 before the weight product), block by block in parallel.
+template <typename T>
+void gatherRows(const Inputs<T>& in, int64_t begin, int64_t end, T* buf) {
+  const int64_t kc = in.k * in.cin, cin = in.cin;
+  withVisitor(in, [&](auto&& visit) {
+    at::parallel_for(begin, end, kGrain, [&](int64_t b0, int64_t b1) {
+      for (int64_t m = b0; m < b1; ++m) {
+        T* row = buf + (m - begin) * kc;
+        std::fill(row, row + kc, T(0));  // row by row: zeroed in L1, written back once
+        visit(m, [&](int64_t s, int64_t kp, T w) {
+          const T* f = in.features + s * cin;
+          T* out = row + kp * cin;
+          for (int64_t c = 0; c < cin; ++c) out[c] += w * f[c];
+        });
+      }
+    });
+  });
+}
+
+// grad_features[nb(h)] += influence(h,k) * grad_buf[m, k] for queries [begin, end), into one
+// [N, Cin] accumulator per thread (queries share support points).
+template <typename T>
+void scatterRows(const Inputs<T>& in, int64_t begin, int64_t end, const T* grad_buf, T* grad_f_acc) {
+  const int64_t kc = in.k * in.cin, cin = in.cin;
+  withVisitor(in, [&](auto&& visit) {
+    at::parallel_for(begin, end, kGrain, [&](int64_t b0, int64_t b1) {
+      T* acc = grad_f_acc + at::get_thread_num() * in.n * cin;
+      for (int64_t m = b0; m < b1; ++m) {
+        const T* row = grad_buf + (m - begin) * kc;
+        visit(m, [&](int64_t s, int64_t kp, T w) {
+          const T* src = row + kp * cin;
+          T* dst = acc + s * cin;
+          for (int64_t c = 0; c < cin; ++c) dst[c] += w * src[c];
+        });
+      }
+    });
+  });
 }
 
 template <typename T>
 Inputs<T> inputsOf(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f, const Tensor& kp,
                    double extent) {
-  return {q.data_ptr<T>(), s.data_ptr<T>(), nb.data_ptr<int64_t>(), f.data_ptr<T>(), kp.data_ptr<T>(),
-          s.size(0),       nb.size(1),      kp.size(0),             f.size(1),       static_cast<T>(extent)};
+  return {q.data_ptr<T>(),
+          s.data_ptr<T>(),
+          nb.data_ptr<int64_t>(),
+          f.data_ptr<T>(),
+          kp.data_ptr<T>(),
+          s.size(0),
+          nb.size(1),
+          kp.size(0),
+          f.size(1),
+          static_cast<T>(extent)};
 }
 
-Tensor fusedForward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f, const Tensor& kp,
-                    const Tensor& w, double extent) {
+// Queries per chunk: the [chunk, K*Cin] buffer stays about 8 MB. The gather runs in parallel over
+// the chunk, then one BLAS GEMM over the whole chunk uses all threads. (BLAS calls from inside
+// at::parallel_for ran one at a time here: the first version's per-block GEMMs did not scale.)
+int64_t chunkRows(int64_t m, int64_t kc) {
+  const int64_t rows = std::max<int64_t>(kGrain, (int64_t{8} << 20) / (4 * std::max<int64_t>(kc, 1)));
+  return std::min(m, rows);
+}
+
+// Forward, chunk by chunk. With keep_buffer the whole [M, K*Cin] buffer is returned too, for the
+// weight gradient (M x K x Cin: 1/H of what the gather formulation forms; recomputing it in
+// backward instead cost a quarter of the backward time at 64 channels).
+std::pair<Tensor, Tensor> fusedForward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f,
+                                       const Tensor& kp, const Tensor& w, double extent, bool keep_buffer) {
   const int64_t m = q.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2);
   Tensor out = torch::empty({m, cout}, f.options());
+  if (m == 0) return {out, Tensor()};
   const Tensor w2 = w.reshape({k * cin, cout});
-  const int64_t blocks = (m + kBlock - 1) / kBlock;
+  const int64_t chunk = chunkRows(m, k * cin);
+  Tensor buf = torch::empty({keep_buffer ? m : chunk, k * cin}, f.options());
   AT_DISPATCH_FLOATING_TYPES(f.scalar_type(), "kpconv_forward", [&] {
     const auto in = inputsOf<scalar_t>(q, s, nb, f, kp, extent);
-    at::parallel_for(0, blocks, 1, [&](int64_t b0, int64_t b1) {
-      Tensor buf = torch::empty({kBlock, k * cin}, f.options());
-      for (int64_t b = b0; b < b1; ++b) {
-        const int64_t begin = b * kBlock, end = std::min(m, begin + kBlock);
-        gatherBlock<scalar_t>(in, begin, end, buf.data_ptr<scalar_t>(), nullptr);
-        Tensor dst = out.narrow(0, begin, end - begin);
-        // Inside parallel_for the BLAS call runs on this thread only: blocks are the parallelism.
-        at::mm_out(dst, buf.narrow(0, 0, end - begin), w2);
-      }
-    });
+    for (int64_t begin = 0; begin < m; begin += chunk) {
+      const int64_t rows = std::min(chunk, m - begin);
+      Tensor b = buf.narrow(0, keep_buffer ? begin : 0, rows);
+      gatherRows<scalar_t>(in, begin, begin + rows, b.data_ptr<scalar_t>());
+      Tensor dst = out.narrow(0, begin, rows);
+      at::mm_out(dst, b, w2);
+    }
   });
-  return out;
+  return {out, keep_buffer ? buf : Tensor()};
 }
 
-// Backward, block by block: the buffer is recomputed (cheaper than keeping M x K x Cin alive
-// between passes), grad_W += buf^T grad_out, grad_buf = grad_out W^T, scattered back through the
-// recorded influences. Per-thread accumulators avoid races on shared support points.
+// Backward: grad_W = buf^T grad_out with the forward's buffer (kept whenever the weights need a
+// gradient), grad_buf = grad_out W^T chunk by chunk, scattered back through the recomputed
+// influences into one [N, Cin] accumulator per thread (queries share support points).
 std::pair<Tensor, Tensor> fusedBackward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f,
                                         const Tensor& kp, const Tensor& w, double extent, const Tensor& grad_out,
-                                        bool want_features, bool want_weights) {
+                                        const Tensor& kept_buffer, bool want_features, bool want_weights) {
   const int64_t m = q.size(0), n = s.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2);
-  const int64_t threads = at::get_num_threads();
-  const Tensor w2t = w.reshape({k * cin, cout}).t();
-  Tensor grad_f_acc = want_features ? torch::zeros({threads, n, cin}, f.options()) : Tensor();
-  Tensor grad_w_acc = want_weights ? torch::zeros({threads, k * cin, cout}, f.options()) : Tensor();
-  const int64_t blocks = (m + kBlock - 1) / kBlock;
-  AT_DISPATCH_FLOATING_TYPES(f.scalar_type(), "kpconv_backward", [&] {
-    const auto in = inputsOf<scalar_t>(q, s, nb, f, kp, extent);
-    at::parallel_for(0, blocks, 1, [&](int64_t b0, int64_t b1) {
-      const int64_t t = at::get_thread_num();
-      Tensor buf = torch::empty({kBlock, k * cin}, f.options());
-      Tensor grad_buf = torch::empty({kBlock, k * cin}, f.options());
-      Tensor gw = want_weights ? grad_w_acc[t] : Tensor();
-      scalar_t* gf = want_features ? grad_f_acc[t].data_ptr<scalar_t>() : nullptr;
-      std::vector<Influence<scalar_t>> influences;
-      for (int64_t b = b0; b < b1; ++b) {
-        const int64_t begin = b * kBlock, end = std::min(m, begin + kBlock), rows = end - begin;
-        influences.clear();
-        gatherBlock<scalar_t>(in, begin, end, buf.data_ptr<scalar_t>(), want_features ? &influences : nullptr);
-        const Tensor g = grad_out.narrow(0, begin, rows);
-        if (want_weights) gw.addmm_(buf.narrow(0, 0, rows).t(), g);
-        if (want_features) {
-          Tensor gb = grad_buf.narrow(0, 0, rows);
-          at::mm_out(gb, g, w2t);
-          const scalar_t* gbp = gb.data_ptr<scalar_t>();
-          for (const auto& inf : influences) {
-            const scalar_t* src = gbp + inf.row * k * cin + inf.kernel * cin;
-            scalar_t* dst = gf + inf.support * cin;
-            for (int64_t c = 0; c < cin; ++c) dst[c] += inf.weight * src[c];
-          }
-        }
+  Tensor grad_w, grad_f;
+  if (want_weights) {
+    TORCH_CHECK(kept_buffer.defined(), "kpconv backward: weights need a gradient but no forward buffer was kept");
+    grad_w = torch::mm(kept_buffer.t(), grad_out).view({k, cin, cout});
+  }
+  if (want_features) {
+    const int64_t threads = at::get_num_threads();
+    const Tensor w2t = w.reshape({k * cin, cout}).t();
+    Tensor grad_f_acc = torch::zeros({threads, n, cin}, f.options());
+    const int64_t chunk = std::max<int64_t>(1, chunkRows(m, k * cin));
+    Tensor buf = torch::empty({chunk, k * cin}, f.options());
+    AT_DISPATCH_FLOATING_TYPES(f.scalar_type(), "kpconv_backward", [&] {
+      const auto in = inputsOf<scalar_t>(q, s, nb, f, kp, extent);
+      for (int64_t begin = 0; begin < m; begin += chunk) {
+        const int64_t rows = std::min(chunk, m - begin);
+        Tensor grad_buf = buf.narrow(0, 0, rows);
+        at::mm_out(grad_buf, grad_out.narrow(0, begin, rows), w2t);
+        scatterRows<scalar_t>(in, begin, begin + rows, grad_buf.data_ptr<scalar_t>(), grad_f_acc.data_ptr<scalar_t>());
       }
     });
-  });
-  Tensor grad_f = want_features ? grad_f_acc.sum(0) : Tensor();
-  Tensor grad_w = want_weights ? grad_w_acc.sum(0).view({k, cin, cout}) : Tensor();
+    grad_f = grad_f_acc.sum(0);
+  }
   return {grad_f, grad_w};
 }
 
@@ -189,17 +296,19 @@ class KPConvFunction : public torch::autograd::Function<KPConvFunction> {
  public:
   static Tensor forward(AutogradContext* ctx, const Tensor& query, const Tensor& support, const Tensor& neighbors,
                         const Tensor& features, const Tensor& kernel_points, const Tensor& weights, double extent) {
-    ctx->save_for_backward({query, support, neighbors, features, kernel_points, weights});
+    auto [out, buffer] =
+        fusedForward(query, support, neighbors, features, kernel_points, weights, extent, weights.requires_grad());
+    ctx->save_for_backward({query, support, neighbors, features, kernel_points, weights, buffer});
     ctx->saved_data["extent"] = extent;
-    return fusedForward(query, support, neighbors, features, kernel_points, weights, extent);
+    return out;
   }
 
   static variable_list backward(AutogradContext* ctx, variable_list grad_outputs) {
     const auto saved = ctx->get_saved_variables();
     const double extent = ctx->saved_data["extent"].toDouble();
     auto [grad_f, grad_w] =
-        fusedBackward(saved[0], saved[1], saved[2], saved[3], saved[4], saved[5], extent,
-                      grad_outputs[0].contiguous(), ctx->needs_input_grad(3), ctx->needs_input_grad(5));
+        fusedBackward(saved[0], saved[1], saved[2], saved[3], saved[4], saved[5], extent, grad_outputs[0].contiguous(),
+                      saved[6], ctx->needs_input_grad(3), ctx->needs_input_grad(5));
     // No gradient for the geometry (rigid kernel, fixed points), as in the reference.
     return {Tensor(), Tensor(), Tensor(), grad_f, Tensor(), grad_w, Tensor()};
   }
@@ -213,8 +322,8 @@ Tensor kpconv(const Tensor& query, const Tensor& support, const Tensor& neighbor
   if (!features.device().is_cpu()) {
     return kpconvNaive(query, support, neighbors, features, kernel_points, weights, extent);
   }
-  return KPConvFunction::apply(query.contiguous(), support.contiguous(), neighbors.contiguous(),
-                               features.contiguous(), kernel_points.contiguous(), weights.contiguous(), extent);
+  return KPConvFunction::apply(query.contiguous(), support.contiguous(), neighbors.contiguous(), features.contiguous(),
+                               kernel_points.contiguous(), weights.contiguous(), extent);
 }
 
 Tensor kpconvNaive(const Tensor& query, const Tensor& support, const Tensor& neighbors, const Tensor& features,
@@ -225,12 +334,12 @@ Tensor kpconvNaive(const Tensor& query, const Tensor& support, const Tensor& nei
   // The reference's shadow point lies far away, so its influence is 0; its feature row is 0.
   const Tensor support_pad = torch::cat({support, torch::full({1, 3}, 1e6, support.options())}, 0);
   const Tensor rel = support_pad.index_select(0, flat).view({m, h, 3}) - query.unsqueeze(1);
-  const Tensor diff = rel.unsqueeze(2) - kernel_points.view({1, 1, k, 3});            // [M,H,K,3]
+  const Tensor diff = rel.unsqueeze(2) - kernel_points.view({1, 1, k, 3});                    // [M,H,K,3]
   const Tensor influence = torch::clamp_min(1.0 - diff.pow(2).sum(-1).sqrt() / extent, 0.0);  // [M,H,K]
   const Tensor features_pad = torch::cat({features, torch::zeros({1, cin}, features.options())}, 0);
-  const Tensor gathered = features_pad.index_select(0, flat).view({m, h, cin});   // [M,H,Cin]
-  const Tensor weighted = torch::matmul(influence.transpose(1, 2), gathered);      // [M,K,Cin]
-  return torch::matmul(weighted.permute({1, 0, 2}), weights).sum(0);               // [M,Cout]
+  const Tensor gathered = features_pad.index_select(0, flat).view({m, h, cin});  // [M,H,Cin]
+  const Tensor weighted = torch::matmul(influence.transpose(1, 2), gathered);    // [M,K,Cin]
+  return torch::matmul(weighted.permute({1, 0, 2}), weights).sum(0);             // [M,Cout]
 }
 
 }  // namespace pls4d::model

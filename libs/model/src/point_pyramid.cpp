@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <memory>
 #include <nanoflann.hpp>
 #include <string>
@@ -111,23 +113,65 @@ struct Subsampled {
   std::vector<int64_t> assignment;
 };
 
-// The project's one grid subsampler (pls4d::volume, barycentre per voxel, first-occurrence order).
+// Spreads the low 21 bits of v to every third bit (Morton code of one axis).
+uint64_t spreadBits(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// The project's one grid subsampler (pls4d::volume, barycentre per voxel), its voxels put in
+// spatial order.
 Subsampled subsample(const std::vector<Eigen::Vector3f>& points, float grid) {
   volume::GridInput input;
   input.xyz = points.front().data();  // Vector3f is three packed floats
   input.count = points.size();
   input.xyz_stride = 3;
   const auto result = volume::gridSubsample(input, grid);
-  Subsampled out;
-  out.points.resize(result.size());
+  std::vector<Eigen::Vector3f> voxels(result.size());
   for (std::size_t v = 0; v < result.size(); ++v) {
-    out.points[v] = Eigen::Vector3f(result.points[3 * v], result.points[3 * v + 1], result.points[3 * v + 2]);
+    voxels[v] = Eigen::Vector3f(result.points[3 * v], result.points[3 * v + 1], result.points[3 * v + 2]);
   }
-  out.assignment.assign(result.point_to_voxel.begin(), result.point_to_voxel.end());
+  const auto order = spatialOrder(voxels, grid);
+  std::vector<int64_t> rank(order.size());
+  Subsampled out;
+  out.points.resize(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    out.points[r] = voxels[order[r]];
+    rank[order[r]] = static_cast<int64_t>(r);
+  }
+  out.assignment.resize(result.point_to_voxel.size());
+  for (std::size_t i = 0; i < out.assignment.size(); ++i) out.assignment[i] = rank[result.point_to_voxel[i]];
   return out;
 }
 
 }  // namespace
+
+std::vector<std::size_t> spatialOrder(const std::vector<Eigen::Vector3f>& points, float cell) {
+  if (!(cell > 0.0f) || !std::isfinite(cell)) {
+    throw Error(ErrorCode::kInvalidArgument, "spatialOrder: cell", "must be positive, got " + std::to_string(cell));
+  }
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+  for (const auto& p : points) lo = lo.cwiseMin(p);
+  std::vector<std::pair<uint64_t, std::size_t>> keys(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      // Clamped to 21 bits: beyond 2^21 cells the order is coarser, never wrong.
+      const double c = std::floor((static_cast<double>(points[i][a]) - lo[a]) / cell);
+      code |= spreadBits(static_cast<uint64_t>(std::clamp(c, 0.0, 2097151.0))) << a;
+    }
+    keys[i] = {code, i};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = keys[i].second;
+  return order;
+}
 
 void validatePyramidOptions(const PyramidOptions& o) {
   auto fail = [](const std::string& field, const std::string& msg) {

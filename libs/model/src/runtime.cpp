@@ -1,8 +1,12 @@
 #include "pls4d/model/runtime.hpp"
 
 #include <malloc.h>
+
+#include <string>
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
+
+#include "pls4d/model/blas_kernels.hpp"
 
 namespace pls4d::model {
 
@@ -15,7 +19,9 @@ void configureRuntime(int threads) {
   if (threads > 0) {
     torch::set_num_threads(threads);
   }
-  spdlog::debug("model runtime: {} torch threads", torch::get_num_threads());
+  const std::string core = loadedBlasCore();
+  spdlog::debug("model runtime: {} torch threads, BLAS {}", torch::get_num_threads(),
+                core.empty() ? std::string("(not OpenBLAS)") : "OpenBLAS " + core + " kernels");
 }
 
 }  // namespace pls4d::model

@@ -18,6 +18,7 @@
 #include "pls4d/metrics/evaluator.hpp"
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/losses.hpp"
+#include "pls4d/model/point_pyramid.hpp"
 #include "pls4d/model/runtime.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
 #include "pls4d/volume/objectness_target.hpp"
@@ -182,6 +183,17 @@ std::vector<std::size_t> classBalancedCrop(const Voxels& v, double radius, int m
   return keep;
 }
 
+// The crop's voxels in spatial order: level 0 of the pyramid keeps the given order, and KPConv's
+// neighbour gathers then hit the cache.
+std::vector<std::size_t> spatiallyOrdered(const Voxels& v, const std::vector<std::size_t>& keep, float cell) {
+  std::vector<Eigen::Vector3f> pts(keep.size());
+  for (std::size_t j = 0; j < keep.size(); ++j) pts[j] = Eigen::Map<const Eigen::Vector3f>(&v.grid.points[3 * keep[j]]);
+  std::vector<std::size_t> ordered(keep.size());
+  const auto order = spatialOrder(pts, cell);
+  for (std::size_t j = 0; j < keep.size(); ++j) ordered[j] = keep[order[j]];
+  return ordered;
+}
+
 // Rotation about z, anisotropic scale, x flip (reference notes, "Augmentation").
 Eigen::Matrix3f augmentation(const TrainConfig& c, std::mt19937_64& rng) {
   std::uniform_real_distribution<float> angle(0.0f, 6.2831853f);
@@ -306,8 +318,9 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
     const auto [si, fi] = frames[std::uniform_int_distribution<std::size_t>(0, frames.size() - 1)(rng)];
     const auto v = voxelize(train_seqs[si], fi, builder, labels);
     Eigen::Vector3f centre;
-    const auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
+    auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
     if (keep.size() < 16) continue;  // an unlabelled volume: nothing to learn from
+    keep = spatiallyOrdered(v, keep, static_cast<float>(arch.first_grid));
     const auto b = toBatch(v, keep, arch, c.threads, augmentation(c, rng), centre,
                            static_cast<float>(c.noise_sigma), &rng);
     for (auto& g : opt.param_groups())

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -88,6 +89,46 @@ TEST_P(ServiceLifecycleTest, ExitsCleanlyOnSigterm) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(run(script), 0) << readFile(log);
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(25));
+}
+
+// The binaries that run tensors (pls4d, inference) re-execute themselves when OpenBLAS chose weaker
+// kernels than the CPU runs (pls4d/model/blas_kernels.hpp). OPENBLAS_VERBOSE=2 makes OpenBLAS
+// print "Core: <name>" each time it loads, so the last such line names the kernels in use.
+std::vector<std::string> blasCores(const std::string& binary, const std::string& env, const fs::path& log) {
+  EXPECT_EQ(run(env + " OPENBLAS_VERBOSE=2 " + binary + " --help > " + log.string() + " 2>&1"), 0) << readFile(log);
+  std::vector<std::string> cores;
+  std::istringstream in(readFile(log));
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("Core: ", 0) == 0) cores.push_back(line.substr(6));
+  }
+  return cores;
+}
+
+TEST(TensorProcessTest, RunsTheWidestBlasKernelsTheCpuSupports) {
+  __builtin_cpu_init();
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  testing::TempDir tmp{"pls4d-blas"};
+  for (const auto& binary : {testing::binaryDir() / "services" / "pls4d" / "pls4d",
+                             testing::binaryDir() / "services" / "inference" / "inference"}) {
+    SCOPED_TRACE(binary.string());
+    const auto cores = blasCores(binary.string(), "env -u OPENBLAS_CORETYPE", tmp.path() / "help.log");
+    if (cores.empty()) GTEST_SKIP() << "the system BLAS is not OpenBLAS (no Core: line)";
+    const std::string used = cores.back();
+    if (avx512) {
+      EXPECT_TRUE(used == "SkylakeX" || used == "Cooperlake" || used == "SapphireRapids") << used;
+    } else if (avx2) {
+      EXPECT_NE(used, "Prescott");
+      EXPECT_NE(used, "Nehalem");
+    }
+    EXPECT_LE(cores.size(), 2u) << "re-executed more than once";
+    // The user's choice wins, and PLS4D_KEEP_BLAS_CORE keeps OpenBLAS's own.
+    EXPECT_EQ(blasCores(binary.string(), "OPENBLAS_CORETYPE=Prescott", tmp.path() / "forced.log"),
+              std::vector<std::string>{"Prescott"});
+    EXPECT_EQ(blasCores(binary.string(), "env -u OPENBLAS_CORETYPE PLS4D_KEEP_BLAS_CORE=1", tmp.path() / "kept.log"),
+              std::vector<std::string>{cores.front()});
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllServices, ServiceLifecycleTest,

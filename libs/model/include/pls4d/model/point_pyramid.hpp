@@ -47,6 +47,11 @@ struct PointPyramid {
   std::vector<int64_t> input_to_level0;
 };
 
+// The order of `points` along a Morton (Z-order) curve over cells of size `cell` (m): points near
+// in space get near indices, so KPConv's neighbour gathers and the kd-tree queries hit the cache
+// (subsampled levels are kept in this order). Ties keep the input order; deterministic.
+std::vector<std::size_t> spatialOrder(const std::vector<Eigen::Vector3f>& points, float cell);
+
 // Throws pls4d::Error (kConfig, field named) for non-positive grid/radius/caps/threads or no level.
 void validatePyramidOptions(const PyramidOptions& options);
 
