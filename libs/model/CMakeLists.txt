@@ -41,11 +41,11 @@ endif()
 
 # The trainer needs the data libraries (kitti, volume, metrics); a target of its own keeps them
 # out of pls4d::model, so the inference side stays light.
-if(TARGET pls4d_volume AND TARGET pls4d_kitti AND TARGET pls4d_metrics)
+if(TARGET pls4d_volume AND TARGET pls4d_kitti AND TARGET pls4d_metrics AND TARGET pls4d_clustering)
   add_library(pls4d_model_train STATIC src/trainer.cpp)
   add_library(pls4d::model_train ALIAS pls4d_model_train)
   target_link_libraries(pls4d_model_train PUBLIC pls4d::model
-    PRIVATE pls4d::kitti pls4d::volume pls4d::alignment pls4d::metrics nlohmann_json::nlohmann_json spdlog::spdlog
+    PRIVATE pls4d::kitti pls4d::volume pls4d::alignment pls4d::metrics pls4d::clustering nlohmann_json::nlohmann_json spdlog::spdlog
     pls4d_warnings)
   target_precompile_headers(pls4d_model_train REUSE_FROM pls4d_model)
 endif()

@@ -1,5 +1,7 @@
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -53,6 +55,22 @@ TEST(TrainerTest, TrainsValidatesCheckpointsAndResumesOnRealFrames) {
   EXPECT_GE(first.best_s_cls, 0.0);
   EXPECT_TRUE(std::filesystem::exists(out.path() / "best.pt"));
   EXPECT_TRUE(std::isfinite(first.last_loss));
+  // Every validation logs the semantic scores and the single-volume LSTQ, all in [0, 1].
+  int validations = 0;
+  std::ifstream log(out.path() / "train_log.jsonl");
+  for (std::string line; std::getline(log, line);) {
+    const auto j = nlohmann::json::parse(line);
+    if (!j.contains("val_s_cls")) continue;
+    ++validations;
+    for (const char* key : {"val_s_cls", "val_iou_things", "val_iou_stuff", "val_s_assoc", "val_lstq"}) {
+      ASSERT_TRUE(j.contains(key)) << line;
+      EXPECT_GE(j.at(key).get<double>(), 0.0) << key;
+      EXPECT_LE(j.at(key).get<double>(), 1.0) << key;
+    }
+    EXPECT_NEAR(j.at("val_lstq").get<double>(),
+                std::sqrt(j.at("val_s_assoc").get<double>() * j.at("val_s_cls").get<double>()), 1e-9);
+  }
+  EXPECT_EQ(validations, 2);  // at iterations 3 and 6
   c.iterations = 8;
   const auto second = train(c, req);
   EXPECT_EQ(second.iterations, 8);

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "pls4d/alignment/aligner.hpp"
+#include "pls4d/clustering/clusterer.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/kitti/sequence.hpp"
@@ -206,12 +207,40 @@ Eigen::Matrix3f augmentation(const TrainConfig& c, std::mt19937_64& rng) {
 }
 
 struct Validation {
-  double s_cls = -1.0, iou_things = 0.0, iou_stuff = 0.0;
+  double s_cls = -1.0, iou_things = 0.0, iou_stuff = 0.0, s_assoc = 0.0, lstq = 0.0;
   int volumes = 0;
 };
 
+// Instances of one volume from the network's outputs, as the pipeline's tracker stage finds them
+// (seeds by objectness, Gaussian membership over [embedding, x, y, z, t]); per voxel, 0 = none.
+std::vector<std::uint32_t> clusterVolume(const clustering::Clusterer& clusterer, const NetworkTensors& out,
+                                         const torch::Tensor& classes, const Voxels& v) {
+  const auto n = v.grid.size();
+  std::vector<float> time(n);
+  for (std::size_t i = 0; i < n; ++i) time[i] = v.grid.features[3 * i + 1];
+  std::vector<std::uint8_t> semantic(n);
+  const auto ca = classes.accessor<int64_t, 1>();
+  for (std::size_t i = 0; i < n; ++i) semantic[i] = static_cast<std::uint8_t>(ca[static_cast<int64_t>(i)]);
+  const auto embedding = out.embedding.contiguous(), variance = out.variance.contiguous();
+  const auto objectness = out.objectness.contiguous();
+  clustering::ClusterInput in;
+  in.num_points = n;
+  in.xyz = v.grid.points.data();
+  in.time = time.data();
+  in.embedding = embedding.data_ptr<float>();
+  in.embedding_dim = static_cast<std::size_t>(embedding.size(1));
+  in.variance = variance.data_ptr<float>();
+  in.objectness = objectness.data_ptr<float>();
+  in.semantic = semantic.data();
+  return clusterer.cluster(in).instance;
+}
+
+// mIoU and LSTQ of the network on single volumes. Each volume is scored as a sequence of its own
+// (no association across volumes here: `pls4d run` measures the whole chain), so S_assoc says
+// how well one volume's instances are found.
 Validation validate(PanopticNet& net, const std::vector<LoadedSequence>& seqs, const TrainConfig& c,
-                    const volume::VolumeBuilder& builder, const LabelConfig& labels) {
+                    const volume::VolumeBuilder& builder, const LabelConfig& labels,
+                    const clustering::Clusterer& clusterer) {
   Validation r;
   std::size_t total = 0;
   for (const auto& s : seqs) total += s.frames.size();
@@ -232,13 +261,19 @@ Validation validate(PanopticNet& net, const std::vector<LoadedSequence>& seqs, c
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     const auto b = toBatch(v, all, net->architecture(), c.threads, Eigen::Matrix3f::Identity(), Eigen::Vector3f::Zero(),
                            0.0f, nullptr);
-    const auto cls = (net->forward(b.pyramid, b.features).semantic_logits.argmax(1) + 1).contiguous();
+    const auto out = net->forward(b.pyramid, b.features);
+    const auto cls = (out.semantic_logits.argmax(1) + 1).contiguous();
+    const auto instance = clusterVolume(clusterer, out, cls, v);
     const auto ca = cls.accessor<int64_t, 1>();
     const auto& scan = seqs[si].frames[g];
     std::vector<std::uint32_t> pred(scan.labels.size(), 0);
-    for (std::size_t i = 0; i < v.volume.currentSize(); ++i)
-      pred[v.volume.source_index[i]] = labels.toRaw(static_cast<int>(ca[v.grid.point_to_voxel[i]]));
-    eval.addFrame(seqs[si].name, scan.labels, pred);
+    for (std::size_t i = 0; i < v.volume.currentSize(); ++i) {
+      const auto voxel = v.grid.point_to_voxel[i];
+      const int learning = static_cast<int>(ca[voxel]);
+      const std::uint32_t id = labels.isThing(learning) ? instance[voxel] : 0u;
+      pred[v.volume.source_index[i]] = labels.toRaw(learning) | (id << 16);
+    }
+    eval.addFrame(seqs[si].name + "/" + std::to_string(g), scan.labels, pred);
     ++r.volumes;
   }
   net->train();
@@ -247,6 +282,8 @@ Validation validate(PanopticNet& net, const std::vector<LoadedSequence>& seqs, c
     r.s_cls = sum.lstq->s_cls;
     r.iou_things = sum.lstq->iou_things;
     r.iou_stuff = sum.lstq->iou_stuff;
+    r.s_assoc = sum.lstq->s_assoc;
+    r.lstq = sum.lstq->lstq;
   }
   return r;
 }
@@ -273,6 +310,7 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   vo.seed = c.seed;
   const volume::VolumeBuilder builder(vo);
 
+  const clustering::Clusterer clusterer(clustering::loadDefaultClusteringOptions());
   const auto train_seqs = loadSources(req.train, labels, vo.objectness_sigma);
   const auto val_seqs = loadSources(req.validation, labels, vo.objectness_sigma);
   std::vector<std::pair<std::size_t, std::size_t>> frames;  // (sequence, frame)
@@ -359,11 +397,13 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
     }
     const bool last = it + 1 == c.iterations;
     if (!val_seqs.empty() && ((it + 1) % c.validate_every == 0 || last)) {
-      const auto r = validate(net, val_seqs, c, builder, labels);
-      spdlog::info("train: validation at {} on {} volumes: S_cls {:.2f}% (IoU things {:.2f}%, stuff {:.2f}%)", it + 1,
-                   r.volumes, 100 * r.s_cls, 100 * r.iou_things, 100 * r.iou_stuff);
-      log << nlohmann::json{{"iteration", it + 1}, {"val_s_cls", r.s_cls}, {"val_iou_things", r.iou_things},
-                            {"val_iou_stuff", r.iou_stuff}}
+      const auto r = validate(net, val_seqs, c, builder, labels, clusterer);
+      spdlog::info("train: validation at {} on {} volumes: S_cls {:.2f}% (IoU things {:.2f}%, stuff {:.2f}%), "
+                   "single-volume LSTQ {:.2f}% (S_assoc {:.2f}%)",
+                   it + 1, r.volumes, 100 * r.s_cls, 100 * r.iou_things, 100 * r.iou_stuff, 100 * r.lstq,
+                   100 * r.s_assoc);
+      log << nlohmann::json{{"iteration", it + 1},         {"val_s_cls", r.s_cls},     {"val_iou_things", r.iou_things},
+                            {"val_iou_stuff", r.iou_stuff}, {"val_s_assoc", r.s_assoc}, {"val_lstq", r.lstq}}
                  .dump()
           << std::endl;
       if (r.s_cls > best) {
