@@ -1,4 +1,5 @@
 // pls4d: one binary, one subcommand per job (synth, eval, train, run).
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -9,7 +10,11 @@
 #include "pls4d/model/blas_kernels.hpp"
 
 int main(int argc, char** argv) {
-  pls4d::model::useFastBlasKernels(argv);  // before anything else: it may re-execute the process
+  // Before anything else, and only for the subcommands that run tensors: it may re-execute the
+  // process (about 0.8 s, the cost of loading libtorch again).
+  if (argc > 1 && (std::string(argv[1]) == "train" || std::string(argv[1]) == "run")) {
+    pls4d::model::useFastBlasKernels(argv);
+  }
   CLI::App app{"pls4d: 4D panoptic LiDAR segmentation (Aygun, Osep et al., CVPR 2021)"};
   app.require_subcommand(1);
   const std::vector<pls4d::cli::Command> commands = {

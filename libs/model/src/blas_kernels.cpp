@@ -43,12 +43,24 @@ std::string betterBlasCore(const std::string& loaded, const CpuVectorUnits& unit
 }
 
 void useFastBlasKernels(char** argv) {
-  if (std::getenv("OPENBLAS_CORETYPE") || std::getenv("PLS4D_KEEP_BLAS_CORE")) return;
+  if (std::getenv("PLS4D_KEEP_BLAS_CORE")) return;
+  // Set by the re-executed process: never exec twice, whatever OpenBLAS then reports.
+  if (std::getenv("PLS4D_BLAS_REEXEC")) return;
   const std::string loaded = loadedBlasCore();
-  const std::string better = betterBlasCore(loaded, detectCpuVectorUnits());
+  const std::string better = std::getenv("OPENBLAS_CORETYPE") ? "" : betterBlasCore(loaded, detectCpuVectorUnits());
   if (better.empty()) return;
   setenv("OPENBLAS_CORETYPE", better.c_str(), 1);
-  execv("/proc/self/exe", argv);
+  setenv("PLS4D_BLAS_REEXEC", "1", 1);
+  // OpenMP reads its wait policy at the same moment: spinning waits made the network 3-7x slower
+  // on these shared cores (libs/model/README.md), so passive unless the user chose.
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+  // The binary's own path, not /proc/self/exe, so that ps and top show its name.
+  char path[4096];
+  const ssize_t len = readlink("/proc/self/exe", path, sizeof(path) - 1);
+  if (len > 0) {
+    path[len] = '\0';
+    execv(path, argv);
+  }
   spdlog::warn(
       "OpenBLAS runs its {} kernels on a CPU that supports {}; re-executing with OPENBLAS_CORETYPE={} "
       "failed ({}): GEMMs will be about 4x slower. Set OPENBLAS_CORETYPE={} before starting.",

@@ -295,9 +295,9 @@ std::pair<Tensor, Tensor> fusedBackward(const Tensor& q, const Tensor& s, const 
 class KPConvFunction : public torch::autograd::Function<KPConvFunction> {
  public:
   static Tensor forward(AutogradContext* ctx, const Tensor& query, const Tensor& support, const Tensor& neighbors,
-                        const Tensor& features, const Tensor& kernel_points, const Tensor& weights, double extent) {
-    auto [out, buffer] =
-        fusedForward(query, support, neighbors, features, kernel_points, weights, extent, weights.requires_grad());
+                        const Tensor& features, const Tensor& kernel_points, const Tensor& weights, double extent,
+                        bool keep_buffer) {
+    auto [out, buffer] = fusedForward(query, support, neighbors, features, kernel_points, weights, extent, keep_buffer);
     ctx->save_for_backward({query, support, neighbors, features, kernel_points, weights, buffer});
     ctx->saved_data["extent"] = extent;
     return out;
@@ -310,7 +310,7 @@ class KPConvFunction : public torch::autograd::Function<KPConvFunction> {
         fusedBackward(saved[0], saved[1], saved[2], saved[3], saved[4], saved[5], extent, grad_outputs[0].contiguous(),
                       saved[6], ctx->needs_input_grad(3), ctx->needs_input_grad(5));
     // No gradient for the geometry (rigid kernel, fixed points), as in the reference.
-    return {Tensor(), Tensor(), Tensor(), grad_f, Tensor(), grad_w, Tensor()};
+    return {Tensor(), Tensor(), Tensor(), grad_f, Tensor(), grad_w, Tensor(), Tensor()};
   }
 };
 
@@ -322,8 +322,11 @@ Tensor kpconv(const Tensor& query, const Tensor& support, const Tensor& neighbor
   if (!features.device().is_cpu()) {
     return kpconvNaive(query, support, neighbors, features, kernel_points, weights, extent);
   }
+  // Inside forward autograd has turned grad mode off: decide here whether a backward will need
+  // the buffer (not in inference, where the parameters still require grad).
+  const bool keep_buffer = torch::GradMode::is_enabled() && weights.requires_grad();
   return KPConvFunction::apply(query.contiguous(), support.contiguous(), neighbors.contiguous(), features.contiguous(),
-                               kernel_points.contiguous(), weights.contiguous(), extent);
+                               kernel_points.contiguous(), weights.contiguous(), extent, keep_buffer);
 }
 
 Tensor kpconvNaive(const Tensor& query, const Tensor& support, const Tensor& neighbors, const Tensor& features,

@@ -84,7 +84,10 @@ TEST_P(ServiceLifecycleTest, ExitsCleanlyOnSigterm) {
   const std::string script =
       "timeout -s KILL 30 bash -c '" + binary() + " " + arguments() + " > " + log.string() +
       " 2>&1 & pid=$!; for i in $(seq 50); do grep -q \"ready\\|aligning\" " + log.string() +
-      " && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done; sleep 0.3; kill -TERM $pid; "
+      " && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done; sleep 0.3; "
+      // Its process name is its own (a re-execution must not turn it into \"exe\").
+      "test \"$(cat /proc/$pid/comm)\" = " + name + " || { echo comm $(cat /proc/$pid/comm); kill -KILL $pid; exit 3; }; "
+      "kill -TERM $pid; "
       "timeout 10 tail --pid=$pid -f /dev/null || { kill -KILL $pid; exit 124; }; wait $pid'";
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(run(script), 0) << readFile(log);
@@ -94,8 +97,9 @@ TEST_P(ServiceLifecycleTest, ExitsCleanlyOnSigterm) {
 // The binaries that run tensors (pls4d, inference) re-execute themselves when OpenBLAS chose weaker
 // kernels than the CPU runs (pls4d/model/blas_kernels.hpp). OPENBLAS_VERBOSE=2 makes OpenBLAS
 // print "Core: <name>" each time it loads, so the last such line names the kernels in use.
+// `pls4d` does it only for the subcommands that run tensors (train, run).
 std::vector<std::string> blasCores(const std::string& binary, const std::string& env, const fs::path& log) {
-  EXPECT_EQ(run(env + " OPENBLAS_VERBOSE=2 " + binary + " --help > " + log.string() + " 2>&1"), 0) << readFile(log);
+  EXPECT_EQ(run(env + " OPENBLAS_VERBOSE=2 " + binary + " > " + log.string() + " 2>&1"), 0) << readFile(log);
   std::vector<std::string> cores;
   std::istringstream in(readFile(log));
   for (std::string line; std::getline(in, line);) {
@@ -110,10 +114,12 @@ TEST(TensorProcessTest, RunsTheWidestBlasKernelsTheCpuSupports) {
                       __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   testing::TempDir tmp{"pls4d-blas"};
-  for (const auto& binary : {testing::binaryDir() / "services" / "pls4d" / "pls4d",
-                             testing::binaryDir() / "services" / "inference" / "inference"}) {
-    SCOPED_TRACE(binary.string());
-    const auto cores = blasCores(binary.string(), "env -u OPENBLAS_CORETYPE", tmp.path() / "help.log");
+  const auto bin = testing::binaryDir() / "services";
+  for (const auto& binary : {(bin / "pls4d" / "pls4d").string() + " train --help",
+                             (bin / "pls4d" / "pls4d").string() + " run --help",
+                             (bin / "inference" / "inference").string() + " --help"}) {
+    SCOPED_TRACE(binary);
+    const auto cores = blasCores(binary, "env -u OPENBLAS_CORETYPE -u PLS4D_BLAS_REEXEC", tmp.path() / "help.log");
     if (cores.empty()) GTEST_SKIP() << "the system BLAS is not OpenBLAS (no Core: line)";
     const std::string used = cores.back();
     if (avx512) {
@@ -124,9 +130,9 @@ TEST(TensorProcessTest, RunsTheWidestBlasKernelsTheCpuSupports) {
     }
     EXPECT_LE(cores.size(), 2u) << "re-executed more than once";
     // The user's choice wins, and PLS4D_KEEP_BLAS_CORE keeps OpenBLAS's own.
-    EXPECT_EQ(blasCores(binary.string(), "OPENBLAS_CORETYPE=Prescott", tmp.path() / "forced.log"),
+    EXPECT_EQ(blasCores(binary, "OPENBLAS_CORETYPE=Prescott", tmp.path() / "forced.log"),
               std::vector<std::string>{"Prescott"});
-    EXPECT_EQ(blasCores(binary.string(), "env -u OPENBLAS_CORETYPE PLS4D_KEEP_BLAS_CORE=1", tmp.path() / "kept.log"),
+    EXPECT_EQ(blasCores(binary, "env -u OPENBLAS_CORETYPE PLS4D_KEEP_BLAS_CORE=1", tmp.path() / "kept.log"),
               std::vector<std::string>{cores.front()});
   }
 }

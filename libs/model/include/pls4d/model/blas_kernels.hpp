@@ -26,8 +26,9 @@ std::string betterBlasCore(const std::string& loaded, const CpuVectorUnits& unit
 
 // Call first thing in main of a process that runs tensors. When OpenBLAS loaded weaker kernels
 // than the CPU supports and neither OPENBLAS_CORETYPE nor PLS4D_KEEP_BLAS_CORE is set, re-executes
-// /proc/self/exe with the same arguments and OPENBLAS_CORETYPE set (same pid). Returns when
-// there is nothing to do or the exec failed (then the slow kernels are kept, with a warning).
+// the binary with the same arguments (same pid) and OPENBLAS_CORETYPE set, and OMP_WAIT_POLICY
+// PASSIVE unless set. Returns when there is nothing to do or the exec failed (then the slow
+// kernels are kept, with a warning).
 void useFastBlasKernels(char** argv);
 
 }  // namespace pls4d::model
