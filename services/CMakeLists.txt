@@ -1,9 +1,9 @@
-# pls4d: the command-line tool (synth, eval, train, run); one file per subcommand.
-add_subdirectory(common)  # pls4d::service_common, shared by the DDS services
+# common first: pls4d::service_common and pls4d::stage_messages, which the services below link.
+add_subdirectory(common)
 add_subdirectory(scan_ingest)
 add_subdirectory(ego_align)
-add_subdirectory(pls4d)
-add_subdirectory(volume_sampler)  # also pls4d::stage_messages, used by the three below
+add_subdirectory(pls4d)  # the command-line tool (synth, eval, train, run); one file per subcommand
+add_subdirectory(volume_sampler)
 add_subdirectory(inference)
 add_subdirectory(tracker)
 add_subdirectory(metrics_sink)

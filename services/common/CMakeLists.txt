@@ -12,3 +12,6 @@ target_include_directories(pls4d_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(pls4d_service_common
   PUBLIC pls4d::transport CLI11::CLI11 spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp pls4d_warnings)
+
+# pls4d::stage_messages (stage_messages/): the message mapping of the four stage services.
+add_subdirectory(stage_messages)
