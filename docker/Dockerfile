@@ -1,7 +1,8 @@
 # pls4d services image. Build from the repository root:
 #   docker build -f docker/Dockerfile -t pls4d .
-# Both stages install the packages of scripts/packages.txt with scripts/setup (the single list);
-# the runtime stage then only receives the built binaries.
+# The build stage installs scripts/packages.txt with scripts/setup (compilers, -dev packages); the
+# runtime stage installs only docker/runtime-packages.txt, the shared libraries the binaries load
+# (docker/README.md; checked against the binaries by docker/check-runtime-packages).
 FROM debian:12 AS build
 ENV DEBIAN_FRONTEND=noninteractive
 RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates && rm -rf /var/lib/apt/lists/*
@@ -18,9 +19,12 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPLS4D_BUILD_TESTS
 
 FROM debian:12 AS runtime
 ENV DEBIAN_FRONTEND=noninteractive
-COPY scripts/ /opt/pls4d/scripts/
-RUN /opt/pls4d/scripts/setup && rm -rf /var/lib/apt/lists/*
+COPY docker/runtime-packages.txt /tmp/runtime-packages.txt
+RUN apt-get update -qq \
+ && apt-get install -y -qq --no-install-recommends $(grep -vE '^\s*(#|$)' /tmp/runtime-packages.txt) \
+ && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
 COPY --from=build /opt/pls4d/bin/ /opt/pls4d/bin/
+# config/ includes the shipped model (config/model/cpu_small.pt, named by config/pipeline.yaml).
 COPY config/ /opt/pls4d/config/
 # The compose file mounts its own config folder over this one.
 ENV PATH=/opt/pls4d/bin:$PATH \
