@@ -142,7 +142,7 @@ void expectTrainError(const std::string& yaml, const std::string& field) {
 }
 
 TEST(TrainConfigTest, RejectsPretrainingLongerThanTraining) {
-  expectTrainError(replaced(shippedTrainText(), "pretrain_iterations: 2000", "pretrain_iterations: 9999999"),
+  expectTrainError(replaced(shippedTrainText(), "pretrain_iterations: ", "pretrain_iterations: 9999999 #"),
                    "train.pretrain_iterations");
 }
 
