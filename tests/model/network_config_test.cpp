@@ -79,6 +79,20 @@ TEST(ArchitectureTest, RejectsUnknownFieldsByName) {
   expectConfigError(std::string(kTiny) + "  dropout: 0.5\n", "architecture.dropout");
 }
 
+TEST(ArchitectureTest, RejectsRepeatedAndUnknownTopLevelKeys) {
+  expectConfigError(std::string(kTiny) + "  feature_dim: 16\n", "architecture.feature_dim");
+  expectConfigError(std::string(kTiny) + "extra: 1\n", "test.yaml: extra");
+}
+
+TEST(ArchitectureTest, AbsentOptionalFieldsKeepTheirDefaultsAndPresentOnesAreChecked) {
+  const auto a = parseArchitecture(kTiny, "tiny");
+  EXPECT_EQ(a.kernel_points, Architecture{}.kernel_points);
+  EXPECT_DOUBLE_EQ(a.bn_momentum, Architecture{}.bn_momentum);
+  EXPECT_EQ(parseArchitecture(std::string(kTiny) + "  kernel_points: 9\n", "tiny").kernel_points, 9);
+  expectConfigError(std::string(kTiny) + "  bn_momentum: 1.5\n", "architecture.bn_momentum");
+  expectConfigError(std::string(kTiny) + "  kernel_points: many\n", "architecture.kernel_points");
+}
+
 TEST(ArchitectureTest, RejectsMissingRequiredField) {
   expectConfigError(replaced(kTiny, "  feature_dim: 8\n", ""), "architecture.feature_dim");
 }

@@ -88,6 +88,13 @@ TEST(SynthOptionsTest, RejectsATrWithoutTwelveNumbers) {
   expectError(replaced(shippedText(), "Tr: [4.276802385584e-04, ", "Tr: ["), ErrorCode::kConfig, "calibration.Tr");
 }
 
+TEST(SynthOptionsTest, RejectsARepeatedKeyOrRawId) {
+  // yaml-cpp keeps both entries and returns the first: the second would be silently ignored.
+  expectError(replaced(shippedText(), "  num_beams: 64\n", "  num_beams: 64\n  num_beams: 32\n"), ErrorCode::kConfig,
+              "sensor.num_beams");
+  expectError(replaced(shippedText(), "  10: 0.30", "  10: 0.30\n  10: 0.5"), ErrorCode::kConfig, "remission.10");
+}
+
 TEST(SynthOptionsTest, RejectsBadYamlSyntax) { expectError("sensor: [1, 2", ErrorCode::kConfig, "YAML"); }
 
 TEST(SynthOptionsTest, RejectsAMissingFile) {

@@ -1,9 +1,13 @@
 #include "pls4d/model/architecture.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
 
+#include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
-#include "yaml_fields.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -35,34 +39,32 @@ int Architecture::numStrided() const {
 double Architecture::grid(int level) const { return first_grid * std::pow(2.0, level); }
 
 Architecture parseArchitecture(const std::string& yaml_text, const std::string& source) {
-  const YAML::Node root = detail::parseYaml(yaml_text, source);
-  if (!root || !root.IsMap()) throw Error(ErrorCode::kConfig, source, "expected a mapping with 'architecture'");
-  detail::Fields top(root, source, "");
-  Architecture a;
-  detail::Fields f(top.child("architecture"), source, "architecture");
+  const YAML::Node root = yaml::parseYaml(yaml_text, source);
+  auto top = yaml::YamlSection::topLevel(root, source);
+  auto f = top.section("architecture");
   top.rejectUnknown();
 
-  f.required("format_version", a.format_version);
+  Architecture a;
+  a.format_version = f.get<int>("format_version");
   if (a.format_version != 1) {
     throw Error(ErrorCode::kConfig, f.where("format_version"),
                 "unsupported version " + std::to_string(a.format_version) + " (this build reads 1)");
   }
-  f.optional("in_features", a.in_features);
-  f.optional("num_classes", a.num_classes);
-  f.required("first_grid", a.first_grid);
-  f.optional("conv_radius", a.conv_radius);
-  f.optional("kernel_extent", a.kernel_extent);
-  f.optional("kernel_points", a.kernel_points);
-  f.required("max_neighbors", a.max_neighbors);
-  f.required("first_features", a.first_features);
-  std::vector<std::string> blocks;
-  f.required("encoder", blocks);
-  f.required("feature_dim", a.feature_dim);
-  f.optional("head_features", a.head_features);
-  f.required("embedding_dim", a.embedding_dim);
-  f.optional("bn_momentum", a.bn_momentum);
-  f.optional("leaky_slope", a.leaky_slope);
-  f.optional("variance_epsilon", a.variance_epsilon);
+  a.in_features = f.get("in_features", a.in_features);
+  a.num_classes = f.get("num_classes", a.num_classes);
+  a.first_grid = f.get<double>("first_grid");
+  a.conv_radius = f.get("conv_radius", a.conv_radius);
+  a.kernel_extent = f.get("kernel_extent", a.kernel_extent);
+  a.kernel_points = f.get("kernel_points", a.kernel_points);
+  a.max_neighbors = f.get<std::vector<int>>("max_neighbors");
+  a.first_features = f.get<int>("first_features");
+  const auto blocks = f.get<std::vector<std::string>>("encoder");
+  a.feature_dim = f.get<int>("feature_dim");
+  a.head_features = f.get("head_features", a.head_features);
+  a.embedding_dim = f.get<int>("embedding_dim");
+  a.bn_momentum = f.get("bn_momentum", a.bn_momentum);
+  a.leaky_slope = f.get("leaky_slope", a.leaky_slope);
+  a.variance_epsilon = f.get("variance_epsilon", a.variance_epsilon);
   f.rejectUnknown();
 
   f.inRange("in_features", a.in_features, 1, 64);
@@ -100,7 +102,11 @@ Architecture parseArchitecture(const std::string& yaml_text, const std::string& 
 }
 
 Architecture loadArchitecture(const std::string& path) {
-  return parseArchitecture(detail::readTextFile(path, "model configuration"), path);
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, path, "cannot open model configuration");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseArchitecture(ss.str(), path);
 }
 
 Architecture loadShippedArchitecture(const std::string& name) {

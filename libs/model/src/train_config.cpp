@@ -1,50 +1,54 @@
 #include "pls4d/model/train_config.hpp"
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
-#include "yaml_fields.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::model {
 
 TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& source) {
-  const YAML::Node root = detail::parseYaml(yaml_text, source);
-  detail::Fields top(root, source, "");
+  const YAML::Node root = yaml::parseYaml(yaml_text, source);
+  auto top = yaml::YamlSection::topLevel(root, source);
+  auto f = top.section("train");
+  auto l = top.section("losses");
+  top.rejectUnknown();
   TrainConfig c;
   c.source = source;
-  detail::Fields f(top.child("train"), source, "train");
-  detail::Fields l(top.child("losses"), source, "losses");
-  top.rejectUnknown();
 
-  f.required("model", c.model);
-  f.required("learning_rate", c.learning_rate);
-  f.required("momentum", c.momentum);
-  f.required("weight_decay", c.weight_decay);
-  f.required("gradient_clip", c.gradient_clip);
-  f.required("lr_decay_per_1000", c.lr_decay_per_1000);
-  f.required("iterations", c.iterations);
-  f.required("pretrain_iterations", c.pretrain_iterations);
-  f.required("tau", c.tau);
-  f.required("objectness_sigma", c.objectness_sigma);
-  f.required("sphere_radius", c.sphere_radius);
-  f.required("max_points", c.max_points);
-  f.required("rotate_z", c.rotate_z);
-  f.required("scale_min", c.scale_min);
-  f.required("scale_max", c.scale_max);
-  f.required("flip_x", c.flip_x);
-  f.required("noise_sigma", c.noise_sigma);
-  f.required("log_every", c.log_every);
-  f.required("validate_every", c.validate_every);
-  f.required("checkpoint_every", c.checkpoint_every);
-  f.required("validation_volumes", c.validation_volumes);
-  f.required("threads", c.threads);
-  f.required("seed", c.seed);
+  c.model = f.get<std::string>("model");
+  c.learning_rate = f.get<double>("learning_rate");
+  c.momentum = f.get<double>("momentum");
+  c.weight_decay = f.get<double>("weight_decay");
+  c.gradient_clip = f.get<double>("gradient_clip");
+  c.lr_decay_per_1000 = f.get<double>("lr_decay_per_1000");
+  c.iterations = f.get<int>("iterations");
+  c.pretrain_iterations = f.get<int>("pretrain_iterations");
+  c.tau = f.get<int>("tau");
+  c.objectness_sigma = f.get<double>("objectness_sigma");
+  c.sphere_radius = f.get<double>("sphere_radius");
+  c.max_points = f.get<int>("max_points");
+  c.rotate_z = f.get<bool>("rotate_z");
+  c.scale_min = f.get<double>("scale_min");
+  c.scale_max = f.get<double>("scale_max");
+  c.flip_x = f.get<bool>("flip_x");
+  c.noise_sigma = f.get<double>("noise_sigma");
+  c.log_every = f.get<int>("log_every");
+  c.validate_every = f.get<int>("validate_every");
+  c.checkpoint_every = f.get<int>("checkpoint_every");
+  c.validation_volumes = f.get<int>("validation_volumes");
+  c.threads = f.get<int>("threads");
+  c.seed = f.get<std::uint64_t>("seed");
   f.rejectUnknown();
-  l.required("objectness_weight", c.losses.objectness_weight);
-  l.required("instance_weight", c.losses.instance_weight);
-  l.required("variance_weight", c.losses.variance_weight);
-  l.required("objectness_positive_weight", c.losses.objectness_positive_weight);
-  l.required("seed_objectness", c.losses.seed_objectness);
+  c.losses.objectness_weight = l.get<double>("objectness_weight");
+  c.losses.instance_weight = l.get<double>("instance_weight");
+  c.losses.variance_weight = l.get<double>("variance_weight");
+  c.losses.objectness_positive_weight = l.get<double>("objectness_positive_weight");
+  c.losses.seed_objectness = l.get<double>("seed_objectness");
   l.rejectUnknown();
 
   f.positive("learning_rate", c.learning_rate);
@@ -75,7 +79,11 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
 }
 
 TrainConfig loadTrainConfig(const std::string& path) {
-  return parseTrainConfig(detail::readTextFile(path, "training configuration"), path);
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, path, "cannot open training configuration");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseTrainConfig(ss.str(), path);
 }
 
 std::string modelConfigPath(const TrainConfig& config) {

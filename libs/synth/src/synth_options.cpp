@@ -1,64 +1,24 @@
 #include "pls4d/synth/synth_options.hpp"
 
 #include <fstream>
-#include <set>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
+#include <vector>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::synth {
 namespace {
 
-// One YAML mapping whose keys must all be read: a key left over is a typo and an error.
-class Section {
- public:
-  Section(const YAML::Node& parent, const std::string& name, const std::string& source)
-      : where_(source + ": " + name) {
-    node_ = parent[name];
-    if (!node_) throw Error(ErrorCode::kConfig, source, "missing section '" + name + "'");
-    if (!node_.IsMap()) throw Error(ErrorCode::kConfig, where_, "section must be a mapping");
-  }
-  ~Section() = default;
-
-  template <typename T>
-  void read(const std::string& key, T& out) {
-    const YAML::Node v = node_[key];
-    if (!v) throw Error(ErrorCode::kConfig, where_ + "." + key, "missing key");
-    try {
-      out = v.as<T>();
-    } catch (const YAML::Exception&) {
-      throw Error(ErrorCode::kConfig, where_ + "." + key,
-                  "not a valid value: '" + (v.IsScalar() ? v.Scalar() : std::string("<non-scalar>")) + "'");
-    }
-    used_.insert(key);
-  }
-
-  void read12(const std::string& key, std::array<double, 12>& out) {
-    std::vector<double> v;
-    read(key, v);
-    if (v.size() != 12) throw Error(ErrorCode::kConfig, where_ + "." + key, "needs 12 numbers (3x4 row-major)");
-    for (std::size_t i = 0; i < 12; ++i) out[i] = v[i];
-  }
-
-  // Call after reading: rejects keys nobody asked for.
-  void finish() const {
-    for (const auto& kv : node_) {
-      const auto key = kv.first.as<std::string>();
-      if (!used_.count(key)) throw Error(ErrorCode::kConfig, where_ + "." + key, "unknown key");
-    }
-  }
-
-  const YAML::Node& node() const { return node_; }
-  const std::string& where() const { return where_; }
-
- private:
-  YAML::Node node_;
-  std::string where_;
-  std::set<std::string> used_;
-};
+// Tr and P0..P3 of calib.txt: 12 numbers each.
+std::array<double, 12> read12(yaml::YamlSection& s, const std::string& key) {
+  const auto v = s.get<std::vector<double>>(key);
+  if (v.size() != 12) throw Error(ErrorCode::kConfig, s.where(key), "needs 12 numbers (3x4 row-major)");
+  std::array<double, 12> out{};
+  for (std::size_t i = 0; i < 12; ++i) out[i] = v[i];
+  return out;
+}
 
 void check(bool ok, const std::string& where, const std::string& what) {
   if (!ok) throw Error(ErrorCode::kInvalidArgument, where, what);
@@ -109,117 +69,107 @@ void validate(const SynthOptions& o, const std::string& src) {
 }
 
 SynthOptions parseSynthOptions(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(ErrorCode::kConfig, source, std::string("YAML syntax: ") + e.what());
-  }
-  if (!root.IsMap()) throw Error(ErrorCode::kConfig, source, "top level must be a mapping");
+  const YAML::Node root = yaml::parseYaml(yaml_text, source);
+  auto top = yaml::YamlSection::topLevel(root, source);
 
   SynthOptions o;
   {
-    Section s(root, "sequence", source);
-    s.read("seed", o.seed);
-    s.read("frames", o.frames);
-    s.read("num_threads", o.num_threads);
-    s.finish();
+    auto s = top.section("sequence");
+    o.seed = s.get<std::uint64_t>("seed");
+    o.frames = s.get<int>("frames");
+    o.num_threads = s.get<int>("num_threads");
+    s.rejectUnknown();
   }
   {
-    Section s(root, "sensor", source);
+    auto s = top.section("sensor");
     auto& v = o.sensor;
-    s.read("num_beams", v.num_beams);
-    s.read("elevation_max_deg", v.elevation_max_deg);
-    s.read("elevation_min_deg", v.elevation_min_deg);
-    s.read("azimuth_steps", v.azimuth_steps);
-    s.read("max_range", v.max_range);
-    s.read("min_range", v.min_range);
-    s.read("height", v.height);
-    s.read("rate_hz", v.rate_hz);
-    s.read("range_noise_sigma", v.range_noise_sigma);
-    s.read("dropout_probability", v.dropout_probability);
-    s.read("remission_noise_sigma", v.remission_noise_sigma);
-    s.finish();
+    v.num_beams = s.get<int>("num_beams");
+    v.elevation_max_deg = s.get<double>("elevation_max_deg");
+    v.elevation_min_deg = s.get<double>("elevation_min_deg");
+    v.azimuth_steps = s.get<int>("azimuth_steps");
+    v.max_range = s.get<double>("max_range");
+    v.min_range = s.get<double>("min_range");
+    v.height = s.get<double>("height");
+    v.rate_hz = s.get<double>("rate_hz");
+    v.range_noise_sigma = s.get<double>("range_noise_sigma");
+    v.dropout_probability = s.get<double>("dropout_probability");
+    v.remission_noise_sigma = s.get<double>("remission_noise_sigma");
+    s.rejectUnknown();
   }
   {
-    Section s(root, "ego", source);
-    s.read("speed", o.ego.speed);
-    s.read("lane_offset", o.ego.lane_offset);
-    s.finish();
+    auto s = top.section("ego");
+    o.ego.speed = s.get<double>("speed");
+    o.ego.lane_offset = s.get<double>("lane_offset");
+    s.rejectUnknown();
   }
   {
-    Section s(root, "road", source);
+    auto s = top.section("road");
     auto& v = o.road;
-    s.read("lane_width", v.lane_width);
-    s.read("parking_width", v.parking_width);
-    s.read("sidewalk_width", v.sidewalk_width);
-    s.read("stretch_length", v.stretch_length);
-    s.read("parking_probability", v.parking_probability);
-    s.read("parking_lot_probability", v.parking_lot_probability);
-    s.read("parking_lot_depth", v.parking_lot_depth);
-    s.read("max_curvature", v.max_curvature);
-    s.read("curvature_wavelength", v.curvature_wavelength);
-    s.read("side_road_spacing", v.side_road_spacing);
-    s.read("side_road_length", v.side_road_length);
-    s.read("margin", v.margin);
-    s.read("ground_cell", v.ground_cell);
-    s.finish();
+    v.lane_width = s.get<double>("lane_width");
+    v.parking_width = s.get<double>("parking_width");
+    v.sidewalk_width = s.get<double>("sidewalk_width");
+    v.stretch_length = s.get<double>("stretch_length");
+    v.parking_probability = s.get<double>("parking_probability");
+    v.parking_lot_probability = s.get<double>("parking_lot_probability");
+    v.parking_lot_depth = s.get<double>("parking_lot_depth");
+    v.max_curvature = s.get<double>("max_curvature");
+    v.curvature_wavelength = s.get<double>("curvature_wavelength");
+    v.side_road_spacing = s.get<double>("side_road_spacing");
+    v.side_road_length = s.get<double>("side_road_length");
+    v.margin = s.get<double>("margin");
+    v.ground_cell = s.get<double>("ground_cell");
+    s.rejectUnknown();
   }
   {
-    Section s(root, "objects", source);
+    auto s = top.section("objects");
     auto& v = o.objects;
-    s.read("building_probability", v.building_probability);
-    s.read("fence_probability", v.fence_probability);
-    s.read("trees_per_100m", v.trees_per_100m);
-    s.read("bushes_per_100m", v.bushes_per_100m);
-    s.read("poles_per_100m", v.poles_per_100m);
-    s.read("signs_per_100m", v.signs_per_100m);
-    s.read("parked_car_fill", v.parked_car_fill);
-    s.read("parked_bicycles_per_100m", v.parked_bicycles_per_100m);
-    s.read("parked_motorcycles_per_100m", v.parked_motorcycles_per_100m);
-    s.read("standing_persons_per_100m", v.standing_persons_per_100m);
-    s.read("moving_cars_per_100m", v.moving_cars_per_100m);
-    s.read("moving_trucks_per_100m", v.moving_trucks_per_100m);
-    s.read("moving_other_vehicles_per_100m", v.moving_other_vehicles_per_100m);
-    s.read("walking_persons_per_100m", v.walking_persons_per_100m);
-    s.read("bicyclists_per_100m", v.bicyclists_per_100m);
-    s.read("motorcyclists_per_100m", v.motorcyclists_per_100m);
-    s.read("parked_truck_share", v.parked_truck_share);
-    s.read("parked_other_vehicle_share", v.parked_other_vehicle_share);
-    s.finish();
+    v.building_probability = s.get<double>("building_probability");
+    v.fence_probability = s.get<double>("fence_probability");
+    v.trees_per_100m = s.get<double>("trees_per_100m");
+    v.bushes_per_100m = s.get<double>("bushes_per_100m");
+    v.poles_per_100m = s.get<double>("poles_per_100m");
+    v.signs_per_100m = s.get<double>("signs_per_100m");
+    v.parked_car_fill = s.get<double>("parked_car_fill");
+    v.parked_bicycles_per_100m = s.get<double>("parked_bicycles_per_100m");
+    v.parked_motorcycles_per_100m = s.get<double>("parked_motorcycles_per_100m");
+    v.standing_persons_per_100m = s.get<double>("standing_persons_per_100m");
+    v.moving_cars_per_100m = s.get<double>("moving_cars_per_100m");
+    v.moving_trucks_per_100m = s.get<double>("moving_trucks_per_100m");
+    v.moving_other_vehicles_per_100m = s.get<double>("moving_other_vehicles_per_100m");
+    v.walking_persons_per_100m = s.get<double>("walking_persons_per_100m");
+    v.bicyclists_per_100m = s.get<double>("bicyclists_per_100m");
+    v.motorcyclists_per_100m = s.get<double>("motorcyclists_per_100m");
+    v.parked_truck_share = s.get<double>("parked_truck_share");
+    v.parked_other_vehicle_share = s.get<double>("parked_other_vehicle_share");
+    s.rejectUnknown();
   }
   {
-    Section s(root, "calibration", source);
-    s.read12("Tr", o.calibration.velo_to_cam);
-    for (const char* p : {"P0", "P1", "P2", "P3"}) s.read12(p, o.calibration.projections[p]);
-    s.finish();
+    auto s = top.section("calibration");
+    o.calibration.velo_to_cam = read12(s, "Tr");
+    for (const char* p : {"P0", "P1", "P2", "P3"}) o.calibration.projections[p] = read12(s, p);
+    s.rejectUnknown();
   }
+  o.remission_instance_spread = top.get<double>("remission_instance_spread");
   {
-    const YAML::Node spread = root["remission_instance_spread"];
-    if (!spread) throw Error(ErrorCode::kConfig, source + ": remission_instance_spread", "missing key");
-    try {
-      o.remission_instance_spread = spread.as<double>();
-    } catch (const YAML::Exception&) {
-      throw Error(ErrorCode::kConfig, source + ": remission_instance_spread", "not a number");
-    }
-    Section s(root, "remission", source);
-    for (const auto& kv : s.node()) {
-      const std::string where = s.where() + "." + kv.first.Scalar();
+    // Keys are raw ids, not field names: a mapping checked entry by entry (an id twice is an error).
+    const std::string where = top.where("remission");
+    const auto table = top.get<YAML::Node>("remission");
+    if (!table.IsMap()) throw Error(ErrorCode::kConfig, where, "missing or not a mapping");
+    for (const auto& kv : table) {
+      const std::string entry = where + "." + kv.first.Scalar();
+      std::uint32_t raw = 0;
+      double value = 0.0;
       try {
-        const auto raw = kv.first.as<std::uint32_t>();
-        if (raw > 0xFFFF) throw Error(ErrorCode::kConfig, where, "raw id outside 0..65535");
-        o.remission[raw] = kv.second.as<double>();
+        raw = kv.first.as<std::uint32_t>();
+        value = kv.second.as<double>();
       } catch (const YAML::Exception&) {
-        throw Error(ErrorCode::kConfig, where, "needs 'raw id: remission'");
+        throw Error(ErrorCode::kConfig, entry, "needs 'raw id: remission'");
       }
+      if (raw > 0xFFFF) throw Error(ErrorCode::kConfig, entry, "raw id outside 0..65535");
+      if (!o.remission.emplace(raw, value).second) throw Error(ErrorCode::kConfig, entry, "duplicate raw id");
     }
   }
-  for (const auto& kv : root) {
-    static const std::set<std::string> kKnown = {"sequence", "sensor", "ego", "road", "objects",
-                                                 "calibration", "remission", "remission_instance_spread"};
-    const auto key = kv.first.as<std::string>();
-    if (!kKnown.count(key)) throw Error(ErrorCode::kConfig, source + ": " + key, "unknown section");
-  }
+  top.rejectUnknown();
   try {
     validate(o, source);
   } catch (const Error& e) {
