@@ -13,6 +13,7 @@
 #endif
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/model/blas_kernels.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -149,9 +150,8 @@ PLS4D_TARGET_AVX512 void visitInfluencesAvx512(const Inputs<float>& in, const Ke
 
 bool cpuHasAvx512() {
   static const bool yes = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("fma");
+    const auto units = detectCpuVectorUnits();  // the same test that picks OpenBLAS's kernels
+    return units.avx512 && units.avx2_fma;
   }();
   return yes;
 }
