@@ -1,5 +1,10 @@
 # libs/model: the only library that uses LibTorch (KPConv operator, point pyramid, network).
 find_package(Torch REQUIRED)
+# oneDNN (libdnnl, which LibTorch already loads): the KPConv operator's block GEMMs (src/block_gemm.hpp).
+find_package(dnnl CONFIG REQUIRED)
+# at::parallel_for is a header template around "#pragma omp parallel": without -fopenmp in our
+# own sources it runs on one thread (the KPConv operator did, unnoticed, until 2026-12-15).
+find_package(OpenMP REQUIRED)
 # Imported targets are local to this folder; code elsewhere (pipeline, services) links
 # pls4d::model and so needs to see them: make them global.
 foreach(t torch torch_library torch_cpu torch_cpu_library c10 gflags glog::glog caffe2::Threads)
@@ -14,12 +19,12 @@ endforeach()
 pls4d_add_library(model
   SOURCES
     src/runtime.cpp src/blas_kernels.cpp
-    src/kpconv_op.cpp
+    src/kpconv_op.cpp src/block_gemm.cpp
     src/kernel_points.cpp
     src/point_pyramid.cpp
     src/architecture.cpp src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/inference.cpp src/train_config.cpp
   DEPS pls4d::core Eigen3::Eigen torch
-  PRIVATE_DEPS pls4d::volume nanoflann::nanoflann yaml-cpp spdlog::spdlog Threads::Threads)
+  PRIVATE_DEPS OpenMP::OpenMP_CXX DNNL::dnnl pls4d::volume nanoflann::nanoflann yaml-cpp spdlog::spdlog Threads::Threads)
 
 # Each TU with <torch/torch.h> costs 18-25 s and ~1 GB; the PCH is built once (environment notes).
 target_precompile_headers(pls4d_model PRIVATE <torch/torch.h>)
@@ -46,6 +51,6 @@ if(TARGET pls4d_volume AND TARGET pls4d_kitti AND TARGET pls4d_metrics AND TARGE
   add_library(pls4d::model_train ALIAS pls4d_model_train)
   target_link_libraries(pls4d_model_train PUBLIC pls4d::model
     PRIVATE pls4d::kitti pls4d::volume pls4d::alignment pls4d::metrics pls4d::clustering nlohmann_json::nlohmann_json spdlog::spdlog
-    pls4d_warnings)
+    OpenMP::OpenMP_CXX pls4d_warnings)  # OpenMP: the flags of the PCH it reuses
   target_precompile_headers(pls4d_model_train REUSE_FROM pls4d_model)
 endif()

@@ -102,9 +102,19 @@ void expectFusedMatchesNaive(const Problem& p, bool weights_need_grad) {
   }
 }
 
-TEST(KPConvOpTest, MatchesNaiveOverSeveralChunks) {
+TEST(KPConvOpTest, RunsItsLoopsOnAllThreads) {
+  // The model library must be built with OpenMP, or at::parallel_for runs on one thread.
   torch::set_num_threads(2);
-  // K * Cin = 600: the 8 MB chunk holds 3495 queries, so 8000 queries take three chunks.
+  EXPECT_EQ(fusedLoopThreads(), 2);
+  torch::set_num_threads(1);
+  EXPECT_EQ(fusedLoopThreads(), 1);
+  torch::set_num_threads(2);
+}
+
+TEST(KPConvOpTest, MatchesNaiveOverManyBlocksOfWideRows) {
+  torch::set_num_threads(2);
+  // K * Cin = 600: a 512 KB block holds 109 queries, so 8000 queries take 74 blocks over two
+  // threads; 40 channels = two full vectors and a masked tail of 8.
   const auto p = makeProblem(8000, 3000, 10, 40, 6, torch::kFloat, 5);
   expectFusedMatchesNaive(p, true);
   expectFusedMatchesNaive(p, false);  // no weight gradient: no forward buffer kept
@@ -116,6 +126,11 @@ TEST(KPConvOpTest, MatchesNaiveForKernelSizesOnBothSidesOfTheVectorLanes) {
   for (const int64_t k : {1, 7, 16, 17}) {
     SCOPED_TRACE("kernel points " + std::to_string(k));
     expectFusedMatchesNaive(makeProblem(400, 250, 12, 3, 5, torch::kFloat, 6, k), true);
+  }
+  // Channel counts around the 16-lane vectors: exactly one, one and a tail of 1.
+  for (const int64_t cin : {16, 17}) {
+    SCOPED_TRACE("channels " + std::to_string(cin));
+    expectFusedMatchesNaive(makeProblem(300, 200, 12, cin, 5, torch::kFloat, 7), true);
   }
 }
 

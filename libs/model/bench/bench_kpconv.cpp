@@ -149,7 +149,8 @@ int main(int argc, char** argv) {
   const torch::Tensor features = torch::randn({a.n, a.cin});
   const torch::Tensor weights = torch::randn({a.k, a.cin, a.cout}) * 0.1;
   const torch::Tensor grad_out = torch::randn({a.n, a.cout});
-  // Floor: the one dense GEMM [N, K*Cin] x [K*Cin, Cout] that any formulation has to do.
+  // The one dense GEMM [N, K*Cin] x [K*Cin, Cout] that any formulation has to do, through
+  // torch::mm (OpenBLAS); the fused operator does it block by block with oneDNN.
   const torch::Tensor dense_a = torch::randn({a.n, a.k * a.cin});
   const torch::Tensor dense_b = torch::randn({a.k * a.cin, a.cout});
   const double gflop = 2.0 * static_cast<double>(a.n * a.k * a.cin * a.cout) * 1e-9;
@@ -213,7 +214,7 @@ int main(int argc, char** argv) {
     std::printf("  %-18s %12s %12s %8s\n", "pass", "fused ms", "naive ms", "ratio");
     std::printf("  %-18s %12.1f %12.1f %7.1fx\n", "forward", mf, mn, mn / mf);
     std::printf("  %-18s %12.1f %12.1f %7.1fx\n", "forward+backward", mfb, mnb, mnb / mfb);
-    std::printf("  %-18s %12.1f ms (%.0f GFLOP/s): fused forward = %.1fx of it\n", "dense GEMM floor", mg,
+    std::printf("  %-18s %12.1f ms (%.0f GFLOP/s, torch::mm): fused forward = %.1fx of it\n", "one dense GEMM", mg,
                 gflop / (mg * 1e-3), mf / mg);
     return nlohmann::json{{"order", order},
                           {"shadow_share", shadow_share},

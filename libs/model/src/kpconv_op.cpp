@@ -4,15 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
 #include "pls4d/core/error.hpp"
+#include "block_gemm.hpp"
 #include "pls4d/model/blas_kernels.hpp"
 
 namespace pls4d::model {
@@ -98,6 +101,31 @@ void visitInfluences(const Inputs<T>& in, int64_t m, Fn&& fn) {
   }
 }
 
+// row [K*Cin] = sum_h influence(h,k) * features[nb(h)] for query m (paper Eq. 1 before the
+// weight product). Portable version: any dtype and K.
+template <typename T>
+void gatherRowPortable(const Inputs<T>& in, int64_t m, T* row) {
+  const int64_t cin = in.cin;
+  const T* features = in.features;  // a local: the stores below cannot alias it
+  std::fill(row, row + in.k * cin, T(0));  // row by row: zeroed in L1
+  visitInfluences(in, m, [&](int64_t s, int64_t kp, T w) {
+    const T* __restrict f = features + s * cin;
+    T* __restrict out = row + kp * cin;
+    for (int64_t c = 0; c < cin; ++c) out[c] += w * f[c];
+  });
+}
+
+// acc[nb(h)] += influence(h,k) * grad_row[k] for query m: the transpose of the gather.
+template <typename T>
+void scatterRowPortable(const Inputs<T>& in, int64_t m, const T* grad_row, T* acc) {
+  const int64_t cin = in.cin;
+  visitInfluences(in, m, [&](int64_t s, int64_t kp, T w) {
+    const T* __restrict src = grad_row + kp * cin;
+    T* __restrict dst = acc + s * cin;
+    for (int64_t c = 0; c < cin; ++c) dst[c] += w * src[c];
+  });
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define PLS4D_KPCONV_AVX512 1
 #define PLS4D_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,fma")))
@@ -120,17 +148,37 @@ struct KernelLanes {
 // GCC 12's avx512fintrin.h trips -Wmaybe-uninitialized on its own _mm512_undefined_ps().
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-template <typename Fn>
-PLS4D_TARGET_AVX512 void visitInfluencesAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m, Fn&& fn) {
+// y[0, n) += w x[0, n), 16 channels per instruction and a masked tail. Written out: the
+// vectoriser's version of this loop put run-time alias checks, reloads of the captured sizes and
+// a scalar remainder around what is 4 FMAs at 64 channels.
+PLS4D_TARGET_AVX512 inline void axpyAvx512(__m512 w, const float* x, float* y, int64_t n) {
+  int64_t c = 0;
+  for (; c + 16 <= n; c += 16) {
+    _mm512_storeu_ps(y + c, _mm512_fmadd_ps(w, _mm512_loadu_ps(x + c), _mm512_loadu_ps(y + c)));
+  }
+  if (c < n) {
+    const auto tail = static_cast<__mmask16>((1u << (n - c)) - 1u);
+    _mm512_mask_storeu_ps(y + c, tail,
+                          _mm512_fmadd_ps(w, _mm512_maskz_loadu_ps(tail, x + c), _mm512_maskz_loadu_ps(tail, y + c)));
+  }
+}
+
+// The gather (kScatter false: row = ...) or the scatter (true: acc += ..., row holds grad_row)
+// of query m. A two-pass version (hits first compressed into a list without branches, then
+// their Cin-wide work) measured the same, within noise, so the simpler one stays.
+template <bool kScatter>
+PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m, float* row,
+                                   float* acc) {
+  const int64_t cin = in.cin, n = in.n;
+  if constexpr (!kScatter) std::fill(row, row + in.k * cin, 0.0f);  // row by row: zeroed in L1
   const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
   const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
   const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
-  alignas(64) float weight[16];
   const float* q = in.query + m * 3;
   const int64_t* nb = in.neighbors + m * in.h;
   for (int64_t j = 0; j < in.h; ++j) {
     const int64_t s = nb[j];
-    if (s >= in.n) continue;
+    if (s >= n) continue;  // shadow neighbour: influence 0
     const float* y = in.support + s * 3;
     const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
     const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
@@ -138,11 +186,16 @@ PLS4D_TARGET_AVX512 void visitInfluencesAvx512(const Inputs<float>& in, const Ke
     const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
     unsigned mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
     if (!mask) continue;
-    _mm512_store_ps(weight, _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one));
+    const __m512 weight = _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one);
     do {
       const int kp = __builtin_ctz(mask);
       mask &= mask - 1;
-      fn(s, static_cast<int64_t>(kp), weight[kp]);
+      const __m512 w = _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight);  // lane kp in all lanes
+      if constexpr (kScatter) {
+        axpyAvx512(w, row + kp * cin, acc + s * cin, cin);
+      } else {
+        axpyAvx512(w, in.features + s * cin, row + kp * cin, cin);
+      }
     } while (mask);
   }
 }
@@ -157,61 +210,45 @@ bool cpuHasAvx512() {
 }
 #endif
 
-// Runs body(visit) with visit(m, fn) the fastest influence visitor for these inputs. The bodies'
-// Cin-wide loops are inlined into the AVX-512 visitor and vectorised for it.
-template <typename T, typename Body>
-void withVisitor(const Inputs<T>& in, Body&& body) {
+// The row operations of one call in their fastest variant for its inputs: AVX-512 for float
+// with K <= 16 where the CPU has it, portable otherwise.
+template <typename T>
+class RowOps {
+ public:
+  explicit RowOps(const Inputs<T>& in) : in_(in) {
 #ifdef PLS4D_KPCONV_AVX512
-  if constexpr (std::is_same_v<T, float>) {
-    if (in.k <= 16 && cpuHasAvx512()) {
-      const KernelLanes lanes(in);
-      body([&](int64_t m, auto&& fn) { visitInfluencesAvx512(in, lanes, m, fn); });
-      return;
+    if constexpr (std::is_same_v<T, float>) {
+      if (in.k <= 16 && cpuHasAvx512()) lanes_.emplace(in);
     }
-  }
 #endif
-  body([&](int64_t m, auto&& fn) { visitInfluences(in, m, fn); });
-}
+  }
 
-// buf [end - begin, K*Cin] = sum_h influence(h,k) * features[nb(h)] for queries [begin, end)
-// (paper Eq. 1 before the weight product), block by block in parallel.
-template <typename T>
-void gatherRows(const Inputs<T>& in, int64_t begin, int64_t end, T* buf) {
-  const int64_t kc = in.k * in.cin, cin = in.cin;
-  withVisitor(in, [&](auto&& visit) {
-    at::parallel_for(begin, end, kGrain, [&](int64_t b0, int64_t b1) {
-      for (int64_t m = b0; m < b1; ++m) {
-        T* row = buf + (m - begin) * kc;
-        std::fill(row, row + kc, T(0));  // row by row: zeroed in L1, written back once
-        visit(m, [&](int64_t s, int64_t kp, T w) {
-          const T* f = in.features + s * cin;
-          T* out = row + kp * cin;
-          for (int64_t c = 0; c < cin; ++c) out[c] += w * f[c];
-        });
-      }
-    });
-  });
-}
+  // row [K*Cin] of query m.
+  void gather(int64_t m, T* row) const {
+#ifdef PLS4D_KPCONV_AVX512
+    if constexpr (std::is_same_v<T, float>) {
+      if (lanes_) return rowAvx512<false>(in_, *lanes_, m, row, nullptr);
+    }
+#endif
+    gatherRowPortable(in_, m, row);
+  }
 
-// grad_features[nb(h)] += influence(h,k) * grad_buf[m, k] for queries [begin, end), into one
-// [N, Cin] accumulator per thread (queries share support points).
-template <typename T>
-void scatterRows(const Inputs<T>& in, int64_t begin, int64_t end, const T* grad_buf, T* grad_f_acc) {
-  const int64_t kc = in.k * in.cin, cin = in.cin;
-  withVisitor(in, [&](auto&& visit) {
-    at::parallel_for(begin, end, kGrain, [&](int64_t b0, int64_t b1) {
-      T* acc = grad_f_acc + at::get_thread_num() * in.n * cin;
-      for (int64_t m = b0; m < b1; ++m) {
-        const T* row = grad_buf + (m - begin) * kc;
-        visit(m, [&](int64_t s, int64_t kp, T w) {
-          const T* src = row + kp * cin;
-          T* dst = acc + s * cin;
-          for (int64_t c = 0; c < cin; ++c) dst[c] += w * src[c];
-        });
-      }
-    });
-  });
-}
+  // acc [N, Cin] += the transpose of query m's gather applied to grad_row [K*Cin].
+  void scatter(int64_t m, const T* grad_row, T* acc) const {
+#ifdef PLS4D_KPCONV_AVX512
+    if constexpr (std::is_same_v<T, float>) {
+      if (lanes_) return rowAvx512<true>(in_, *lanes_, m, const_cast<float*>(grad_row), acc);
+    }
+#endif
+    scatterRowPortable(in_, m, grad_row, acc);
+  }
+
+ private:
+  const Inputs<T>& in_;
+#ifdef PLS4D_KPCONV_AVX512
+  std::optional<KernelLanes> lanes_;
+#endif
+};
 
 template <typename T>
 Inputs<T> inputsOf(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f, const Tensor& kp,
@@ -228,68 +265,86 @@ Inputs<T> inputsOf(const Tensor& q, const Tensor& s, const Tensor& nb, const Ten
           static_cast<T>(extent)};
 }
 
-// Queries per chunk: the [chunk, K*Cin] buffer stays about 8 MB. The gather runs in parallel over
-// the chunk, then one BLAS GEMM over the whole chunk uses all threads. (BLAS calls from inside
-// at::parallel_for ran one at a time here: the first version's per-block GEMMs did not scale.)
-int64_t chunkRows(int64_t m, int64_t kc) {
-  const int64_t rows = std::max<int64_t>(kGrain, (int64_t{8} << 20) / (4 * std::max<int64_t>(kc, 1)));
-  return std::min(m, rows);
+// Queries per block: each thread gathers a [rows, K*Cin] block of about 512 KB, which stays in
+// its L2 (2 MB here) for the block GEMM that follows, so nothing of size M x K x Cin goes through
+// memory unless the forward buffer is kept.
+int64_t blockRows(int64_t kc) {
+  return std::clamp<int64_t>((int64_t{512} << 10) / (8 * std::max<int64_t>(kc, 1)), 16, 256);
 }
 
-// Forward, chunk by chunk. With keep_buffer the whole [M, K*Cin] buffer is returned too, for the
-// weight gradient (M x K x Cin: 1/H of what the gather formulation forms; recomputing it in
-// backward instead cost a quarter of the backward time at 64 channels).
+// Runs body(thread, begin, end) over the queries, split into one contiguous range per thread
+// and then into blocks of blockRows.
+template <typename Body>
+void forEachBlock(int64_t m, int64_t rows, Body&& body) {
+  at::parallel_for(0, m, kGrain, [&](int64_t b0, int64_t b1) {
+    const int thread = at::get_thread_num();
+    for (int64_t begin = b0; begin < b1; begin += rows) body(thread, begin, std::min(b1, begin + rows));
+  });
+}
+
+// Forward: per block, gather then out[block] = buf W (W as [K*Cin, Cout]). With keep_buffer the
+// whole [M, K*Cin] buffer is returned for the weight gradient (1/H of what the gather
+// formulation forms; recomputing it in backward instead cost a quarter of the backward time).
 std::pair<Tensor, Tensor> fusedForward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f,
                                        const Tensor& kp, const Tensor& w, double extent, bool keep_buffer) {
-  const int64_t m = q.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2);
+  const int64_t m = q.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2), kc = k * cin;
   Tensor out = torch::empty({m, cout}, f.options());
   if (m == 0) return {out, Tensor()};
-  const Tensor w2 = w.reshape({k * cin, cout});
-  const int64_t chunk = chunkRows(m, k * cin);
-  Tensor buf = torch::empty({keep_buffer ? m : chunk, k * cin}, f.options());
+  const int64_t rows = blockRows(kc);
+  Tensor kept = keep_buffer ? torch::empty({m, kc}, f.options()) : Tensor();
+  Tensor scratch = keep_buffer ? Tensor() : torch::empty({at::get_num_threads(), rows, kc}, f.options());
   AT_DISPATCH_FLOATING_TYPES(f.scalar_type(), "kpconv_forward", [&] {
     const auto in = inputsOf<scalar_t>(q, s, nb, f, kp, extent);
-    for (int64_t begin = 0; begin < m; begin += chunk) {
-      const int64_t rows = std::min(chunk, m - begin);
-      Tensor b = buf.narrow(0, keep_buffer ? begin : 0, rows);
-      gatherRows<scalar_t>(in, begin, begin + rows, b.data_ptr<scalar_t>());
-      Tensor dst = out.narrow(0, begin, rows);
-      at::mm_out(dst, b, w2);
-    }
+    const scalar_t* w2 = w.data_ptr<scalar_t>();
+    scalar_t* o = out.data_ptr<scalar_t>();
+    const RowOps<scalar_t> ops(in);
+    forEachBlock(m, rows, [&](int thread, int64_t begin, int64_t end) {
+      scalar_t* buf = keep_buffer ? kept.data_ptr<scalar_t>() + begin * kc
+                                  : scratch.data_ptr<scalar_t>() + thread * rows * kc;
+      for (int64_t i = begin; i < end; ++i) ops.gather(i, buf + (i - begin) * kc);
+      detail::blockGemm(false, false, end - begin, cout, kc, buf, kc, w2, cout, scalar_t(0), o + begin * cout, cout);
+    });
   });
-  return {out, keep_buffer ? buf : Tensor()};
+  return {out, kept};
 }
 
-// Backward: grad_W = buf^T grad_out with the forward's buffer (kept whenever the weights need a
-// gradient), grad_buf = grad_out W^T chunk by chunk, scattered back through the recomputed
-// influences into one [N, Cin] accumulator per thread (queries share support points).
+// Backward, per block in one pass: grad_W += buf^T grad_out (the kept forward buffer), and
+// grad_buf = grad_out W^T into an L2-resident block that is scattered back through the
+// recomputed influences. grad_W and grad_features accumulate per thread (queries share support
+// points), summed at the end.
 std::pair<Tensor, Tensor> fusedBackward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f,
                                         const Tensor& kp, const Tensor& w, double extent, const Tensor& grad_out,
                                         const Tensor& kept_buffer, bool want_features, bool want_weights) {
-  const int64_t m = q.size(0), n = s.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2);
-  Tensor grad_w, grad_f;
-  if (want_weights) {
-    TORCH_CHECK(kept_buffer.defined(), "kpconv backward: weights need a gradient but no forward buffer was kept");
-    grad_w = torch::mm(kept_buffer.t(), grad_out).view({k, cin, cout});
-  }
-  if (want_features) {
-    const int64_t threads = at::get_num_threads();
-    const Tensor w2t = w.reshape({k * cin, cout}).t();
-    Tensor grad_f_acc = torch::zeros({threads, n, cin}, f.options());
-    const int64_t chunk = std::max<int64_t>(1, chunkRows(m, k * cin));
-    Tensor buf = torch::empty({chunk, k * cin}, f.options());
+  const int64_t m = q.size(0), n = s.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2), kc = k * cin;
+  TORCH_CHECK(!want_weights || kept_buffer.defined(),
+              "kpconv backward: weights need a gradient but no forward buffer was kept");
+  const int64_t threads = at::get_num_threads(), rows = blockRows(kc);
+  Tensor grad_w_acc = want_weights ? torch::zeros({threads, kc, cout}, f.options()) : Tensor();
+  Tensor grad_f_acc = want_features ? torch::zeros({threads, n, cin}, f.options()) : Tensor();
+  Tensor scratch = want_features ? torch::empty({threads, rows, kc}, f.options()) : Tensor();
+  if (m > 0 && (want_features || want_weights)) {
     AT_DISPATCH_FLOATING_TYPES(f.scalar_type(), "kpconv_backward", [&] {
       const auto in = inputsOf<scalar_t>(q, s, nb, f, kp, extent);
-      for (int64_t begin = 0; begin < m; begin += chunk) {
-        const int64_t rows = std::min(chunk, m - begin);
-        Tensor grad_buf = buf.narrow(0, 0, rows);
-        at::mm_out(grad_buf, grad_out.narrow(0, begin, rows), w2t);
-        scatterRows<scalar_t>(in, begin, begin + rows, grad_buf.data_ptr<scalar_t>(), grad_f_acc.data_ptr<scalar_t>());
-      }
+      const scalar_t* w2 = w.data_ptr<scalar_t>();
+      const scalar_t* g = grad_out.data_ptr<scalar_t>();
+      const RowOps<scalar_t> ops(in);
+      forEachBlock(m, rows, [&](int thread, int64_t begin, int64_t end) {
+        const int64_t r = end - begin;
+        if (want_weights) {
+          detail::blockGemm(true, false, kc, cout, r, kept_buffer.data_ptr<scalar_t>() + begin * kc, kc,
+                            g + begin * cout, cout, scalar_t(1), grad_w_acc.data_ptr<scalar_t>() + thread * kc * cout,
+                            cout);
+        }
+        if (want_features) {
+          scalar_t* grad_buf = scratch.data_ptr<scalar_t>() + thread * rows * kc;
+          detail::blockGemm(false, true, r, kc, cout, g + begin * cout, cout, w2, cout, scalar_t(0), grad_buf, kc);
+          scalar_t* acc = grad_f_acc.data_ptr<scalar_t>() + thread * n * cin;
+          for (int64_t i = begin; i < end; ++i) ops.scatter(i, grad_buf + (i - begin) * kc, acc);
+        }
+      });
     });
-    grad_f = grad_f_acc.sum(0);
   }
-  return {grad_f, grad_w};
+  return {want_features ? grad_f_acc.sum(0) : Tensor(), want_weights ? grad_w_acc.sum(0).view({k, cin, cout}) : Tensor()};
 }
 
 class KPConvFunction : public torch::autograd::Function<KPConvFunction> {
@@ -315,6 +370,13 @@ class KPConvFunction : public torch::autograd::Function<KPConvFunction> {
 };
 
 }  // namespace
+
+int fusedLoopThreads() {
+  std::vector<char> ran(static_cast<std::size_t>(at::get_num_threads()), 0);
+  forEachBlock(int64_t{64} * kGrain * static_cast<int64_t>(ran.size()), kGrain,
+               [&](int thread, int64_t, int64_t) { ran[static_cast<std::size_t>(thread)] = 1; });
+  return static_cast<int>(std::count(ran.begin(), ran.end(), 1));
+}
 
 Tensor kpconv(const Tensor& query, const Tensor& support, const Tensor& neighbors, const Tensor& features,
               const Tensor& kernel_points, const Tensor& weights, double extent) {

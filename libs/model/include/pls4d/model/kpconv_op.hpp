@@ -17,4 +17,8 @@ torch::Tensor kpconvNaive(const torch::Tensor& query, const torch::Tensor& suppo
                           const torch::Tensor& features, const torch::Tensor& kernel_points,
                           const torch::Tensor& weights, double extent);
 
+// Threads that the fused operator's loops run on: at::get_num_threads() when the library is
+// built with OpenMP, 1 when not (at::parallel_for is a header around "#pragma omp parallel").
+int fusedLoopThreads();
+
 }  // namespace pls4d::model
