@@ -13,6 +13,7 @@
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_timer.hpp"
 #include "pls4d/transport/environment.hpp"
 #include "pls4d/transport/reader.hpp"
@@ -57,7 +58,8 @@ int main(int argc, char** argv) {
     waitset.attach(scans);
     service::StageTimer timer("ego_align");
     service::SampleGuard guard("ego_align");
-    bool first = true;
+    // Discovery is asynchronous: a scan written before the sampler matched would be lost.
+    service::StagePublisher<transport::AlignedScan> publisher(aligned, timings, common.publish_timing, 1, wait_s);
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
     return service::runMainLoop(shutdown, waitset, [&] {
       for (auto& scan : scans.take(4)) {
@@ -74,12 +76,7 @@ int main(int argc, char** argv) {
           out.pose = result.pose;
           out.origin = result.origin;
           const auto timing = timer.finish(out.header);
-          // Discovery is asynchronous: a scan written before the sampler matched would be lost.
-          if (first && !aligned.waitForReaders(1, std::chrono::milliseconds(static_cast<long>(wait_s * 1000))))
-            spdlog::warn("no reader on {} yet: publishing anyway", aligned.topicName());
-          first = false;
-          aligned.write(out);
-          if (common.publish_timing) timings.write(timing);
+          publisher.publish(out, timing);
         });
       }
       return true;

@@ -15,6 +15,7 @@
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -95,8 +96,8 @@ int main(int argc, char** argv) {
     std::map<FrameIndex, std::vector<std::uint32_t>> gt;  // ground truth of the current sequence
     SequenceId gt_sequence;
     std::deque<std::pair<transport::Volume4D, Clock::time_point>> pending;
-    std::size_t done = 0, payload = 0;
-    bool first = true;
+    service::StagePublisher<transport::NetworkOutput> publisher(outputs, timings, common.publish_timing, 1,
+                                                                stage_options.wait_for_readers_s);
     spdlog::info("ready: sensor {}, backend {}", common.sensor_id, pipeline::toString(options.backend));
 
     const int rc = service::runMainLoop(
@@ -125,14 +126,7 @@ int main(int argc, char** argv) {
               const model::NetworkOutput result = model->infer(volume);
               auto out = service::toOutputMessage(volume, result, msg.header);
               const auto timing = timer.finish(out.header);
-              if (first && !outputs.waitForReaders(1, std::chrono::milliseconds(
-                                                          static_cast<long>(stage_options.wait_for_readers_s * 1000))))
-                spdlog::warn("no reader on {} yet: publishing anyway", outputs.topicName());
-              first = false;
-              outputs.write(out);
-              payload += service::payloadBytes(out);
-              if (common.publish_timing) timings.write(timing);
-              ++done;
+              publisher.publish(out, timing, service::payloadBytes(out));
               // Past scans stay in later windows for tau - 1 frames; older ground truth is dropped.
               const FrameIndex f = msg.header.frame;
               while (!gt.empty() && gt.begin()->first + 16 < f) gt.erase(gt.begin());
@@ -146,7 +140,7 @@ int main(int argc, char** argv) {
           return true;
         },
         std::chrono::milliseconds(50));
-    spdlog::info("processed {} frames; {} bytes published per frame", done, done ? payload / done : 0);
+    spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

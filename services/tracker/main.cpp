@@ -13,6 +13,7 @@
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -58,8 +59,9 @@ int main(int argc, char** argv) {
     waitset.attach(inputs);
     service::StageTimer timer("tracker");
     service::SampleGuard guard("tracker");
-    std::size_t done = 0, payload = 0;
-    bool first = true;
+    // Two readers: the sampler (feedback) and the metrics sink.
+    service::StagePublisher<transport::LabelledScan> publisher(scans, timings, common.publish_timing, 2,
+                                                               stage_options.wait_for_readers_s);
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
 
     const int rc = service::runMainLoop(shutdown, waitset, [&] {
@@ -71,20 +73,12 @@ int main(int argc, char** argv) {
           const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
           auto out = service::toLabelledMessage(result, std::move(msg.header));
           const auto timing = timer.finish(out.header);
-          // Two readers: the sampler (feedback) and the metrics sink.
-          if (first && !scans.waitForReaders(
-                           2, std::chrono::milliseconds(static_cast<long>(stage_options.wait_for_readers_s * 1000))))
-            spdlog::warn("fewer than 2 readers on {}: publishing anyway", scans.topicName());
-          first = false;
-          scans.write(out);
-          payload += service::payloadBytes(out);
-          if (common.publish_timing) timings.write(timing);
-          ++done;
+          publisher.publish(out, timing, service::payloadBytes(out));
         });
       }
       return true;
     });
-    spdlog::info("processed {} frames; {} bytes published per frame", done, done ? payload / done : 0);
+    spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

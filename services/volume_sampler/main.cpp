@@ -17,6 +17,7 @@
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -69,8 +70,9 @@ int main(int argc, char** argv) {
     std::deque<std::pair<transport::AlignedScan, Clock::time_point>> pending;
     std::set<FrameIndex> awaiting;  // frames sent on whose predictions the next volumes depend
     SequenceId awaiting_sequence;
-    std::size_t built = 0, late = 0, payload = 0, volume_points = 0;
-    bool first = true;
+    service::StagePublisher<transport::Volume4D> publisher(volumes, timings, common.publish_timing, 1,
+                                                           stage_options.wait_for_readers_s);
+    std::size_t late = 0, volume_points = 0;
     spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms", common.sensor_id, tau, timeout.count());
 
     const int rc = service::runMainLoop(
@@ -108,15 +110,8 @@ int main(int argc, char** argv) {
               while (!awaiting.empty() && *awaiting.begin() + tau <= f) awaiting.erase(awaiting.begin());
               auto out = service::toVolumeMessage(volume, msg.header);
               const auto timing = timer.finish(out.header);
-              if (first && !volumes.waitForReaders(1, std::chrono::milliseconds(
-                                                          static_cast<long>(stage_options.wait_for_readers_s * 1000))))
-                spdlog::warn("no reader on {} yet: publishing anyway", volumes.topicName());
-              first = false;
-              volumes.write(out);
-              payload += service::payloadBytes(out);
+              publisher.publish(out, timing, service::payloadBytes(out));
               volume_points += volume.size();
-              if (common.publish_timing) timings.write(timing);
-              ++built;
               spdlog::debug("frame {}: volume of {} scans, {} points", f, out.num_scans, volume.size());
               pending.pop_front();
               // The next scan's wait starts when it reaches the head: a burst queued behind a slow
@@ -132,7 +127,8 @@ int main(int argc, char** argv) {
         },
         std::chrono::milliseconds(std::clamp<long>(stage_options.feedback_timeout_ms / 4, 1, 50)));
     spdlog::info("processed {} frames ({} with late feedback); mean volume {} points, {} bytes published per frame",
-                 built, late, built ? volume_points / built : 0, built ? payload / built : 0);
+                 publisher.frames(), late, publisher.frames() ? volume_points / publisher.frames() : 0,
+                 publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

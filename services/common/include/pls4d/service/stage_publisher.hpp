@@ -1,0 +1,54 @@
+#pragma once
+// StagePublisher: how a stage service publishes each result. The first write waits once for
+// the topic's expected readers (DDS discovery is asynchronous: a sample written before a
+// reader matched never reaches it), then every result goes out with its StageTiming (when
+// timing is published) and is counted for the service's closing log line.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstddef>
+
+#include "pls4d/transport/messages.hpp"
+#include "pls4d/transport/writer.hpp"
+
+namespace pls4d::service {
+
+template <typename Message>
+class StagePublisher {
+ public:
+  StagePublisher(transport::Writer<Message>& out, transport::Writer<transport::StageTiming>& timings,
+                 bool publish_timing, int readers, double wait_for_readers_s)
+      : out_(out),
+        timings_(timings),
+        publish_timing_(publish_timing),
+        readers_(readers),
+        wait_(static_cast<long>(wait_for_readers_s * 1000.0)) {}
+
+  // Writes msg, then its timing; payload_bytes (0 where the caller does not count them) feed
+  // bytesPerFrame().
+  void publish(const Message& msg, const transport::StageTiming& timing, std::size_t payload_bytes = 0) {
+    if (first_ && !out_.waitForReaders(readers_, wait_)) {
+      spdlog::warn("fewer than {} reader(s) on {} after {} ms: publishing anyway", readers_, out_.topicName(),
+                   wait_.count());
+    }
+    first_ = false;
+    out_.write(msg);
+    if (publish_timing_) timings_.write(timing);
+    ++frames_;
+    bytes_ += payload_bytes;
+  }
+
+  std::size_t frames() const { return frames_; }
+  std::size_t bytesPerFrame() const { return frames_ ? bytes_ / frames_ : 0; }
+
+ private:
+  transport::Writer<Message>& out_;
+  transport::Writer<transport::StageTiming>& timings_;
+  bool publish_timing_;
+  int readers_;
+  std::chrono::milliseconds wait_;
+  bool first_ = true;
+  std::size_t frames_ = 0, bytes_ = 0;
+};
+
+}  // namespace pls4d::service
