@@ -18,21 +18,12 @@ namespace {
 // Learning classes 1..8 are things (SemanticKITTI); only they are clustered.
 bool isThing(std::uint8_t learning) { return learning >= 1 && learning <= 8; }
 
-// nanoflann adaptor over a compact copy of the candidates' xyz (contiguous, cache friendly) with
-// the bounding box gathered during the copy, which spares nanoflann a pass over the points.
+// A compact copy of the candidates' xyz (contiguous, cache friendly) with the bounding box
+// gathered during the copy; spatialOrder() cuts it into the BlockClouds the trees index.
 struct CandidateCloud {
   std::vector<float> xyz;
   std::array<float, 3> low{}, high{};
-  std::size_t kdtree_get_point_count() const { return xyz.size() / 3; }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return xyz[3 * i + dim]; }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox& bbox) const {
-    for (std::size_t k = 0; k < 3; ++k) {
-      bbox[k].low = low[k];
-      bbox[k].high = high[k];
-    }
-    return true;
-  }
+  std::size_t size() const { return xyz.size() / 3; }
 };
 
 // One spatial block of the reordered candidates: a view of their contiguous xyz.
@@ -111,7 +102,7 @@ constexpr std::uint32_t kBlocks = 16;
 SpatialOrder spatialOrder(const CandidateCloud& cloud) {
   constexpr int kBits = 6;
   constexpr std::uint32_t kCells = 1u << kBits;
-  const std::size_t n = cloud.kdtree_get_point_count();
+  const std::size_t n = cloud.size();
   std::array<float, 2> scale{};
   for (std::size_t k = 0; k < 2; ++k) {
     const float span = cloud.high[k] - cloud.low[k];
