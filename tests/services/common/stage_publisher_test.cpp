@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -31,12 +33,18 @@ std::vector<M> takeAll(transport::Reader<M>& reader, std::size_t count) {
   return got;
 }
 
+// Topic names of this test process alone: ctest runs the tests as parallel processes on one domain.
+std::string topicName(const std::string& what) {
+  return "pls4d_test/stage_publisher_" + what + "_" + std::to_string(getpid()) + "_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
+
 // A stage whose results are themselves StageTimings keeps the test to one message type.
 struct Fixture {
   transport::Participant participant{kTestDomain};
   transport::QosProfile qos;  // reliable, keep all
-  transport::Topic<transport::StageTiming> out_topic{participant, "pls4d_test/stage_publisher_out"};
-  transport::Topic<transport::StageTiming> timing_topic{participant, "pls4d_test/stage_publisher_timing"};
+  transport::Topic<transport::StageTiming> out_topic{participant, topicName("out")};
+  transport::Topic<transport::StageTiming> timing_topic{participant, topicName("timing")};
   transport::Writer<transport::StageTiming> out{out_topic, qos};
   transport::Writer<transport::StageTiming> timings{timing_topic, qos};
 };
