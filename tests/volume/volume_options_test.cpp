@@ -80,6 +80,8 @@ TEST(VolumeOptionsTest, RejectsBadValuesNamingTheField) {
   expectField("thing_budget: 1000", "thing_budget: 0", "thing_budget");
   expectField("voxel_size: 0.1", "voxel_size: 0", "voxel_size");
   expectField("  seed: 7\n", "", "seed");
+  expectField("  seed: 7\n", "  seed: 7\n  sed: 8\n", "sed");               // unknown key (a typo)
+  expectField("  seed: 7\n", "  seed: 7\n  seed: 8\n", "seed");             // duplicate key
 }
 
 TEST(VolumeOptionsTest, RejectsMissingFileAndSection) {

@@ -1,27 +1,13 @@
 #include "pls4d/volume/volume_options.hpp"
 
 #include <cmath>
-
-#include <yaml-cpp/yaml.h>
+#include <fstream>
+#include <sstream>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::volume {
-namespace {
-
-template <typename T>
-T field(const YAML::Node& node, const std::string& name, const std::string& where) {
-  const YAML::Node value = node[name];
-  if (!value) throw Error(ErrorCode::kConfig, where + "." + name, "missing");
-  try {
-    return value.as<T>();
-  } catch (const YAML::Exception&) {
-    throw Error(ErrorCode::kConfig, where + "." + name,
-                "not a valid value: '" + (value.IsScalar() ? value.Scalar() : "<non-scalar>") + "'");
-  }
-}
-
-}  // namespace
 
 const char* toString(Strategy strategy) {
   switch (strategy) {
@@ -54,38 +40,34 @@ void validate(const VolumeOptions& o, const std::string& where) {
 }
 
 VolumeOptions loadVolumeOptions(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(ErrorCode::kIo, path, "cannot open configuration");
-  } catch (const YAML::Exception& e) {
-    throw Error(ErrorCode::kConfig, path, std::string("YAML syntax: ") + e.what());
-  }
-  const YAML::Node node = root["volume"];
-  if (!node || !node.IsMap()) throw Error(ErrorCode::kConfig, path, "missing mapping 'volume'");
-  const std::string where = path + ": volume";
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, path, "cannot open configuration");
+  std::stringstream text;
+  text << in.rdbuf();
+  const YAML::Node root = yaml::parseYaml(text.str(), path);
+  yaml::YamlSection s(root["volume"], path + ": volume");
   VolumeOptions o;
-  o.strategy = parseStrategy(field<std::string>(node, "strategy", where), where + ".strategy");
-  o.tau = field<int>(node, "tau", where);
-  o.ratio = field<double>(node, "ratio", where);
-  o.offset = field<double>(node, "offset", where);
-  o.radius = field<double>(node, "radius", where);
-  const long long budget = field<long long>(node, "thing_budget", where);
-  if (budget <= 0) throw Error(ErrorCode::kConfig, where + ".thing_budget", "must be > 0");
+  o.strategy = parseStrategy(s.get<std::string>("strategy"), s.where("strategy"));
+  o.tau = s.get<int>("tau");
+  o.ratio = s.get<double>("ratio");
+  o.offset = s.get<double>("offset");
+  o.radius = s.get<double>("radius");
+  const auto budget = s.get<long long>("thing_budget");
+  s.positive("thing_budget", budget);
   o.thing_budget = static_cast<std::size_t>(budget);
-  o.voxel_size = field<float>(node, "voxel_size", where);
-  o.seed = field<std::uint64_t>(node, "seed", where);
-  const std::string mode = field<std::string>(node, "mode", where);
+  o.voxel_size = s.get<float>("voxel_size");
+  o.seed = s.get<std::uint64_t>("seed");
+  const auto mode = s.get<std::string>("mode");
   if (mode == "inference") {
     o.mode = Mode::kInference;
   } else if (mode == "training") {
     o.mode = Mode::kTraining;
   } else {
-    throw Error(ErrorCode::kConfig, where + ".mode", "unknown mode '" + mode + "' (inference, training)");
+    throw Error(ErrorCode::kConfig, s.where("mode"), "unknown mode '" + mode + "' (inference, training)");
   }
-  o.objectness_sigma = field<float>(node, "objectness_sigma", where);
-  validate(o, where);
+  o.objectness_sigma = s.get<float>("objectness_sigma");
+  s.rejectUnknown();
+  validate(o, s.where());
   return o;
 }
 

@@ -57,6 +57,7 @@ TEST(StageServiceOptionsTest, RejectsBadFilesNamingTheField) {
                     "volume_sampler");
   expectConfigError("other: 1\n", "stage_services");
   expectConfigError("stage_services: [1\n", "YAML");
+  expectConfigError(text + "  wait_for_readers_s: 3\n", "wait_for_readers_s");  // duplicate key
 }
 
 TEST(StageServiceOptionsTest, MissingFileIsAnIoError) {
