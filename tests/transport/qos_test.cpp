@@ -104,6 +104,20 @@ TEST(QosConfigTest, RejectsMorePerInstanceThanInTotal) {
   EXPECT_NE(msg.find("max_samples_per_instance"), std::string::npos) << msg;
 }
 
+TEST(QosConfigTest, RejectsRepeatedNamesAndKeysAndTopLevelTypos) {
+  const std::string p = "  p: {reliability: best_effort, history: keep_last, depth: 1}\n";
+  // A repeated profile: yaml-cpp would silently use the first one.
+  EXPECT_NE(messageOf("profiles:\n" + p + p).find("profiles.p"), std::string::npos);
+  EXPECT_NE(messageOf("profiles:\n  p: {reliability: best_effort, history: keep_last, depth: 1, depth: 2}\n")
+                .find("profiles.p.depth"),
+            std::string::npos);
+  EXPECT_NE(messageOf("profiles:\n" + p + "topic:\n  t: {name: x, profile: p}\n").find("topic"), std::string::npos);
+  EXPECT_NE(messageOf("profiles:\n  p: {reliability: reliable, history: keep_all, max_samples: 4, "
+                      "max_blocking_time_ms: -5}\n")
+                .find("max_blocking_time_ms"),
+            std::string::npos);
+}
+
 TEST(QosConfigTest, RejectsMalformedYaml) {
   EXPECT_EQ(codeOf("profiles: [unclosed\n"), ErrorCode::kConfig);
 }
