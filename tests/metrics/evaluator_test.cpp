@@ -152,7 +152,19 @@ TEST(MetricsOptionsTest, RejectsBadValuesNamingTheKey) {
   expectConfigError("lstq: {min_inst_pionts: 3}", "lstq.min_inst_pionts");
   expectConfigError("tracking: {}", "tracking");
   expectConfigError("lstq: [1, 2", "m.yaml");
+  expectConfigError("mots: {min_points: 3, min_points: 4}", "mots.min_points");  // repeated key
+  expectConfigError("mots: 5", "mots");                                          // not a mapping
   EXPECT_THROW(loadMetricsOptions("/nonexistent/metrics.yaml"), Error);
+}
+
+TEST(MetricsOptionsTest, EmptyFileAndMissingKeysKeepTheDefaults) {
+  const MetricsOptions d;
+  for (const std::string text : {"", "# only a comment\n", "mots: {min_points: 7}\n"}) {
+    const auto o = parseMetricsOptions(text, "m.yaml");
+    EXPECT_EQ(o.min_inst_points, d.min_inst_points) << text;
+    EXPECT_EQ(o.mots_min_pred_instance_id, d.mots_min_pred_instance_id) << text;
+  }
+  EXPECT_EQ(parseMetricsOptions("mots: {min_points: 7}\n", "m.yaml").mots_min_points, 7u);
 }
 
 }  // namespace

@@ -1,69 +1,47 @@
 #include "pls4d/metrics/metrics_options.hpp"
 
 #include <fstream>
-#include <set>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::metrics {
 namespace {
 
-// A non-negative integer at section.key, or the default when the key is absent; unknown keys
-// are errors so a typo cannot silently keep a default.
-void readCount(const YAML::Node& section, const std::string& name, const std::string& key,
-               const std::string& source, std::uint32_t& value) {
-  const YAML::Node node = section[key];
-  if (!node) return;
-  const std::string where = source + ": " + name + "." + key;
-  long long v = 0;
-  try {
-    v = node.as<long long>();
-  } catch (const YAML::Exception&) {
-    throw Error(ErrorCode::kConfig, where, "not an integer: '" + (node.IsScalar() ? node.Scalar() : "<non-scalar>") + "'");
-  }
-  if (v < 0 || v > 0xFFFFFFFFll) throw Error(ErrorCode::kConfig, where, "must be in 0..4294967295, got " + std::to_string(v));
-  value = static_cast<std::uint32_t>(v);
-}
-
-void checkKeys(const YAML::Node& section, const std::string& name, const std::set<std::string>& allowed,
-               const std::string& source) {
-  if (!section.IsMap()) throw Error(ErrorCode::kConfig, source + ": " + name, "section must be a mapping");
-  for (const auto& kv : section) {
-    const auto k = kv.first.as<std::string>();
-    if (!allowed.count(k)) throw Error(ErrorCode::kConfig, source + ": " + name + "." + k, "unknown key");
-  }
+// A point count at section.key, 0..2^32-1, or `fallback` when the key is absent.
+std::uint32_t count(yaml::YamlSection& s, const std::string& key, std::uint32_t fallback) {
+  const auto v = s.get<long long>(key, fallback);
+  s.inRange<long long>(key, v, 0, 0xFFFFFFFFll);
+  return static_cast<std::uint32_t>(v);
 }
 
 }  // namespace
 
+// Every section and key is optional (the defaults are the evaluators'); unknown and repeated
+// keys are errors, so a typo cannot silently keep a default.
 MetricsOptions parseMetricsOptions(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(ErrorCode::kConfig, source, std::string("YAML syntax: ") + e.what());
-  }
+  const YAML::Node root = yaml::parseYaml(yaml_text, source, true);
+  auto top = yaml::YamlSection::topLevel(root, source);
   MetricsOptions o;
-  if (root.IsNull()) return o;
-  if (!root.IsMap()) throw Error(ErrorCode::kConfig, source, "top level must be a mapping");
-  checkKeys(root, "<top>", {"lstq", "panoptic", "mots"}, source);
-  if (const auto s = root["lstq"]) {
-    checkKeys(s, "lstq", {"min_inst_points"}, source);
-    readCount(s, "lstq", "min_inst_points", source, o.min_inst_points);
+  if (root["lstq"]) {
+    auto s = top.section("lstq");
+    o.min_inst_points = count(s, "min_inst_points", o.min_inst_points);
+    s.rejectUnknown();
   }
-  if (const auto s = root["panoptic"]) {
-    checkKeys(s, "panoptic", {"min_points"}, source);
-    readCount(s, "panoptic", "min_points", source, o.panoptic_min_points);
+  if (root["panoptic"]) {
+    auto s = top.section("panoptic");
+    o.panoptic_min_points = count(s, "min_points", o.panoptic_min_points);
+    s.rejectUnknown();
   }
-  if (const auto s = root["mots"]) {
-    checkKeys(s, "mots", {"min_points", "min_pred_instance_id"}, source);
-    readCount(s, "mots", "min_points", source, o.mots_min_points);
-    readCount(s, "mots", "min_pred_instance_id", source, o.mots_min_pred_instance_id);
+  if (root["mots"]) {
+    auto s = top.section("mots");
+    o.mots_min_points = count(s, "min_points", o.mots_min_points);
+    o.mots_min_pred_instance_id = count(s, "min_pred_instance_id", o.mots_min_pred_instance_id);
+    s.rejectUnknown();
   }
+  top.rejectUnknown();
   return o;
 }
 

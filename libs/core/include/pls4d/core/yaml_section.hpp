@@ -88,9 +88,12 @@ class YamlSection {
   std::set<std::string> used_;
 };
 
-inline YAML::Node parseYaml(const std::string& text, const std::string& source) {
+// The file's top-level mapping; with empty_is_map, a file without content (empty or only
+// comments) reads as an empty mapping (for files whose every key has a default).
+inline YAML::Node parseYaml(const std::string& text, const std::string& source, bool empty_is_map = false) {
   try {
     YAML::Node root = YAML::Load(text);
+    if (empty_is_map && root.IsNull()) return YAML::Node(YAML::NodeType::Map);
     if (!root.IsMap()) throw Error(ErrorCode::kConfig, source, "top level must be a mapping");
     return root;
   } catch (const YAML::Exception& e) {
