@@ -1,8 +1,6 @@
 #include "pls4d/volume/volume_options.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/yaml_section.hpp"
@@ -40,11 +38,7 @@ void validate(const VolumeOptions& o, const std::string& where) {
 }
 
 VolumeOptions loadVolumeOptions(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorCode::kIo, path, "cannot open configuration");
-  std::stringstream text;
-  text << in.rdbuf();
-  const YAML::Node root = yaml::parseYaml(text.str(), path);
+  const YAML::Node root = yaml::loadYamlFile(path, "configuration");
   yaml::YamlSection s(root["volume"], path + ": volume");
   VolumeOptions o;
   o.strategy = parseStrategy(s.get<std::string>("strategy"), s.where("strategy"));

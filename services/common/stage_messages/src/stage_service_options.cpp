@@ -1,19 +1,12 @@
 #include "pls4d/service/stage_service_options.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/yaml_section.hpp"
 
 namespace pls4d::service {
 
 StageServiceOptions loadStageServiceOptions(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorCode::kIo, path, "cannot open stage service options");
-  std::stringstream text;
-  text << in.rdbuf();
-  const YAML::Node root = yaml::parseYaml(text.str(), path);
+  const YAML::Node root = yaml::loadYamlFile(path, "stage service options");
   yaml::YamlSection s(root["stage_services"], path + ": stage_services");
   StageServiceOptions o;
   o.wait_for_readers_s = s.get<double>("wait_for_readers_s");

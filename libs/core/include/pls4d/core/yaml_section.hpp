@@ -1,4 +1,5 @@
 #pragma once
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -99,6 +100,16 @@ inline YAML::Node parseYaml(const std::string& text, const std::string& source, 
   } catch (const YAML::Exception& e) {
     throw Error(ErrorCode::kConfig, source, std::string("YAML syntax: ") + e.what());
   }
+}
+
+// parseYaml of a file's content; Error(kIo) naming the file when it cannot be read ("cannot
+// open <what>").
+inline YAML::Node loadYamlFile(const std::string& path, const std::string& what, bool empty_is_map = false) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, path, "cannot open " + what);
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseYaml(text.str(), path, empty_is_map);
 }
 
 }  // namespace pls4d::yaml
