@@ -4,8 +4,8 @@
 // float goes to oneDNN's sgemm (libdnnl, the library LibTorch itself links): for the operator's
 // skinny shapes ([rows, K*Cin] x [K*Cin, Cout], Cout = 64) it runs 1.6-1.9x faster than OpenBLAS
 // 0.3.21 here, and inside an OpenMP parallel region it runs single-threaded in the calling
-// thread, so every thread multiplies its own L2-resident block (OpenBLAS calls made there ran
-// one at a time). double (only the gradient tests use it) goes through at::mm.
+// thread, so every thread multiplies its own L2-resident block. double (only the gradient
+// tests use it) goes through at::mm.
 #include <cstdint>
 
 namespace pls4d::model::detail {

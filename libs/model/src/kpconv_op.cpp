@@ -163,14 +163,14 @@ PLS4D_TARGET_AVX512 inline void axpyAvx512(__m512 w, const float* x, float* y, i
   }
 }
 
-// The gather (kScatter false: row = ...) or the scatter (true: acc += ..., row holds grad_row)
-// of query m. A two-pass version (hits first compressed into a list without branches, then
+// The gather (kScatter false: out = query m's row [K*Cin]) or the scatter (true: out, the
+// [N, Cin] accumulator, += the transpose applied to grad_row) of query m. A two-pass version (hits first compressed into a list without branches, then
 // their Cin-wide work) measured the same, within noise, so the simpler one stays.
 template <bool kScatter>
-PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m, float* row,
-                                   float* acc) {
+PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                   const float* grad_row, float* out) {
   const int64_t cin = in.cin, n = in.n;
-  if constexpr (!kScatter) std::fill(row, row + in.k * cin, 0.0f);  // row by row: zeroed in L1
+  if constexpr (!kScatter) std::fill(out, out + in.k * cin, 0.0f);  // row by row: zeroed in L1
   const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
   const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
   const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
@@ -192,9 +192,9 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
       mask &= mask - 1;
       const __m512 w = _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight);  // lane kp in all lanes
       if constexpr (kScatter) {
-        axpyAvx512(w, row + kp * cin, acc + s * cin, cin);
+        axpyAvx512(w, grad_row + kp * cin, out + s * cin, cin);
       } else {
-        axpyAvx512(w, in.features + s * cin, row + kp * cin, cin);
+        axpyAvx512(w, in.features + s * cin, out + kp * cin, cin);
       }
     } while (mask);
   }
@@ -227,7 +227,7 @@ class RowOps {
   void gather(int64_t m, T* row) const {
 #ifdef PLS4D_KPCONV_AVX512
     if constexpr (std::is_same_v<T, float>) {
-      if (lanes_) return rowAvx512<false>(in_, *lanes_, m, row, nullptr);
+      if (lanes_) return rowAvx512<false>(in_, *lanes_, m, nullptr, row);
     }
 #endif
     gatherRowPortable(in_, m, row);
@@ -237,7 +237,7 @@ class RowOps {
   void scatter(int64_t m, const T* grad_row, T* acc) const {
 #ifdef PLS4D_KPCONV_AVX512
     if constexpr (std::is_same_v<T, float>) {
-      if (lanes_) return rowAvx512<true>(in_, *lanes_, m, const_cast<float*>(grad_row), acc);
+      if (lanes_) return rowAvx512<true>(in_, *lanes_, m, grad_row, acc);
     }
 #endif
     scatterRowPortable(in_, m, grad_row, acc);
