@@ -27,6 +27,8 @@ function(pls4d_add_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+pls4d_add_test(testing_test LABEL unit SOURCES testing/test_paths_test.cpp)
+
 # Each library's tests live in tests/<lib>/; folders not there yet are skipped.
 set(PLS4D_TEST_DIRS core kitti synth metrics alignment volume clustering tracking model transport pipeline services
     CACHE STRING "Test folders to build (all by default; a subset speeds up work on one library)")

@@ -41,13 +41,18 @@ std::map<Object, Eigen::Vector3d> objectCentroids(const Frame& frame) {
   return centroids;
 }
 
-TEST(RealDataTest, DatasetListsTheFourSequences) {
+// The README's eight sequences: the city and residential drives 00, 04, 06, 07 with many
+// objects, and 01 (highway), 02, 09, 10 (country roads), mostly stuff.
+const std::vector<SequenceId> kSequences{"00", "01", "02", "04", "06", "07", "09", "10"};
+constexpr std::size_t kFramesPerSequence = 10;
+
+TEST(RealDataTest, DatasetListsTheEightSequences) {
   PLS4D_REQUIRE_REAL_DATA(root);
   const Dataset data(root);
-  EXPECT_EQ(data.sequenceIds(), (std::vector<SequenceId>{"00", "04", "06", "07"}));
+  EXPECT_EQ(data.sequenceIds(), kSequences);
   for (const auto& id : data.sequenceIds()) {
     const auto seq = data.sequence(id);
-    EXPECT_EQ(seq.size(), 10u) << id;
+    EXPECT_EQ(seq.size(), kFramesPerSequence) << id;
     EXPECT_TRUE(seq.hasLabels()) << id;
     EXPECT_TRUE(seq.hasPoses()) << id;
   }
@@ -78,13 +83,14 @@ TEST(RealDataTest, ReadsAllFramesWithLabelsMatchingPointsAndKnownIds) {
       ++frames;
     }
   }
-  EXPECT_EQ(frames, 40u);
+  EXPECT_EQ(frames, kSequences.size() * kFramesPerSequence);
 }
 
 TEST(RealDataTest, ThingObjectCountsMatchTheDataReadme) {
   PLS4D_REQUIRE_REAL_DATA(root);
   const auto config = LabelConfig::loadDefault();
-  const std::map<SequenceId, std::size_t> readme{{"00", 16}, {"04", 19}, {"06", 31}, {"07", 41}};
+  const std::map<SequenceId, std::size_t> readme{{"00", 16}, {"01", 5}, {"02", 1}, {"04", 19},
+                                                 {"06", 31}, {"07", 41}, {"09", 4},  {"10", 2}};
   const Dataset data(root);
   for (const auto& [id, expected] : readme) {
     const auto seq = data.sequence(id);
@@ -112,7 +118,7 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-// What the data shows (10 frames x 4 sequences): with the poses, a parked car's centroid steps
+// What the data shows (10 frames x 8 sequences): with the poses, a parked car's centroid steps
 // about 0.1 m between frames, but a few percent of steps reach 0.6-1.2 m (cars at 20-35 m on the
 // highway of 04, where the visible side changes and the unsynchronised sweep smears them). The
 // moving objects include a pedestrian (~0.1 m per frame) and a slow car, so "moving" is asserted
@@ -149,7 +155,9 @@ TEST(RealDataTest, ParkedCarsStayStillInTheWorldWhileMovingObjectsMove) {
     }
     std::cout << "sequence " << id << ": ego " << mean(ego) << " m/frame, parked-car step median " << median(aligned)
               << " m with poses, " << median(unaligned) << " m without\n";
-    if (mean(ego) > 0.5) {
+    // Only where the car moves and passes parked cars: 01, 02 and 10 have none (their objects
+    // are moving cars), so there is nothing to compare.
+    if (mean(ego) > 0.5 && aligned.size() >= 10) {
       EXPECT_LT(median(aligned), median(unaligned) / 3.0) << "sequence " << id;
     }
     parked.insert(parked.end(), aligned.begin(), aligned.end());

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <random>
+#include <string>
 
 #include <unistd.h>
 
@@ -19,6 +20,11 @@ std::optional<std::filesystem::path> realMiniDataset() {
   auto p = *shared / "semantickitti-mini";
   if (!std::filesystem::is_directory(p / "sequences")) return std::nullopt;
   return p;
+}
+
+RealDataAction realDataAction(bool data_present, const char* ci_env) {
+  if (data_present) return RealDataAction::kRun;
+  return ci_env != nullptr && std::string(ci_env) == "true" ? RealDataAction::kFail : RealDataAction::kSkip;
 }
 
 std::filesystem::path binaryDir() { return PLS4D_BINARY_DIR; }
