@@ -27,6 +27,23 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
+# A translation unit that includes <torch/torch.h> takes about 1 GB to compile; the torch_units
+# job pool (Ninja) keeps that many of them from running at once on a small machine. Default: one
+# per 1.5 GB of physical memory, at least 1.
+cmake_host_system_information(RESULT _pls4d_mem_mb QUERY TOTAL_PHYSICAL_MEMORY)
+math(EXPR _pls4d_torch_jobs "${_pls4d_mem_mb} / 1536")
+if(_pls4d_torch_jobs LESS 1)
+  set(_pls4d_torch_jobs 1)
+endif()
+set(PLS4D_TORCH_COMPILE_JOBS ${_pls4d_torch_jobs} CACHE STRING "LibTorch sources compiled at once (job pool torch_units)")
+set_property(GLOBAL APPEND PROPERTY JOB_POOLS torch_units=${PLS4D_TORCH_COMPILE_JOBS})
+# pls4d_torch_target(<target>...): compile these targets' sources in the torch_units pool.
+function(pls4d_torch_target)
+  foreach(t ${ARGN})
+    set_property(TARGET ${t} PROPERTY JOB_POOL_COMPILE torch_units)
+  endforeach()
+endfunction()
+
 # Where the binaries find config/ when no --config is given (overridable with PLS4D_CONFIG_DIR).
 set(PLS4D_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
 

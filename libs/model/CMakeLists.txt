@@ -1,9 +1,29 @@
-# libs/model: the only library that uses LibTorch (KPConv operator, point pyramid, network).
+# libs/model: the network. Only pls4d::model and pls4d::model_train link LibTorch; the three
+# torch-free targets below let the pipeline, the services and their tests hold network inputs
+# and outputs, read model configurations and build point pyramids without loading it.
+
+# The network's input and output structs (header only).
+add_library(pls4d_model_io INTERFACE)
+add_library(pls4d::model_io ALIAS pls4d_model_io)
+target_include_directories(pls4d_model_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
+
+# Architecture and training configuration files (YAML).
+pls4d_add_library(model_config
+  SOURCES src/architecture.cpp src/train_config.cpp
+  DEPS pls4d::core
+  PRIVATE_DEPS yaml-cpp)
+
+# Kernel points and the point pyramid (subsampling, neighbourhoods, pools) of every layer.
+pls4d_add_library(model_geometry
+  SOURCES src/kernel_points.cpp src/point_pyramid.cpp
+  DEPS pls4d::core Eigen3::Eigen
+  PRIVATE_DEPS pls4d::volume nanoflann::nanoflann Threads::Threads)
+
 find_package(Torch REQUIRED)
 # oneDNN (libdnnl, which LibTorch already loads): the KPConv operator's block GEMMs (src/block_gemm.hpp).
 find_package(dnnl CONFIG REQUIRED)
 # at::parallel_for is a header template around "#pragma omp parallel": without -fopenmp in our
-# own sources it runs on one thread (the KPConv operator did, unnoticed, until 2026-12-15).
+# own sources it runs on one thread (KPConvOpTest.RunsItsLoopsOnAllThreads checks it).
 find_package(OpenMP REQUIRED)
 # Imported targets are local to this folder; code elsewhere (pipeline, services) links
 # pls4d::model and so needs to see them: make them global.
@@ -20,19 +40,15 @@ pls4d_add_library(model
   SOURCES
     src/runtime.cpp src/blas_kernels.cpp
     src/kpconv_op.cpp src/block_gemm.cpp
-    src/kernel_points.cpp
-    src/point_pyramid.cpp
-    src/architecture.cpp src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/inference.cpp src/train_config.cpp
-  DEPS pls4d::core Eigen3::Eigen torch
+    src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/inference.cpp
+  DEPS pls4d::model_io pls4d::model_config pls4d::model_geometry pls4d::core Eigen3::Eigen torch
   PRIVATE_DEPS OpenMP::OpenMP_CXX DNNL::dnnl pls4d::volume nanoflann::nanoflann yaml-cpp spdlog::spdlog Threads::Threads)
 
 # Each TU with <torch/torch.h> costs 18-25 s and ~1 GB; the PCH is built once (environment notes).
 target_precompile_headers(pls4d_model PRIVATE <torch/torch.h>)
+pls4d_torch_target(pls4d_model)
 # Torch-free sources skip the PCH so they compile in seconds.
-set_source_files_properties(
-    src/kernel_points.cpp src/point_pyramid.cpp src/blas_kernels.cpp
-    src/architecture.cpp src/train_config.cpp
-  PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+set_source_files_properties(src/blas_kernels.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 if(PLS4D_BUILD_BENCHMARKS)
   add_executable(bench_kpconv bench/bench_kpconv.cpp)
@@ -41,6 +57,7 @@ if(PLS4D_BUILD_BENCHMARKS)
   add_executable(bench_network bench/bench_network.cpp)
   target_link_libraries(bench_network PRIVATE pls4d::model pls4d::kitti nlohmann_json::nlohmann_json pls4d_warnings)
   target_precompile_headers(bench_network REUSE_FROM bench_kpconv)
+  pls4d_torch_target(bench_kpconv bench_network)
   target_compile_definitions(bench_network PRIVATE PLS4D_MINI_DATASET_DIR="${PROJECT_SOURCE_DIR}/../shared/data/semantickitti-mini")
 endif()
 
@@ -53,4 +70,5 @@ if(TARGET pls4d_volume AND TARGET pls4d_kitti AND TARGET pls4d_metrics AND TARGE
     PRIVATE pls4d::kitti pls4d::volume pls4d::alignment pls4d::metrics pls4d::clustering nlohmann_json::nlohmann_json spdlog::spdlog
     OpenMP::OpenMP_CXX pls4d_warnings)  # OpenMP: the flags of the PCH it reuses
   target_precompile_headers(pls4d_model_train REUSE_FROM pls4d_model)
+  pls4d_torch_target(pls4d_model_train)
 endif()

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "pls4d/core/atomic_file.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/kitti/sequence.hpp"
@@ -81,8 +82,7 @@ void writeReport(const std::string& text, const std::string& output) {
     std::cout << text << std::flush;
     return;
   }
-  std::ofstream out(output);
-  if (!out || !(out << text) || !out.flush()) throw Error(ErrorCode::kIo, output, "cannot write the report");
+  writeFileAtomically(output, text);
 }
 
 int runEval(const EvalArgs& a) {

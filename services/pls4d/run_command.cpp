@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <vector>
 
@@ -16,6 +15,7 @@
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/metrics/evaluator.hpp"
 #include "pls4d/metrics/report.hpp"
+#include "pls4d/pipeline/network_backend.hpp"
 #include "pls4d/pipeline/pipeline.hpp"
 
 namespace pls4d::cli {
@@ -56,7 +56,9 @@ int runPipeline(const RunArgs& args) {
   auto options = pipeline::loadPipelineOptions(args.config);
   if (!args.backend.empty()) options.backend = pipeline::parseBackend(args.backend, "--backend");
   if (!args.checkpoint.empty()) options.checkpoint = args.checkpoint;
-  auto chain = pipeline::Pipeline::create(options);
+  LabelConfig labels = LabelConfig::load(options.label_config);
+  auto backend = pipeline::CreateInferenceBackend(options, labels);
+  pipeline::Pipeline chain(options, std::move(labels), std::move(backend));
 
   const kitti::Dataset dataset(args.dataset);
   const auto ids = args.sequences.empty() ? dataset.sequenceIds() : splitList(args.sequences);
@@ -103,10 +105,10 @@ int runPipeline(const RunArgs& args) {
                 {"median_network_ms", median(inference_ms)},
                 {"backend", pipeline::toString(options.backend)},
                 {"predictions", (std::filesystem::path(args.out) / "sequences").string()}};
-    const auto json_path = std::filesystem::path(args.out) / "metrics.json";
-    std::ofstream(json_path) << j.dump(2) << "\n";
-    std::printf("predictions: %s\nmetrics (JSON): %s\n", (std::filesystem::path(args.out) / "sequences").c_str(),
-                json_path.c_str());
+    const auto base = std::filesystem::path(args.out) / "metrics";
+    metrics::writeReportFiles(base, j, metrics::formatText(summary));
+    std::printf("predictions: %s\nmetrics (JSON): %s.json\n", (std::filesystem::path(args.out) / "sequences").c_str(),
+                base.c_str());
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/metrics/evaluator.hpp"
+#include "pls4d/pipeline/oracle_backend.hpp"
 #include "pls4d/pipeline/pipeline.hpp"
 #include "pls4d/synth/generator.hpp"
 
@@ -24,8 +25,15 @@ PipelineOptions oracleOptions() {
   return o;
 }
 
+Pipeline oracleChain() {
+  const PipelineOptions options = oracleOptions();
+  LabelConfig labels = LabelConfig::load(options.label_config);
+  auto backend = CreateOracleBackend(labels);
+  return Pipeline(options, std::move(labels), std::move(backend));
+}
+
 std::vector<std::vector<std::uint32_t>> runAll(const synth::GeneratedSequence& seq, metrics::Evaluator* eval) {
-  Pipeline chain = Pipeline::create(oracleOptions());
+  Pipeline chain = oracleChain();
   std::vector<std::vector<std::uint32_t>> out;
   for (const auto& frame : seq.frames) {
     LabelledScan s = chain.process(frame);
@@ -60,7 +68,7 @@ TEST(PipelineOracleTest, RunsAreBitIdentical) {
 TEST(PipelineOracleTest, OracleWithoutLabelsIsAClearError) {
   auto seq = smallSequence(1, 3);
   seq.frames[0].labels.clear();
-  Pipeline chain = Pipeline::create(oracleOptions());
+  Pipeline chain = oracleChain();
   EXPECT_THROW(chain.process(seq.frames[0]), Error);
 }
 

@@ -19,12 +19,6 @@ Pipeline::Pipeline(const PipelineOptions& options, LabelConfig labels, std::uniq
       tracks_(options.clustering, options.tracking, labels_),
       needs_labels_(options.backend == BackendKind::kOracle) {}
 
-Pipeline Pipeline::create(const PipelineOptions& options) {
-  LabelConfig labels = LabelConfig::load(options.label_config);
-  auto backend = CreateInferenceBackend(options, labels);
-  return Pipeline(options, std::move(labels), std::move(backend));
-}
-
 LabelledScan Pipeline::process(const kitti::Frame& frame) {
   StageTimings timings;
   timings.scan_points = frame.cloud.size();

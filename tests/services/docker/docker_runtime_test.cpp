@@ -1,5 +1,5 @@
 // The runtime image installs only docker/runtime-packages.txt: every shared library that the
-// seven binaries load must come from those packages or their Depends (docker/check-runtime-packages).
+// eight binaries load must come from those packages or their Depends (docker/check-runtime-packages).
 #include <cstdlib>
 #include <string>
 
@@ -16,6 +16,7 @@ TEST(DockerRuntimeTest, RuntimePackagesProvideEveryLibraryOfTheBinaries) {
   std::string command = std::string(PLS4D_SOURCE_DIR) + "/docker/check-runtime-packages";
   for (const char* s : {"pls4d", "scan_ingest", "ego_align", "volume_sampler", "inference", "tracker", "metrics_sink"})
     command += " " + (testing::binaryDir() / "services" / s / s).string();
+  command += " " + (testing::binaryDir() / "services" / "pls4d" / "pls4d-network").string();
   // Exit 1: a library not provided (the script names binary, library and package); 2: cannot check.
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }

@@ -17,9 +17,9 @@ namespace pls4d::pipeline {
 // objects one per process, so both give the same labels.
 class Pipeline {
  public:
+  // `backend`: CreateOracleBackend (oracle_backend.hpp) or, in binaries that run the network,
+  // CreateInferenceBackend (network_backend.hpp).
   Pipeline(const PipelineOptions& options, LabelConfig labels, std::unique_ptr<InferenceBackend> backend);
-  // Loads the label configuration and the backend the options name.
-  static Pipeline create(const PipelineOptions& options);
 
   // Frames of a sequence in order; a new sequence resets the window and the tracks.
   // Frame labels are only read by the oracle backend.

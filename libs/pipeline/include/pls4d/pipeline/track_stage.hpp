@@ -3,7 +3,7 @@
 
 #include "pls4d/clustering/clusterer.hpp"
 #include "pls4d/core/label_config.hpp"
-#include "pls4d/model/inference.hpp"
+#include "pls4d/model/network_io.hpp"
 #include "pls4d/pipeline/labelled_scan.hpp"
 #include "pls4d/tracking/tracker_interface.hpp"
 #include "pls4d/volume/scan_predictions.hpp"

@@ -1,0 +1,31 @@
+#pragma once
+// The network's input and output as plain vectors: what the pipeline, the services and their
+// messages exchange with the network, in a torch-free target (pls4d::model_io) so that none of
+// them has to link LibTorch to hold them.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pls4d::model {
+
+// One 4D volume (current scan and past scans, in world coordinates).
+struct NetworkInput {
+  // Per point x, y, z, t interleaved (t = scan offset: 0 current, 1..3 older).
+  std::vector<float> xyzt;
+  // Per point its z in the current scan's sensor frame (the input feature [1, z]).
+  std::vector<float> sensor_z;
+  std::size_t size() const { return sensor_z.size(); }
+};
+
+// Per input point (same order as NetworkInput).
+struct NetworkOutput {
+  int embedding_dim = 0;                      // D
+  std::vector<std::uint8_t> semantic;         // learning class 1..num_classes (never 0)
+  std::vector<float> semantic_probability;    // softmax probability of that class
+  std::vector<float> objectness;              // (0, 1)
+  std::vector<float> embedding;               // N x D, row-major
+  std::vector<float> variance;                // N x (D + 4), row-major, > 0
+  std::size_t size() const { return objectness.size(); }
+};
+
+}  // namespace pls4d::model
