@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- pls4d Cyclone DDS configuration: loopback only, sized for 2 MB scans.
      Used by every service and test (prepareTransport() points CYCLONEDDS_URI here unless set).
-     To span machines: replace the interface and peers below, and check net.core.rmem_max there. -->
+     To span machines: replace the interface and peers below. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
@@ -23,10 +23,12 @@
       </Peers>
     </Discovery>
     <Internal>
-      <!-- Hard floors: participant creation fails when the kernel caps buffers lower
-           (net.core.rmem_max / wmem_max); prepareTransport() checks and explains. -->
-      <SocketReceiveBufferSize min="4MB"/>
-      <SocketSendBufferSize min="4MB"/>
+      <!-- 4 MB socket buffers for 2 MB scans, asked for with max, not min: a min above the
+           kernel's cap (net.core.rmem_max / wmem_max, 208 KB on a stock kernel) makes
+           participant creation fail, a max only gets less. prepareTransport() warns once with
+           the sysctl to raise; scripts/setup raises it when run as root. -->
+      <SocketReceiveBufferSize max="4MB"/>
+      <SocketSendBufferSize max="4MB"/>
     </Internal>
   </Domain>
 </CycloneDDS>

@@ -22,14 +22,47 @@ EnvironmentOptions fakeProc(const pls4d::testing::TempDir& dir, std::uint64_t rm
   return o;
 }
 
-TEST(EnvironmentTest, ShippedConfigAsksForFourMegabyteBuffers) {
-  EXPECT_EQ(configuredBufferMin(configPath("cyclonedds.xml"), "SocketReceiveBufferSize"), 4u << 20);
-  EXPECT_EQ(configuredBufferMin(configPath("cyclonedds.xml"), "SocketSendBufferSize"), 4u << 20);
+TEST(EnvironmentTest, ShippedConfigAsksForFourMegabyteBuffersWithoutAFloor) {
+  EXPECT_EQ(configuredBufferSize(configPath("cyclonedds.xml"), "SocketReceiveBufferSize", "max"), 4u << 20);
+  EXPECT_EQ(configuredBufferSize(configPath("cyclonedds.xml"), "SocketSendBufferSize", "max"), 4u << 20);
+  // A min would make Cyclone refuse to start on a stock kernel (net.core.rmem_max 212992).
+  EXPECT_EQ(configuredBufferSize(configPath("cyclonedds.xml"), "SocketReceiveBufferSize", "min"), 0u);
+  EXPECT_EQ(configuredBufferSize(configPath("cyclonedds.xml"), "SocketSendBufferSize", "min"), 0u);
 }
 
-TEST(EnvironmentTest, StockRmemMaxIsReportedWithSysctlFixAndConfigElement) {
+TEST(EnvironmentTest, StockRmemMaxGivesOneWarningWithSysctlFixAndConfigElement) {
   pls4d::testing::TempDir dir;
   const auto o = fakeProc(dir, 212992, 8u << 20);
+  std::vector<std::string> warnings;
+  ASSERT_NO_THROW(warnings = checkSocketBufferLimits(o));
+  ASSERT_EQ(warnings.size(), 1u);
+  const std::string& msg = warnings[0];
+  EXPECT_NE(msg.find(o.rmem_max_path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("212992"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sysctl -w net.core.rmem_max=" + std::to_string(4u << 20)), std::string::npos) << msg;
+  EXPECT_NE(msg.find("SocketReceiveBufferSize"), std::string::npos) << msg;
+}
+
+TEST(EnvironmentTest, SmallWmemMaxIsReportedToo) {
+  pls4d::testing::TempDir dir;
+  const auto warnings = checkSocketBufferLimits(fakeProc(dir, 8u << 20, 1000));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("net.core.wmem_max"), std::string::npos) << warnings[0];
+}
+
+TEST(EnvironmentTest, BothCapsLowGiveOneWarningNamingBoth) {
+  pls4d::testing::TempDir dir;
+  const auto warnings = checkSocketBufferLimits(fakeProc(dir, 212992, 212992));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("sysctl -w net.core.rmem_max=4194304 net.core.wmem_max=4194304"), std::string::npos)
+      << warnings[0];
+}
+
+TEST(EnvironmentTest, AMinAboveTheCapIsAnErrorThatNamesTheFix) {
+  pls4d::testing::TempDir dir;
+  auto o = fakeProc(dir, 212992, 8u << 20);
+  o.cyclonedds_xml = (dir.path() / "floor.xml").string();
+  writeText(o.cyclonedds_xml, "<CycloneDDS><Internal><SocketReceiveBufferSize min=\"4MB\"/></Internal></CycloneDDS>");
   try {
     checkSocketBufferLimits(o);
     FAIL() << "expected an error";
@@ -37,26 +70,14 @@ TEST(EnvironmentTest, StockRmemMaxIsReportedWithSysctlFixAndConfigElement) {
     const std::string msg = e.what();
     EXPECT_EQ(e.code(), ErrorCode::kTransport);
     EXPECT_EQ(e.where(), o.rmem_max_path);
-    EXPECT_NE(msg.find("212992"), std::string::npos) << msg;
     EXPECT_NE(msg.find("sysctl -w net.core.rmem_max=" + std::to_string(4u << 20)), std::string::npos) << msg;
-    EXPECT_NE(msg.find("SocketReceiveBufferSize"), std::string::npos) << msg;
-  }
-}
-
-TEST(EnvironmentTest, SmallWmemMaxIsReportedToo) {
-  pls4d::testing::TempDir dir;
-  const auto o = fakeProc(dir, 8u << 20, 1000);
-  try {
-    checkSocketBufferLimits(o);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("net.core.wmem_max"), std::string::npos) << e.what();
+    EXPECT_NE(msg.find("SocketReceiveBufferSize min"), std::string::npos) << msg;
   }
 }
 
 TEST(EnvironmentTest, LargeEnoughLimitsPass) {
   pls4d::testing::TempDir dir;
-  EXPECT_NO_THROW(checkSocketBufferLimits(fakeProc(dir, 4u << 20, 16u << 20)));
+  EXPECT_TRUE(checkSocketBufferLimits(fakeProc(dir, 4u << 20, 16u << 20)).empty());
 }
 
 TEST(EnvironmentTest, MissingProcFileIsSkipped) {
@@ -93,7 +114,7 @@ TEST(EnvironmentTest, UnparsableMinInXmlNamesTheElement) {
   const auto xml = dir.path() / "c.xml";
   writeText(xml, "<CycloneDDS><Internal><SocketReceiveBufferSize min=\"huge\"/></Internal></CycloneDDS>");
   try {
-    configuredBufferMin(xml.string(), "SocketReceiveBufferSize");
+    configuredBufferSize(xml.string(), "SocketReceiveBufferSize", "min");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("SocketReceiveBufferSize"), std::string::npos) << e.what();

@@ -3,7 +3,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <gtest/gtest.h>
+
+#include "pls4d/core/paths.hpp"
 
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/testing/test_paths.hpp"
@@ -45,8 +50,8 @@ class Child {
   pid_t pid_ = -1;
 };
 
-TEST(IngestAlignTest, RealSequenceArrivesAlignedFrameByFrame) {
-  PLS4D_REQUIRE_REAL_DATA(root);
+// scan_ingest -> ego_align on real sequence 00 (2 MB scans), read back by this process.
+void expectSequenceArrivesAligned(const std::filesystem::path& root) {
   const auto dir = root / "sequences" / "00";
   const auto sequence = kitti::Sequence::open(dir);
   transport::prepareTransport();  // CYCLONEDDS_URI for the children too
@@ -100,6 +105,29 @@ TEST(IngestAlignTest, RealSequenceArrivesAlignedFrameByFrame) {
     const Eigen::Vector3d expected = got[i].pose * raw.xyz(0).cast<double>() - got[i].origin;
     EXPECT_LT((got[i].cloud.xyz(0).cast<double>() - expected).norm(), 1e-3) << "frame " << i;
   }
+}
+
+TEST(IngestAlignTest, RealSequenceArrivesAlignedFrameByFrame) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  expectSequenceArrivesAligned(root);
+}
+
+// A stock kernel caps socket buffers at 208 KB (net.core.rmem_max = 212992), far below the
+// 4 MB the shipped config asks for. The same config with its buffers capped there (max = 192 KiB,
+// for this test's processes only) must still start and deliver every 2 MB scan.
+TEST(IngestAlignTest, EveryScanArrivesWithSocketBuffersCappedBelowFourMegabytes) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  std::ifstream in(configPath("cyclonedds.xml"));
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t replaced = 0;
+  for (std::size_t at; (at = xml.find("max=\"4MB\"")) != std::string::npos; ++replaced) xml.replace(at, 9, "max=\"192KiB\"");
+  ASSERT_EQ(replaced, 2u) << "the shipped config should ask for 4 MB receive and send buffers";
+  testing::TempDir dir;
+  const auto capped = dir.path() / "cyclonedds-capped.xml";
+  std::ofstream(capped) << xml;
+  ASSERT_EQ(transport::configuredBufferSize(capped.string(), "SocketReceiveBufferSize", "max"), 192u << 10);
+  setenv("CYCLONEDDS_URI", ("file://" + capped.string()).c_str(), 1);  // this process and its children
+  expectSequenceArrivesAligned(root);
 }
 
 }  // namespace
