@@ -41,6 +41,5 @@ topics:
   volume:         {name: pls4d/volume,         profile: lossless}
   network_output: {name: pls4d/network_output, profile: lossless}
   labelled_scan:  {name: pls4d/labelled_scan,  profile: lossless}
-  labelled_mirror: {name: pls4d/labelled_scan_mirror, profile: sensor}
   metrics:        {name: pls4d/metrics,        profile: report}
   stage_timing:   {name: pls4d/stage_timing,   profile: report}

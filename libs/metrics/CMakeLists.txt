@@ -9,6 +9,7 @@ pls4d_add_library(metrics
     src/evaluator.cpp
     src/metrics_options.cpp
     src/report.cpp
+    src/sequence_scorer.cpp
   DEPS pls4d::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)
 

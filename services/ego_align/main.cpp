@@ -13,11 +13,9 @@
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/service_node.hpp"
 #include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_timer.hpp"
-#include "pls4d/transport/environment.hpp"
-#include "pls4d/transport/reader.hpp"
-#include "pls4d/transport/writer.hpp"
 
 using namespace pls4d;
 
@@ -29,8 +27,8 @@ int main(int argc, char** argv) {
   std::string sequence_dir, alignment_file = configPath("volume.yaml");
   app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder with poses.txt and calib.txt")->required();
   app.add_option("--alignment-config", alignment_file, "YAML with section `alignment`");
-  // Same role as stage_services.yaml's wait_for_readers_s; a flag, so ego_align needs no
-  // pipeline (libtorch) dependency for one number.
+  // Same role as stage_services.yaml's wait_for_readers_s; a flag, so ego_align needs none of
+  // the stage services' configuration for one number.
   double wait_s = 10.0;
   app.add_option("--wait-for-readers-s", wait_s,
                  "wait this long for a pls4d/aligned_scan reader before the first write")
@@ -44,24 +42,16 @@ int main(int argc, char** argv) {
     const alignment::PoseTable poses(sequence.poses(), sequence.dir().string(), options.rotation_tolerance);
     alignment::Aligner aligner(options);
 
-    transport::prepareTransport();
-    transport::Participant participant(common.domain);
-    const auto config = transport::loadDefaultTransportConfig();
-    transport::Topic<transport::RawScan> in_topic(participant, config.topic("raw_scan").name);
-    transport::Topic<transport::AlignedScan> out_topic(participant, config.topic("aligned_scan").name);
-    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
-    transport::Reader<transport::RawScan> scans(in_topic, config.topicProfile("raw_scan"), common.sensor_id);
-    transport::Writer<transport::AlignedScan> aligned(out_topic, config.topicProfile("aligned_scan"), common.sensor_id);
-    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
-                                                      common.sensor_id);
-    transport::WaitSet waitset(participant);
-    waitset.attach(scans);
+    service::ServiceNode node(common);
+    auto& scans = node.reader<transport::RawScan>("raw_scan");
+    auto& aligned = node.writer<transport::AlignedScan>("aligned_scan");
+    auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("ego_align");
     service::SampleGuard guard("ego_align");
     // Discovery is asynchronous: a scan written before the sampler matched would be lost.
     service::StagePublisher<transport::AlignedScan> publisher(aligned, timings, common.publish_timing, 1, wait_s);
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
-    return service::runMainLoop(shutdown, waitset, [&] {
+    return service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& scan : scans.take(4)) {
         guard.run(scans.topicName(), scan.header.sequence, scan.header.frame, [&] {
           timer.received();

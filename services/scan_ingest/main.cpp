@@ -12,10 +12,9 @@
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/service_node.hpp"
 #include "pls4d/service/shutdown.hpp"
 #include "pls4d/service/stage_timer.hpp"
-#include "pls4d/transport/environment.hpp"
-#include "pls4d/transport/writer.hpp"
 
 using namespace pls4d;
 
@@ -41,17 +40,10 @@ int main(int argc, char** argv) {
     service::setupLogging("scan_ingest", common.log_level);
     const auto sequence = kitti::Sequence::open(sequence_dir);
 
-    transport::prepareTransport();
-    transport::Participant participant(common.domain);
-    const auto config = transport::loadDefaultTransportConfig();
-    transport::Topic<transport::RawScan> scan_topic(participant, config.topic("raw_scan").name);
-    transport::Topic<transport::GroundTruthLabels> gt_topic(participant, config.topic("ground_truth").name);
-    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
-    transport::Writer<transport::RawScan> scans(scan_topic, config.topicProfile("raw_scan"), common.sensor_id);
-    transport::Writer<transport::GroundTruthLabels> labels(gt_topic, config.topicProfile("ground_truth"),
-                                                           common.sensor_id);
-    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
-                                                      common.sensor_id);
+    service::ServiceNode node(common);
+    auto& scans = node.writer<transport::RawScan>("raw_scan");
+    auto& labels = node.writer<transport::GroundTruthLabels>("ground_truth");
+    auto& timings = node.writer<transport::StageTiming>("stage_timing");
     const auto wait = std::chrono::milliseconds(static_cast<long>(options.wait_for_readers_s * 1000));
     // Discovery is asynchronous: every consumer must have matched before the first frame, or
     // the frame is lost on these volatile topics (the oracle then fails on missing ground truth).

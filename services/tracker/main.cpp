@@ -13,14 +13,12 @@
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/service_node.hpp"
 #include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
 #include "pls4d/tracking/tracking_options.hpp"
-#include "pls4d/transport/environment.hpp"
-#include "pls4d/transport/reader.hpp"
-#include "pls4d/transport/writer.hpp"
 
 using namespace pls4d;
 
@@ -44,19 +42,10 @@ int main(int argc, char** argv) {
     const LabelConfig labels = LabelConfig::load(options.label_config);
     pipeline::TrackStage stage(options.clustering, options.tracking, labels);
 
-    transport::prepareTransport();
-    transport::Participant participant(common.domain);
-    const auto config = transport::loadDefaultTransportConfig();
-    transport::Topic<transport::NetworkOutput> in_topic(participant, config.topic("network_output").name);
-    transport::Topic<transport::LabelledScan> out_topic(participant, config.topic("labelled_scan").name);
-    transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
-    transport::Reader<transport::NetworkOutput> inputs(in_topic, config.topicProfile("network_output"),
-                                                       common.sensor_id);
-    transport::Writer<transport::LabelledScan> scans(out_topic, config.topicProfile("labelled_scan"), common.sensor_id);
-    transport::Writer<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"),
-                                                      common.sensor_id);
-    transport::WaitSet waitset(participant);
-    waitset.attach(inputs);
+    service::ServiceNode node(common);
+    auto& inputs = node.reader<transport::NetworkOutput>("network_output");
+    auto& scans = node.writer<transport::LabelledScan>("labelled_scan");
+    auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("tracker");
     service::SampleGuard guard("tracker");
     // Two readers: the sampler (feedback) and the metrics sink.
@@ -64,9 +53,9 @@ int main(int argc, char** argv) {
                                                                stage_options.wait_for_readers_s);
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
 
-    const int rc = service::runMainLoop(shutdown, waitset, [&] {
+    const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& msg : inputs.take(4)) {
-        guard.run(in_topic.name(), msg.header.sequence, msg.header.frame, [&] {
+        guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {
           timer.received();
           const volume::Volume volume = service::toVolume(msg);
           const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;

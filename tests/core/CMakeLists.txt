@@ -1,3 +1,3 @@
 pls4d_add_test(core_test LABEL unit
-  SOURCES error_test.cpp point_cloud_test.cpp label_config_test.cpp yaml_section_test.cpp
+  SOURCES error_test.cpp point_cloud_test.cpp label_config_test.cpp yaml_section_test.cpp atomic_file_test.cpp
   LIBS pls4d::core)

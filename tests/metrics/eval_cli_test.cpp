@@ -349,11 +349,20 @@ TEST_F(EvalCliTest, MalformedDataConfigIsNamed) {
 }
 
 TEST_F(EvalCliTest, UnwritableOutputIsNamed) {
-  const fs::path out = file("no-dir") / "report.json";
+  const fs::path blocker = file("a-file");  // a regular file where the report's folder should be
+  std::ofstream(blocker) << "x";
+  const fs::path out = blocker / "report.json";
   const auto r = evalBad("gt", {"--sequences", "08", "--output", out.string()});
-  EXPECT_NE(r.rc, 0);
+  EXPECT_EQ(r.rc, 2);
   EXPECT_THAT(r.out, HasSubstr(out.string()));
-  EXPECT_THAT(r.out, HasSubstr("cannot write the report"));
+  EXPECT_THAT(r.out, HasSubstr("cannot create its folder"));
+}
+
+TEST_F(EvalCliTest, TheReportsFolderIsCreated) {
+  const fs::path out = file("new-dir") / "report.json";
+  const auto r = evalBad("gt", {"--sequences", "08", "--output", out.string()});
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(out));
 }
 
 TEST_F(EvalCliTest, HelpListsEveryOption) {

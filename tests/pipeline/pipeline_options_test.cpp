@@ -53,6 +53,43 @@ TEST(PipelineOptionsTest, UnknownKeyIsNamed) {
   }
 }
 
+TEST(PipelineOptionsTest, RepeatedKeyIsAnError) {
+  testing::TempDir dir;
+  try {
+    loadPipelineOptions(writeConfig(dir, shippedBody("  threads: 8\n")));  // threads twice
+    FAIL() << "a repeated key was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("pipeline.threads"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duplicate"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineOptionsTest, ThreadsMustBeAPositiveInteger) {
+  for (const std::string bad : {"0", "two", "-1"}) {
+    testing::TempDir dir;
+    std::string body = shippedBody();
+    body.replace(body.find("threads: 2"), 10, "threads: " + bad);
+    try {
+      loadPipelineOptions(writeConfig(dir, body));
+      FAIL() << "threads " << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kConfig);
+      EXPECT_NE(std::string(e.what()).find("pipeline.threads"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(PipelineOptionsTest, UnknownTopLevelSectionIsNamed) {
+  testing::TempDir dir;
+  try {
+    loadPipelineOptions(writeConfig(dir, shippedBody() + "pipelines:\n  threads: 2\n"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pipelines"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PipelineOptionsTest, UnknownBackendIsNamed) {
   testing::TempDir dir;
   try {

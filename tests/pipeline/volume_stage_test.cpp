@@ -57,12 +57,10 @@ TEST(VolumeStageTest, LatePredictionCutsTheWindowInsteadOfStalling) {
   // (behind the late one) is not used either.
   auto v2 = stage.build(scan(2, 50));
   EXPECT_EQ(v2.frames, (std::vector<FrameIndex>{2}));
-  EXPECT_EQ(stage.waitingFor(), (std::vector<FrameIndex>{1}));
   stage.setPredictions({"00", 1}, predictions(50, 0.5f));
   stage.setPredictions({"00", 2}, predictions(50, 0.5f));
   auto v3 = stage.build(scan(3, 50));
   EXPECT_EQ(v3.frames, (std::vector<FrameIndex>{3, 2, 1, 0}));
-  EXPECT_TRUE(stage.waitingFor().empty());
 }
 
 TEST(VolumeStageTest, NewSequenceOrFrameGapClearsTheWindow) {

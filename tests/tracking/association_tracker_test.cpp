@@ -195,8 +195,7 @@ TEST(VolumeAssociationTest, NewSequenceResetsTracksAndIdsStayUnique) {
   ASSERT_EQ(first.size(), 1u);
   ASSERT_EQ(second.size(), 1u);
   EXPECT_NE(*first.begin(), *second.begin());
-  tracker->reset();
-  const auto third = idsOf(tracker->track(v.input("01", 0)));
+  const auto third = idsOf(tracker->track(v.input("02", 0)));
   EXPECT_TRUE(third.count(*first.begin()) == 0 && third.count(*second.begin()) == 0);
 }
 

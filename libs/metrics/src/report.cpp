@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "pls4d/core/atomic_file.hpp"
+
 namespace pls4d::metrics {
 namespace {
 
@@ -182,6 +184,11 @@ std::string formatMarkdown(const EvalSummary& s) {
     }
   }
   return os.str();
+}
+
+void writeReportFiles(const std::filesystem::path& base, const nlohmann::json& json, const std::string& text) {
+  writeFileAtomically(base.string() + ".json", json.dump(2) + "\n");
+  writeFileAtomically(base.string() + ".txt", text);
 }
 
 }  // namespace pls4d::metrics

@@ -38,12 +38,4 @@ void VolumeStage::setPredictions(const FrameId& frame, volume::ScanPredictions p
   }
 }
 
-std::vector<FrameIndex> VolumeStage::waitingFor() const {
-  std::vector<FrameIndex> frames;
-  // The newest scan is the one being processed; it needs no predictions yet.
-  for (std::size_t o = 1; o < window_.size(); ++o)
-    if (!window_[o].predictions) frames.push_back(window_[o].scan.id.frame);
-  return frames;
-}
-
 }  // namespace pls4d::pipeline

@@ -14,11 +14,6 @@ KalmanTracker::KalmanTracker(const TrackerOptions& options, const LabelConfig& l
   validate(options_, "TrackerOptions");
 }
 
-void KalmanTracker::reset() {
-  tracks_.clear();
-  guard_.clear();
-}
-
 std::vector<KalmanTracker::Detection> KalmanTracker::detections(const TrackerInput& in) const {
   std::uint32_t num_local = 0;
   for (std::size_t i = 0; i < in.num_points; ++i) num_local = std::max(num_local, in.instance[i]);

@@ -18,7 +18,6 @@ class KalmanTracker : public TrackerInterface {
  public:
   KalmanTracker(const TrackerOptions& options, const LabelConfig& labels);
   TrackResult track(const TrackerInput& input) override;
-  void reset() override;
 
  private:
   using State = Eigen::Matrix<double, 9, 1>;  // x y z vx vy vz (m/frame) ex ey ez

@@ -27,7 +27,6 @@ class IdAllocator {
 class SequenceGuard {
  public:
   bool startsNewSequence(const TrackerInput& input);
-  void clear() { started_ = false; }
 
  private:
   bool started_ = false;

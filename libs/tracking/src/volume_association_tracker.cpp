@@ -14,12 +14,6 @@ VolumeAssociationTracker::VolumeAssociationTracker(const TrackerOptions& options
   validate(options_, "TrackerOptions");
 }
 
-void VolumeAssociationTracker::reset() {
-  memory_.clear();
-  misses_.clear();
-  guard_.clear();
-}
-
 TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   detail::validateInput(in, false);
   if (guard_.startsNewSequence(in)) {

@@ -22,7 +22,6 @@ class VolumeAssociationTracker : public TrackerInterface {
  public:
   VolumeAssociationTracker(const TrackerOptions& options, const LabelConfig& labels);
   TrackResult track(const TrackerInput& input) override;
-  void reset() override;
 
   std::size_t aliveTracks() const { return misses_.size(); }
 

@@ -5,4 +5,4 @@
 add_library(pls4d_stage_messages STATIC src/stage_messages.cpp src/stage_service_options.cpp)
 add_library(pls4d::stage_messages ALIAS pls4d_stage_messages)
 target_include_directories(pls4d_stage_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pls4d_stage_messages PUBLIC pls4d::transport pls4d::pipeline PRIVATE yaml-cpp pls4d_warnings)
+target_link_libraries(pls4d_stage_messages PUBLIC pls4d::transport pls4d::pipeline pls4d::metrics PRIVATE yaml-cpp pls4d_warnings)

@@ -192,4 +192,27 @@ std::size_t payloadBytes(const transport::LabelledScan& m) {
   return bytes(m.semantic_class) + bytes(m.instance_id) + bytes(m.objectness) + bytes(m.confidence);
 }
 
+transport::MetricsReport toMetricsMessage(const metrics::EvalSummary& summary, const transport::Header& header) {
+  transport::MetricsReport r;
+  r.header = header;
+  r.header.trace.clear();
+  r.frames_evaluated = static_cast<std::uint32_t>(summary.frames);
+  auto add = [&r](const char* name, double v) {
+    r.names.emplace_back(name);
+    r.values.push_back(v);
+  };
+  if (summary.lstq) {
+    add("LSTQ", summary.lstq->lstq);
+    add("S_assoc", summary.lstq->s_assoc);
+    add("S_cls", summary.lstq->s_cls);
+    add("IoU_things", summary.lstq->iou_things);
+    add("IoU_stuff", summary.lstq->iou_stuff);
+  }
+  if (summary.panoptic) {
+    add("PQ", summary.panoptic->pq);
+    add("mIoU", summary.panoptic->miou);
+  }
+  return r;
+}
+
 }  // namespace pls4d::service

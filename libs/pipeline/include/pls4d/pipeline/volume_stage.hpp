@@ -25,9 +25,6 @@ class VolumeStage {
   volume::Volume build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels = {});
   // Feedback: what was predicted for `frame` (per raw point). Frames no longer kept are ignored.
   void setPredictions(const FrameId& frame, volume::ScanPredictions predictions);
-  // Past scans of the window still waiting for their predictions.
-  std::vector<FrameIndex> waitingFor() const;
-  void reset() { window_.clear(); }
   const volume::VolumeOptions& options() const { return builder_.options(); }
 
  private:

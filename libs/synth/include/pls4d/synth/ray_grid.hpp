@@ -23,7 +23,6 @@ class RayGrid {
   // vector given to build(), or -1. t_hit receives the distance.
   int cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max, float& t_hit) const;
 
-  std::size_t numBinned() const { return items_.size(); }
 
  private:
   const std::vector<Primitive>* primitives_ = nullptr;

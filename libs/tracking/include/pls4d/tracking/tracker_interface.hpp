@@ -16,8 +16,6 @@ class TrackerInterface {
   // Volumes of one sequence must come with increasing current_frame; a different sequence name
   // resets the state. Throws pls4d::Error(kInvalidArgument) naming the field on bad input.
   virtual TrackResult track(const TrackerInput& input) = 0;
-  // Forgets all tracks (ids keep counting).
-  virtual void reset() = 0;
 };
 
 // The tracker `options.tracker` names; `labels` maps learning classes back to raw ids for the

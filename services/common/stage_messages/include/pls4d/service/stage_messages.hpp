@@ -8,7 +8,8 @@
 
 #include "pls4d/alignment/aligned_scan.hpp"
 #include "pls4d/core/label_config.hpp"
-#include "pls4d/model/inference.hpp"
+#include "pls4d/metrics/evaluator.hpp"
+#include "pls4d/model/network_io.hpp"
 #include "pls4d/pipeline/track_stage.hpp"
 #include "pls4d/transport/messages.hpp"
 #include "pls4d/volume/scan_predictions.hpp"
@@ -42,6 +43,10 @@ volume::ScanPredictions toPredictions(const transport::LabelledScan& msg);
 // SemanticKITTI labels (raw semantic | instance << 16) of a LabelledScan message.
 // Throws pls4d::Error (kMismatch) when the arrays differ in size.
 std::vector<std::uint32_t> toRawLabels(const transport::LabelledScan& msg, const LabelConfig& labels);
+
+// The running metrics as the sink publishes them (pls4d/metrics): frames scored and named values
+// (LSTQ, S_assoc, S_cls, IoU_things, IoU_stuff, PQ, mIoU, those the summary has).
+transport::MetricsReport toMetricsMessage(const metrics::EvalSummary& summary, const transport::Header& header);
 
 // Bytes of the per-point arrays of a message (what DDS moves per sample, headers aside).
 std::size_t payloadBytes(const transport::Volume4D& m);

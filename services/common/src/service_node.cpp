@@ -1,0 +1,28 @@
+#include "pls4d/service/service_node.hpp"
+
+#include "pls4d/transport/environment.hpp"
+
+namespace pls4d::service {
+namespace {
+
+// Before the participant: the environment (CYCLONEDDS_URI, socket-buffer check) must be set.
+std::unique_ptr<transport::Participant> makeParticipant(std::uint32_t domain) {
+  transport::prepareTransport();
+  return std::make_unique<transport::Participant>(domain);
+}
+
+}  // namespace
+
+ServiceNode::ServiceNode(const CommonOptions& common)
+    : sensor_(common.sensor_id),
+      participant_(makeParticipant(common.domain)),
+      config_(transport::loadDefaultTransportConfig()),
+      waitset_(std::make_unique<transport::WaitSet>(*participant_)) {}
+
+ServiceNode::~ServiceNode() {
+  waitset_.reset();
+  while (!owned_.empty()) owned_.pop_back();
+  participant_.reset();
+}
+
+}  // namespace pls4d::service

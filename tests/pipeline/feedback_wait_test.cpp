@@ -1,0 +1,90 @@
+// The sampler service's wait for feedback, driven by hand-made time points (no sleeping).
+#include <chrono>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/pipeline/feedback_wait.hpp"
+#include "pls4d/pipeline/head_of_line_queue.hpp"
+
+namespace pls4d::pipeline {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(FeedbackWaitTest, TheFirstFrameOfASequenceNeverWaits) {
+  const FeedbackWait wait(4, milliseconds(500));
+  EXPECT_EQ(wait.missing("00", 0), 0u);
+  EXPECT_FALSE(wait.holds("00", 0, milliseconds(0)));
+}
+
+TEST(FeedbackWaitTest, AFrameWaitsForThePastScansOfItsWindowOnly) {
+  FeedbackWait wait(4, milliseconds(500));
+  for (FrameIndex f = 0; f < 5; ++f) wait.volumeSent("00", f);
+  // Frame 5's window is 2, 3, 4 (frame 1 is outside it; frame 0, which no later window
+  // reaches, is forgotten).
+  EXPECT_EQ(wait.missing("00", 5), 3u);
+  wait.predictionArrived("00", 0);  // forgotten already: changes nothing
+  EXPECT_EQ(wait.missing("00", 5), 3u);
+  wait.predictionArrived("00", 3);
+  EXPECT_EQ(wait.missing("00", 5), 2u);
+  wait.predictionArrived("00", 2);
+  wait.predictionArrived("00", 4);
+  EXPECT_EQ(wait.missing("00", 5), 0u);
+  EXPECT_FALSE(wait.holds("00", 5, milliseconds(0)));
+}
+
+TEST(FeedbackWaitTest, HoldsUntilTheTimeoutThenLetsTheFrameThrough) {
+  FeedbackWait wait(4, milliseconds(500));
+  wait.volumeSent("00", 0);
+  EXPECT_TRUE(wait.holds("00", 1, milliseconds(0)));
+  EXPECT_TRUE(wait.holds("00", 1, milliseconds(499)));
+  EXPECT_FALSE(wait.holds("00", 1, milliseconds(500)));
+  EXPECT_EQ(wait.missing("00", 1), 1u);  // still missing: the volume's window is cut
+}
+
+TEST(FeedbackWaitTest, ANewSequenceForgetsTheOldOnesPredictions) {
+  FeedbackWait wait(4, milliseconds(500));
+  wait.volumeSent("00", 7);
+  EXPECT_EQ(wait.missing("01", 8), 0u);  // another sequence: nothing of it is awaited
+  wait.volumeSent("01", 0);
+  EXPECT_EQ(wait.missing("00", 8), 0u);
+  EXPECT_EQ(wait.missing("01", 1), 1u);
+  wait.predictionArrived("00", 0);  // the old sequence's frame 0 is not the new one's
+  EXPECT_EQ(wait.missing("01", 1), 1u);
+}
+
+TEST(FeedbackWaitTest, TauOneNeverWaits) {
+  FeedbackWait wait(1, milliseconds(500));
+  wait.volumeSent("00", 0);
+  EXPECT_EQ(wait.missing("00", 1), 0u);
+}
+
+TEST(HeadOfLineQueueTest, AnItemsWaitStartsWhenItReachesTheHead) {
+  using Clock = HeadOfLineQueue<int>::Clock;
+  const Clock::time_point t0{};
+  HeadOfLineQueue<int> q;
+  q.push(1, t0);
+  q.push(2, t0 + milliseconds(10));
+  EXPECT_EQ(q.front(), 1);
+  EXPECT_EQ(q.waited(t0 + milliseconds(700)), milliseconds(700));
+  q.pop(t0 + milliseconds(700));  // item 2 queued 690 ms behind item 1: its wait starts now
+  EXPECT_EQ(q.front(), 2);
+  EXPECT_EQ(q.waited(t0 + milliseconds(700)), milliseconds(0));
+  EXPECT_EQ(q.waited(t0 + milliseconds(750)), milliseconds(50));
+}
+
+TEST(HeadOfLineQueueTest, AnItemThatArrivesAfterThePopKeepsItsArrival) {
+  using Clock = HeadOfLineQueue<int>::Clock;
+  const Clock::time_point t0{};
+  HeadOfLineQueue<int> q;
+  q.push(1, t0);
+  q.push(2, t0 + milliseconds(300));
+  q.pop(t0 + milliseconds(100));
+  EXPECT_EQ(q.waited(t0 + milliseconds(400)), milliseconds(100));
+  q.pop(t0 + milliseconds(400));
+  EXPECT_TRUE(q.empty());
+}
+
+}  // namespace
+}  // namespace pls4d::pipeline
