@@ -1,6 +1,5 @@
 // inference: Volume4D -> NetworkOutput through pipeline::CreateInferenceBackend (the network,
 // or the oracle, which reads the volume points' ground truth from pls4d/ground_truth).
-#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -26,10 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   pls4d::model::useFastBlasKernels(argv);  // before anything else: it may re-execute the process
-  // glibc would map and unmap every large tensor buffer (environment notes: page faults dominate).
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
-  mallopt(M_TOP_PAD, 256 << 20);
   service::ShutdownWatcher shutdown;  // before any thread
   CLI::App app{"inference: per-point network outputs of pls4d/volume, on pls4d/network_output"};
   service::CommonCli cli;

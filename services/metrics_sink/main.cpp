@@ -11,8 +11,6 @@
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
-#include "pls4d/metrics/sequence_scorer.hpp"
-#include "pls4d/metrics/report.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -21,19 +19,9 @@
 #include "pls4d/service/service_node.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_timer.hpp"
-#include "stage_latency.hpp"
+#include "sequence_reports.hpp"
 
 using namespace pls4d;
-
-namespace {
-
-// One sequence's accumulators.
-struct SequenceState {
-  std::unique_ptr<metrics::SequenceScorer> scorer;
-  metrics_sink::StageLatency latency;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
@@ -62,28 +50,17 @@ int main(int argc, char** argv) {
     auto& stage_timings = node.reader<transport::StageTiming>("stage_timing");
     auto& reports = node.writer<transport::MetricsReport>("metrics");
 
-    std::map<SequenceId, SequenceState> sequences;
+    metrics_sink::SequenceReports sequences(labels, metrics_options, common.sensor_id, report_dir);
     std::size_t received = 0;
     transport::Header last_header;
-    auto state = [&](const SequenceId& id) -> SequenceState& {
-      auto& s = sequences[id];
-      if (!s.scorer) s.scorer = std::make_unique<metrics::SequenceScorer>(labels, metrics_options, id);
-      return s;
+    auto publishMetrics = [&](const SequenceId& id) {
+      reports.write(service::toMetricsMessage(sequences.scorer(id).summary(), last_header));
     };
-    auto publishMetrics = [&](const SequenceState& s) {
-      reports.write(service::toMetricsMessage(s.scorer->summary(), last_header));
-    };
-    auto writeReport = [&](SequenceState& s) {
-      const auto summary = s.scorer->summary();
-      nlohmann::json j = {{"sensor", common.sensor_id}, {"sequence", s.scorer->id()}, {"timing", s.latency.toJson()}};
-      if (summary.frames > 0) j["metrics"] = metrics::toJson(summary);
-      const std::string text =
-          (summary.frames > 0 ? metrics::formatText(summary) : std::string()) + s.latency.formatTable();
-      const auto base = std::filesystem::path(report_dir) / ("sequence_" + s.scorer->id());
-      metrics::writeReportFiles(base, j, text);
-      std::fputs(("sequence " + s.scorer->id() + " (sensor " + common.sensor_id + ")\n" + text).c_str(), stdout);
+    auto writeReport = [&](const SequenceId& id) {
+      const std::string text = sequences.write(id);
+      std::fputs(("sequence " + id + " (sensor " + common.sensor_id + ")\n" + text).c_str(), stdout);
       std::fflush(stdout);
-      spdlog::info("sequence {}: report in {}.json", s.scorer->id(), base.string());
+      spdlog::info("sequence {}: report in {}/sequence_{}.json", id, report_dir, id);
     };
     SequenceId current;
     service::SampleGuard guard("metrics_sink");
@@ -94,23 +71,22 @@ int main(int argc, char** argv) {
         [&] {
           for (auto& g : truth.take(16)) {
             guard.run(truth.topicName(), g.header.sequence, g.header.frame, [&] {
-              auto& s = state(g.header.sequence);
-              if (s.scorer->addTruth(g.header.frame, std::move(g.labels))) publishMetrics(s);
+              if (sequences.scorer(g.header.sequence).addTruth(g.header.frame, std::move(g.labels)))
+                publishMetrics(g.header.sequence);
             });
           }
           for (auto& t : stage_timings.take(64))
-            if (t.stage == "volume_sampler.feedback_late") state(t.header.sequence).latency.countLate();
+            if (t.stage == "volume_sampler.feedback_late") sequences.latency(t.header.sequence).countLate();
           for (auto& msg : scans.take(8)) {
             guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
               const auto now = service::nowNs();
-              if (!current.empty() && msg.header.sequence != current) writeReport(state(current));  // sequence ended
+              if (!current.empty() && msg.header.sequence != current) writeReport(current);  // sequence ended
               current = msg.header.sequence;
-              auto& s = state(current);
-              s.latency.add(msg.header, now);
+              sequences.latency(current).add(msg.header, now);
               auto raw = service::toRawLabels(msg, labels);
               if (!out_root.empty()) kitti::writePrediction(out_root, current, msg.header.frame, raw);
               last_header = msg.header;
-              if (s.scorer->addPrediction(msg.header.frame, std::move(raw))) publishMetrics(s);
+              if (sequences.scorer(current).addPrediction(msg.header.frame, std::move(raw))) publishMetrics(current);
             });
             ++received;  // a dropped scan still counts as seen, so the sink still ends
           }
@@ -119,7 +95,7 @@ int main(int argc, char** argv) {
         std::chrono::milliseconds(100));
     if (!current.empty()) {
       try {
-        writeReport(state(current));
+        writeReport(current);
       } catch (const Error& e) {  // the report is lost, but say so and fail
         spdlog::error("{}", e.what());
         rc = 2;

@@ -103,8 +103,10 @@ TEST(FootprintTest, BinariesThatDoNotRunTheNetworkNeverLoadTorch) {
   }
 }
 
-// --help of a torch-free binary: measured at 2-13 ms and 7-12 MB here; the bounds leave room
-// for a loaded CI machine (the 0.7 s and 165 MB of a LibTorch start are far above them).
+// --help of a torch-free binary: 4-11 ms and 5-8 MB here (scripts/bench_startup); the bounds
+// leave room for a loaded CI machine, and the 0.8 s and 160 MB of a LibTorch start are far
+// above them. The peak RSS a spawned child reports includes this test process's own pages
+// (they are the child's until exec), so it is an upper bound.
 TEST(FootprintTest, HelpIsQuickAndSmallWithoutTorch) {
   for (const auto& [folder, name] : kTorchFree) {
     const auto f = runProcess({serviceBinary(folder, name).string(), "--help"});

@@ -1,0 +1,38 @@
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+
+#include "pls4d/core/label_config.hpp"
+#include "pls4d/metrics/sequence_scorer.hpp"
+#include "stage_latency.hpp"
+
+namespace pls4d::metrics_sink {
+
+// What the sink keeps per sequence (the scoring of its frames and its stage latency) and the
+// report it writes when the sequence ends: REPORT_DIR/sequence_<id>.json (sensor, sequence,
+// timing, metrics) and .txt (the metric tables and the latency table).
+class SequenceReports {
+ public:
+  SequenceReports(LabelConfig labels, metrics::MetricsOptions options, std::string sensor, std::string report_dir);
+
+  metrics::SequenceScorer& scorer(const SequenceId& id) { return state(id).scorer; }
+  StageLatency& latency(const SequenceId& id) { return state(id).latency; }
+  // Writes the report files (pls4d::Error kIo naming the file when it cannot) and returns the
+  // text, for the console.
+  std::string write(const SequenceId& id);
+
+ private:
+  struct State {
+    metrics::SequenceScorer scorer;
+    StageLatency latency;
+  };
+  State& state(const SequenceId& id);
+
+  LabelConfig labels_;
+  metrics::MetricsOptions options_;
+  std::string sensor_, report_dir_;
+  std::map<SequenceId, std::unique_ptr<State>> sequences_;
+};
+
+}  // namespace pls4d::metrics_sink

@@ -1,0 +1,53 @@
+// metrics_sink's per-sequence reports.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/testing/test_paths.hpp"
+#include "sequence_reports.hpp"
+
+namespace pls4d::metrics_sink {
+namespace {
+
+std::vector<std::uint32_t> frame() {
+  std::vector<std::uint32_t> labels(300, 40);                       // road
+  for (std::size_t i = 0; i < 100; ++i) labels[i] = (1u << 16) | 10;  // car, instance 1
+  return labels;
+}
+
+TEST(SequenceReportsTest, WritesJsonAndTablesForTheSequence) {
+  testing::TempDir dir;
+  SequenceReports reports(LabelConfig::loadDefault(), metrics::MetricsOptions{}, "lidar", (dir.path() / "r").string());
+  for (FrameIndex f = 0; f < 2; ++f) {
+    reports.scorer("07").addTruth(f, frame());
+    reports.scorer("07").addPrediction(f, frame());
+  }
+  const std::string text = reports.write("07");
+  EXPECT_NE(text.find("LSTQ"), std::string::npos) << text;
+  std::ifstream in(dir.path() / "r" / "sequence_07.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["sensor"], "lidar");
+  EXPECT_EQ(j["sequence"], "07");
+  EXPECT_TRUE(j.contains("timing"));
+  EXPECT_EQ(j["metrics"]["frames"], 2);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "r" / "sequence_07.txt"));
+}
+
+TEST(SequenceReportsTest, AReportFolderThatCannotBeMadeIsAnErrorNotACrash) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "file") << "x";
+  SequenceReports reports(LabelConfig::loadDefault(), metrics::MetricsOptions{}, "lidar",
+                          (dir.path() / "file" / "reports").string());
+  try {
+    reports.write("07");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIo);
+    EXPECT_NE(std::string(e.what()).find("sequence_07.json"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pls4d::metrics_sink
