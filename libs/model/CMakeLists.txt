@@ -44,7 +44,7 @@ pls4d_add_library(model
   DEPS pls4d::model_io pls4d::model_config pls4d::model_geometry pls4d::core Eigen3::Eigen torch
   PRIVATE_DEPS OpenMP::OpenMP_CXX DNNL::dnnl pls4d::volume nanoflann::nanoflann yaml-cpp spdlog::spdlog Threads::Threads)
 
-# Each TU with <torch/torch.h> costs 18-25 s and ~1 GB; the PCH is built once (environment notes).
+# Each TU with <torch/torch.h> costs 18-25 s and ~1 GB; the PCH is built once.
 target_precompile_headers(pls4d_model PRIVATE <torch/torch.h>)
 pls4d_torch_target(pls4d_model)
 # Torch-free sources skip the PCH so they compile in seconds.

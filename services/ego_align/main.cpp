@@ -25,8 +25,11 @@ int main(int argc, char** argv) {
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
   std::string sequence_dir, alignment_file = configPath("volume.yaml");
+  bool identity_poses = false;
   app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder with poses.txt and calib.txt")->required();
   app.add_option("--alignment-config", alignment_file, "YAML with section `alignment`");
+  app.add_flag("--identity-poses", identity_poses,
+               "align a sequence without poses.txt with identity poses (a static sensor); otherwise an error");
   // Same role as stage_services.yaml's wait_for_readers_s; a flag, so ego_align needs none of
   // the stage services' configuration for one number.
   double wait_s = 10.0;
@@ -39,7 +42,8 @@ int main(int argc, char** argv) {
     service::setupLogging("ego_align", common.log_level);
     const auto options = alignment::loadAlignmentOptions(alignment_file);
     const auto sequence = kitti::Sequence::open(sequence_dir);
-    const alignment::PoseTable poses(sequence.poses(), sequence.dir().string(), options.rotation_tolerance);
+    const alignment::PoseTable poses(sequence.posesForAlignment(identity_poses), (sequence.dir() / "poses.txt").string(),
+                                     options.rotation_tolerance);
     alignment::Aligner aligner(options);
 
     service::ServiceNode node(common);

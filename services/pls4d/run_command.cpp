@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "pls4d/alignment/pose_table.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
@@ -30,6 +31,7 @@ struct RunArgs {
   std::string checkpoint;
   std::string metrics_config = configPath("metrics.yaml");
   int max_frames = 0;
+  bool identity_poses = false;
 };
 
 std::vector<std::string> splitList(const std::string& list) {
@@ -71,6 +73,11 @@ int runPipeline(const RunArgs& args) {
 
   for (const auto& id : ids) {
     const kitti::Sequence seq = dataset.sequence(id);
+    // Every pose checked before the first frame: no poses.txt is an error unless asked for, a
+    // pose that is not rigid is named with its frame and file.
+    alignment::PoseTable(seq.posesForAlignment(args.identity_poses), (seq.dir() / "poses.txt").string(),
+                         options.alignment.rotation_tolerance);
+    if (!seq.hasPoses()) spdlog::warn("run: sequence {} has no poses.txt: identity poses (--identity-poses)", id);
     const std::size_t n = args.max_frames > 0 ? std::min<std::size_t>(seq.size(), args.max_frames) : seq.size();
     have_ground_truth = have_ground_truth && seq.hasLabels();
     for (std::size_t i = 0; i < n; ++i) {
@@ -125,7 +132,10 @@ Command addRunCommand(CLI::App& parent) {
   app->add_option("--backend", args->backend, "override the config's backend: network | oracle");
   app->add_option("--checkpoint", args->checkpoint, "override the config's model checkpoint");
   app->add_option("--metrics-config", args->metrics_config, "metrics configuration")->capture_default_str();
-  app->add_option("--max-frames", args->max_frames, "at most this many frames per sequence (0 = all)");
+  app->add_option("--max-frames", args->max_frames, "at most this many frames per sequence (0 = all)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_flag("--identity-poses", args->identity_poses,
+                "align a sequence without poses.txt with identity poses (a static sensor); otherwise an error");
   return {app, [args] { return runPipeline(*args); }};
 }
 

@@ -85,6 +85,33 @@ TEST(SequenceTest, WithoutLabelsAndPosesGivesEmptyLabelsAndThrowsOnPose) {
   EXPECT_THROW(seq.pose(1), Error);
 }
 
+TEST(SequenceTest, WithoutPosesAlignmentNeedsTheUsersConsentToIdentity) {
+  TempDir tmp;
+  testing::writeSyntheticSequence(tmp.path() / "11", 3, 24);
+  fs::remove(tmp.path() / "11" / "poses.txt");
+  const auto seq = Sequence::open(tmp.path() / "11");
+  try {
+    seq.posesForAlignment(false);
+    FAIL() << "a sequence without poses.txt was aligned with identity poses";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIo);
+    EXPECT_EQ(e.where(), (tmp.path() / "11" / "poses.txt").string());
+    expectContains(e.what(), "--identity-poses");
+  }
+  const auto identity = seq.posesForAlignment(true);
+  ASSERT_EQ(identity.size(), 3u);
+  EXPECT_TRUE(identity[2].isApprox(Pose::Identity()));
+}
+
+TEST(SequenceTest, WithPosesAlignmentUsesThem) {
+  TempDir tmp;
+  testing::writeSyntheticSequence(tmp.path() / "11", 3, 24);
+  const auto seq = Sequence::open(tmp.path() / "11");
+  const auto poses = seq.posesForAlignment(false);
+  ASSERT_EQ(poses.size(), 3u);
+  EXPECT_TRUE(poses[1].isApprox(seq.pose(1)));
+}
+
 TEST(SequenceTest, ThrowsOnFrameIndexOutOfRange) {
   TempDir tmp;
   testing::writeSyntheticSequence(tmp.path() / "00", 2, 25);

@@ -154,6 +154,14 @@ const Pose& Sequence::pose(std::size_t i) const {
   return lidar_poses_[i];
 }
 
+std::vector<Pose> Sequence::posesForAlignment(bool identity_allowed) const {
+  if (hasPoses()) return lidar_poses_;
+  if (identity_allowed) return std::vector<Pose>(num_frames_, Pose::Identity());
+  throw Error(ErrorCode::kIo, (dir_ / "poses.txt").string(),
+              "missing, so the scans cannot be moved into a common frame; pass --identity-poses to treat "
+              "the sensor as static (every scan at the origin)");
+}
+
 double Sequence::stamp(std::size_t i) const {
   checkIndex(i, num_frames_, dir_);
   return times_.empty() ? static_cast<double>(i) / kDefaultFrameRateHz : times_[i];

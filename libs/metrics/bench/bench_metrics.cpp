@@ -1,6 +1,6 @@
 // bench_metrics: time the streaming Evaluator on synthetic SemanticKITTI-like label arrays
 // (50 frames x 120k points, ~30 tracked instances). The Python reference evaluator needs
-// about 2.4 s for the LSTQ of such a set on these machines (docs/reference-notes.md).
+// about 2.4-2.8 s for the LSTQ of such a set on these machines (scripts/bench_eval).
 #include <sys/resource.h>
 
 #include <algorithm>

@@ -8,7 +8,7 @@
 namespace pls4d::model {
 namespace {
 
-// Kernel points sit on a sphere of about 0.66 x the convolution radius (reference notes).
+// Kernel points sit on a sphere of about 0.66 x the convolution radius (as in the KPConv reference code).
 constexpr double kKernelSphere = 0.66;
 
 torch::nn::BatchNorm1d batchNorm(int channels, const BlockOptions& o) {

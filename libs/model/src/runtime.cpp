@@ -12,7 +12,7 @@ namespace pls4d::model {
 
 void configureRuntime(int threads) {
   // glibc mmaps (and unmaps on free) every block over the mmap threshold; tensors of tens of MB
-  // then page-fault on every use. Keep freed memory in the heap instead (environment notes).
+  // then page-fault on every use. Keep freed memory in the heap instead.
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_TOP_PAD, 256 << 20);

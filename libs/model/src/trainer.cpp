@@ -195,7 +195,7 @@ std::vector<std::size_t> spatiallyOrdered(const Voxels& v, const std::vector<std
   return ordered;
 }
 
-// Rotation about z, anisotropic scale, x flip (reference notes, "Augmentation").
+// Rotation about z, anisotropic scale, x flip (the 4D-PLS reference code's augmentation).
 Eigen::Matrix3f augmentation(const TrainConfig& c, std::mt19937_64& rng) {
   std::uniform_real_distribution<float> angle(0.0f, 6.2831853f);
   std::uniform_real_distribution<float> scale(static_cast<float>(c.scale_min), static_cast<float>(c.scale_max));

@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "write the figures as JSON to this file (else printed as the last line)");
   CLI11_PARSE(app, argc, argv);
   if (!no_mallopt) {
-    // As a long-running service would (environment notes): keep freed memory mapped, so that
+    // As a long-running service would: keep freed memory mapped, so that
     // per-volume buffers do not page-fault afresh on every call.
     mallopt(M_MMAP_MAX, 0);
     mallopt(M_TRIM_THRESHOLD, -1);

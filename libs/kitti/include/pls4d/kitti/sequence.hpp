@@ -41,6 +41,10 @@ class Sequence {
   // LiDAR pose in the world frame; throws when the sequence has no poses.txt.
   const Pose& pose(std::size_t i) const;
   const std::vector<Pose>& poses() const { return lidar_poses_; }
+  // The poses the scans are aligned with. Without poses.txt the scans cannot be aligned:
+  // pls4d::Error (kIo) naming DIR/poses.txt, unless `identity_allowed` (the user asked for a
+  // static sensor), then one identity per frame.
+  std::vector<Pose> posesForAlignment(bool identity_allowed) const;
   double stamp(std::size_t i) const;
   const Calibration& calibration() const { return calib_; }
   Frame frame(std::size_t i) const;

@@ -1,6 +1,6 @@
 #pragma once
-// Training losses of the paper (Sec. 3.1) as the reference computes them (reference notes,
-// "Losses and training"). Model code only: includes torch.
+// Training losses of the paper (Sec. 3.1) as the 4D-PLS reference code computes them. Model
+// code only: includes torch.
 #include <cstdint>
 
 #include <torch/torch.h>

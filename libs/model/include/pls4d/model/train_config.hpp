@@ -1,5 +1,5 @@
 #pragma once
-// Options of the trainer (paper Sec. 3.1, reference notes "Losses and training"); values live
+// Options of the trainer (paper Sec. 3.1, as the 4D-PLS reference code trains); values live
 // in config/train.yaml, read by loadTrainConfig. Torch-free.
 #include <cstdint>
 #include <string>

@@ -15,17 +15,18 @@ enum class BackendKind {
 };
 
 // Everything the chain needs; config/pipeline.yaml names the per-stage files (the single source
-// of their values), paths relative to the folder of pipeline.yaml.
+// of their values, so no field has a default here), paths relative to the folder of
+// pipeline.yaml.
 struct PipelineOptions {
   std::string label_config;  // semantic-kitti.yaml
   alignment::AlignmentOptions alignment;
   volume::VolumeOptions volume;
   clustering::ClusteringOptions clustering;
   tracking::TrackerOptions tracking;
-  BackendKind backend = BackendKind::kNetwork;
+  BackendKind backend{};
   std::string checkpoint;    // network backend: the model file
-  int threads = 2;           // torch/BLAS threads of the network
-  std::string device = "cpu";
+  int threads{};             // torch/BLAS threads of the network
+  std::string device;        // cpu, cuda or cuda:N
   std::string source;        // the pipeline.yaml read
 };
 

@@ -8,7 +8,7 @@ enum class TrackerKind {
   kKalman,       // single-scan instances + constant-velocity Kalman filter (Table 4 baseline)
 };
 
-// Cross-volume association (supplementary "Tracking"; reference-notes values).
+// Cross-volume association (supplementary "Tracking"; the values of the 4D-PLS reference code).
 struct AssociationOptions {
   double min_iou = 0.5;             // a match needs IoU > this
   int min_previous_points = 25;     // previous instance needs more points than this on shared points
