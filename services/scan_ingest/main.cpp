@@ -55,9 +55,15 @@ int main(int argc, char** argv) {
     };
     while (!matched() && !shutdown.requested() && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (shutdown.requested()) return 0;
+    if (scans.matchedReaders() == 0) {  // nothing would receive a scan: not a success
+      throw Error(ErrorCode::kTransport, scans.topicName(),
+                  "no reader matched within " + std::to_string(options.wait_for_readers_s) +
+                      " s (is ego_align running on this domain and sensor?)");
+    }
     if (!matched())
-      spdlog::warn("{} reader(s) on {}, {} of {} on {}: publishing anyway", scans.matchedReaders(), scans.topicName(),
-                   labels.matchedReaders(), gt ? options.ground_truth_readers : 0, labels.topicName());
+      spdlog::warn("{} of {} ground-truth reader(s) on {}: publishing anyway", labels.matchedReaders(),
+                   options.ground_truth_readers, labels.topicName());
     spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
     service::StageTimer timer("scan_ingest");

@@ -112,6 +112,21 @@ TEST(SequenceTest, WithPosesAlignmentUsesThem) {
   EXPECT_TRUE(poses[1].isApprox(seq.pose(1)));
 }
 
+TEST(SequenceTest, LabelsOfATruncatedScanBlameTheScan) {
+  TempDir tmp;
+  testing::writeSyntheticSequence(tmp.path() / "11", 2, 24);
+  const auto seq = Sequence::open(tmp.path() / "11");
+  const auto bin = seq.scanPath(1);
+  fs::resize_file(bin, fs::file_size(bin) - 6);
+  try {
+    seq.labels(1);
+    FAIL() << "labels of a truncated scan were read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), bin.string());
+    expectContains(e.what(), "truncated");
+  }
+}
+
 TEST(SequenceTest, ThrowsOnFrameIndexOutOfRange) {
   TempDir tmp;
   testing::writeSyntheticSequence(tmp.path() / "00", 2, 25);

@@ -145,7 +145,14 @@ std::vector<std::uint32_t> Sequence::labels(std::size_t i) const {
   std::error_code ec;
   const auto scan_bytes = fs::file_size(scanPath(i), ec);
   if (ec) throw Error(ErrorCode::kIo, scanPath(i).string(), "cannot stat: " + ec.message());
-  return readLabels(labelPath(i), static_cast<std::size_t>(scan_bytes / (PointCloud::kStride * sizeof(float))));
+  // A truncated scan is the scan's fault, not the labels': say so before counting labels.
+  constexpr std::size_t kPointBytes = PointCloud::kStride * sizeof(float);
+  if (scan_bytes % kPointBytes != 0) {
+    throw Error(ErrorCode::kFormat, scanPath(i).string(),
+                "size " + std::to_string(scan_bytes) + " bytes is not a multiple of " + std::to_string(kPointBytes) +
+                    " (x, y, z, remission float32): the scan is truncated");
+  }
+  return readLabels(labelPath(i), static_cast<std::size_t>(scan_bytes / kPointBytes));
 }
 
 const Pose& Sequence::pose(std::size_t i) const {

@@ -1,6 +1,7 @@
 // Bad input to `pls4d run` and ego_align as a user meets it: a sequence without poses.txt is
 // an error in both paths unless identity poses are asked for, and negative counts are refused.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -95,6 +96,18 @@ TEST_F(BadInputCliTest, EgoAlignWithoutPosesFailsAtStartNamingTheFile) {
   const auto r = run(ego_align.string() + " " + sequence().string(), tmp_.path() / "ego.log");
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find((sequence() / "poses.txt").string()), std::string::npos) << r.out;
+}
+
+TEST_F(BadInputCliTest, ScanIngestWithoutAnyReaderFailsNamingTheTopic) {
+  const auto config = tmp_.path() / "scan_ingest.yaml";
+  std::ofstream(config) << "scan_ingest:\n  wait_for_readers_s: 1.0\n";
+  const auto scan_ingest = testing::binaryDir() / "services" / "scan_ingest" / "scan_ingest";
+  const auto r = run(scan_ingest.string() + " " + sequence().string() + " --ingest-config " + config.string() +
+                         " --domain 71 --sensor no_reader_" + std::to_string(getpid()),
+                     tmp_.path() / "ingest.log");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("pls4d/raw_scan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no reader"), std::string::npos) << r.out;
 }
 
 }  // namespace
