@@ -32,6 +32,7 @@ struct RunArgs {
   std::string metrics_config = configPath("metrics.yaml");
   int max_frames = 0;
   bool identity_poses = false;
+  bool overwrite = false;
 };
 
 std::vector<std::string> splitList(const std::string& list) {
@@ -58,12 +59,23 @@ int runPipeline(const RunArgs& args) {
   auto options = pipeline::loadPipelineOptions(args.config);
   if (!args.backend.empty()) options.backend = pipeline::parseBackend(args.backend, "--backend");
   if (!args.checkpoint.empty()) options.checkpoint = args.checkpoint;
+  const kitti::Dataset dataset(args.dataset);
+  const auto ids = args.sequences.empty() ? dataset.sequenceIds() : splitList(args.sequences);
+  // Before anything is loaded or written: every sequence opens and every pose is checked (no
+  // poses.txt is an error unless asked for; a pose that is not rigid is named with its frame).
+  std::vector<kitti::Sequence> sequences;
+  for (const auto& id : ids) {
+    sequences.push_back(dataset.sequence(id));
+    const auto& seq = sequences.back();
+    alignment::PoseTable(seq.posesForAlignment(args.identity_poses), (seq.dir() / "poses.txt").string(),
+                         options.alignment.rotation_tolerance);
+    if (!seq.hasPoses()) spdlog::warn("run: sequence {} has no poses.txt: identity poses (--identity-poses)", id);
+  }
+  kitti::preparePredictionRoot(args.out, args.overwrite);
   LabelConfig labels = LabelConfig::load(options.label_config);
   auto backend = pipeline::CreateInferenceBackend(options, labels);
   pipeline::Pipeline chain(options, std::move(labels), std::move(backend));
 
-  const kitti::Dataset dataset(args.dataset);
-  const auto ids = args.sequences.empty() ? dataset.sequenceIds() : splitList(args.sequences);
   metrics::Evaluator evaluator(chain.labels(), metrics::loadMetricsOptions(args.metrics_config));
   bool have_ground_truth = true;
   std::vector<double> total_ms, inference_ms;
@@ -71,13 +83,8 @@ int runPipeline(const RunArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();
   auto last_log = t_start;
 
-  for (const auto& id : ids) {
-    const kitti::Sequence seq = dataset.sequence(id);
-    // Every pose checked before the first frame: no poses.txt is an error unless asked for, a
-    // pose that is not rigid is named with its frame and file.
-    alignment::PoseTable(seq.posesForAlignment(args.identity_poses), (seq.dir() / "poses.txt").string(),
-                         options.alignment.rotation_tolerance);
-    if (!seq.hasPoses()) spdlog::warn("run: sequence {} has no poses.txt: identity poses (--identity-poses)", id);
+  for (const kitti::Sequence& seq : sequences) {
+    const SequenceId& id = seq.id();
     const std::size_t n = args.max_frames > 0 ? std::min<std::size_t>(seq.size(), args.max_frames) : seq.size();
     have_ground_truth = have_ground_truth && seq.hasLabels();
     for (std::size_t i = 0; i < n; ++i) {
@@ -134,6 +141,8 @@ Command addRunCommand(CLI::App& parent) {
   app->add_option("--metrics-config", args->metrics_config, "metrics configuration")->capture_default_str();
   app->add_option("--max-frames", args->max_frames, "at most this many frames per sequence (0 = all)")
       ->check(CLI::NonNegativeNumber);
+  app->add_flag("--overwrite", args->overwrite,
+                "clear a non-empty --out (a run's outputs only) first; without it such an --out is an error");
   app->add_flag("--identity-poses", args->identity_poses,
                 "align a sequence without poses.txt with identity poses (a static sensor); otherwise an error");
   return {app, [args] { return runPipeline(*args); }};

@@ -6,6 +6,7 @@
 
 #include <sys/stat.h>
 
+#include "pls4d/core/atomic_file.hpp"
 #include "pls4d/core/error.hpp"
 
 namespace pls4d::kitti::detail {
@@ -53,20 +54,9 @@ std::string readText(const std::filesystem::path& file) {
 }
 
 void writeBytes(const std::filesystem::path& file, const void* data, std::size_t bytes) {
-  const std::string name = file.string();
-  if (file.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(file.parent_path(), ec);
-    if (ec) throw Error(ErrorCode::kIo, name, "cannot create parent folder: " + ec.message());
-  }
-  std::FILE* out = std::fopen(name.c_str(), "wb");
-  if (out == nullptr) throw Error(ErrorCode::kIo, name, "cannot open for writing: " + errnoText());
-  const std::size_t put = bytes == 0 ? 0 : std::fwrite(data, 1, bytes, out);
-  const bool write_failed = put != bytes;
-  const std::string why = write_failed ? errnoText() : std::string();
-  // fclose flushes: its failure (disk full) is a failed write too.
-  if (std::fclose(out) != 0 && !write_failed) throw Error(ErrorCode::kIo, name, "cannot close: " + errnoText());
-  if (write_failed) throw Error(ErrorCode::kIo, name, "short write: " + why);
+  // Through a temporary file and a rename: a full disk or a crash leaves the old file or none,
+  // never a truncated one that a reader would take for a prediction.
+  writeFileAtomically(file, std::string_view(static_cast<const char*>(data), bytes));
 }
 
 }  // namespace pls4d::kitti::detail

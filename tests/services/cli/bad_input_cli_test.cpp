@@ -83,6 +83,15 @@ TEST_F(BadInputCliTest, RunChecksEveryPoseBeforeTheFirstFrame) {
   EXPECT_FALSE(fs::exists(tmp_.path() / "out" / "sequences")) << "predictions were written before the check";
 }
 
+TEST_F(BadInputCliTest, ARerunIntoAnEarlierOutNeedsOverwrite) {
+  ASSERT_EQ(runner("--max-frames 1").rc, 0);
+  const auto refused = runner("--max-frames 1");
+  EXPECT_EQ(refused.rc, 2) << refused.out;
+  EXPECT_NE(refused.out.find("--overwrite"), std::string::npos) << refused.out;
+  const auto again = runner("--max-frames 1 --overwrite");
+  EXPECT_EQ(again.rc, 0) << again.out;
+}
+
 TEST_F(BadInputCliTest, NegativeMaxFramesIsRefused) {
   const auto r = runner("--max-frames -3");
   EXPECT_NE(r.rc, 0);

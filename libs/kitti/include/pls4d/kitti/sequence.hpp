@@ -85,5 +85,10 @@ void writePrediction(const std::filesystem::path& root, const SequenceId& sequen
                      const std::vector<std::uint32_t>& labels);
 std::vector<std::uint32_t> readPrediction(const std::filesystem::path& root, const SequenceId& sequence,
                                           FrameIndex frame, std::size_t expected_points);
+// Readies ROOT for a new run's predictions, so that an earlier run's files never mix with them:
+// a missing or empty ROOT is fine; a non-empty one is pls4d::Error (kIo) unless `overwrite`,
+// which clears it first. Only a folder that holds nothing but run outputs (sequences/,
+// metrics.json, metrics.txt) is cleared; anything else there is an error, not deleted.
+void preparePredictionRoot(const std::filesystem::path& root, bool overwrite);
 
 }  // namespace pls4d::kitti
