@@ -14,3 +14,8 @@ stage_services:
   inference:
     # Oracle backend only: how long a volume waits for the ground truth of its frames.
     ground_truth_timeout_ms: 5000
+  metrics_sink:
+    # A frame still missing this long after a later frame of its sequence arrived is reported
+    # as lost (by number, in the log and the report, which then says it is incomplete); with
+    # --frames N, frames that never come after the last one are given up this long after it.
+    lost_frame_timeout_ms: 5000

@@ -19,6 +19,8 @@
 #include "pls4d/service/service_node.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/stage_service_options.hpp"
+#include "frame_ledger.hpp"
 #include "sequence_reports.hpp"
 
 using namespace pls4d;
@@ -29,13 +31,16 @@ int main(int argc, char** argv) {
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
   std::string pipeline_file = configPath("pipeline.yaml"), metrics_file = configPath("metrics.yaml");
+  std::string stage_file = configPath("stage_services.yaml");
   std::string out_root, report_dir = "out/metrics";
   std::size_t expect_frames = 0;
   app.add_option("--pipeline-config", pipeline_file, "pipeline YAML (label configuration)")->capture_default_str();
   app.add_option("--metrics-config", metrics_file, "metrics YAML")->capture_default_str();
+  app.add_option("--stage-config", stage_file, "stage services YAML (lost_frame_timeout_ms)")->capture_default_str();
   app.add_option("--out", out_root, "write OUT/sequences/NN/predictions/NNNNNN.label");
   app.add_option("--report-dir", report_dir, "per-sequence reports REPORT_DIR/<seq>.json, .txt")->capture_default_str();
-  app.add_option("--frames", expect_frames, "exit after this many labelled scans (0 = run until a signal)");
+  app.add_option("--frames", expect_frames,
+                 "exit once this many labelled scans arrived or were given up as lost (0 = run until a signal)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
@@ -43,6 +48,8 @@ int main(int argc, char** argv) {
     const auto options = pipeline::loadPipelineOptions(pipeline_file);
     const LabelConfig labels = LabelConfig::load(options.label_config);
     const auto metrics_options = metrics::loadMetricsOptions(metrics_file);
+    const int lost_after_ms = service::loadStageServiceOptions(stage_file).lost_frame_timeout_ms;
+    metrics_sink::FrameLedger ledger{std::chrono::milliseconds(lost_after_ms)};
 
     service::ServiceNode node(common);
     auto& scans = node.reader<transport::LabelledScan>("labelled_scan");
@@ -51,13 +58,12 @@ int main(int argc, char** argv) {
     auto& reports = node.writer<transport::MetricsReport>("metrics");
 
     metrics_sink::SequenceReports sequences(labels, metrics_options, common.sensor_id, report_dir);
-    std::size_t received = 0;
     transport::Header last_header;
     auto publishMetrics = [&](const SequenceId& id) {
       reports.write(service::toMetricsMessage(sequences.scorer(id).summary(), last_header));
     };
-    auto writeReport = [&](const SequenceId& id) {
-      const std::string text = sequences.write(id);
+    auto writeReport = [&](const SequenceId& id, std::size_t tail_lost) {
+      const std::string text = sequences.write(id, ledger.lost(id), tail_lost);
       std::fputs(("sequence " + id + " (sensor " + common.sensor_id + ")\n" + text).c_str(), stdout);
       std::fflush(stdout);
       spdlog::info("sequence {}: report in {}/sequence_{}.json", id, report_dir, id);
@@ -78,9 +84,10 @@ int main(int argc, char** argv) {
           for (auto& t : stage_timings.take(64))
             if (t.stage == "volume_sampler.feedback_late") sequences.latency(t.header.sequence).countLate();
           for (auto& msg : scans.take(8)) {
+            ledger.received(msg.header.sequence, msg.header.frame, std::chrono::steady_clock::now());
             guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
               const auto now = service::nowNs();
-              if (!current.empty() && msg.header.sequence != current) writeReport(current);  // sequence ended
+              if (!current.empty() && msg.header.sequence != current) writeReport(current, 0);  // sequence ended
               current = msg.header.sequence;
               sequences.latency(current).add(msg.header, now);
               auto raw = service::toRawLabels(msg, labels);
@@ -88,20 +95,29 @@ int main(int argc, char** argv) {
               last_header = msg.header;
               if (sequences.scorer(current).addPrediction(msg.header.frame, std::move(raw))) publishMetrics(current);
             });
-            ++received;  // a dropped scan still counts as seen, so the sink still ends
           }
-          return expect_frames == 0 || received < expect_frames;
+          const auto now = std::chrono::steady_clock::now();
+          for (const auto& f : ledger.declareLost(now))
+            spdlog::error("sequence {} frame {} lost: not received {} ms after a later frame", f.sequence, f.frame,
+                          lost_after_ms);
+          if (expect_frames > 0 && ledger.giveUpTail(expect_frames, now))
+            spdlog::error("frames lost: nothing arrived for the last of the {} frames expected", expect_frames);
+          return expect_frames == 0 || ledger.receivedCount() + ledger.lostCount() < expect_frames;
         },
         std::chrono::milliseconds(100));
     if (!current.empty()) {
       try {
-        writeReport(current);
+        writeReport(current, ledger.tailLost());
       } catch (const Error& e) {  // the report is lost, but say so and fail
         spdlog::error("{}", e.what());
         rc = 2;
       }
     }
-    spdlog::info("processed {} frames", received);
+    spdlog::info("processed {} frames", ledger.receivedCount());
+    if (ledger.lostCount() > 0) {
+      spdlog::error("incomplete: {} frame(s) lost (numbered in the report of their sequence)", ledger.lostCount());
+      if (rc == 0) rc = 3;
+    }
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

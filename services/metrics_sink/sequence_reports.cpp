@@ -21,12 +21,23 @@ SequenceReports::State& SequenceReports::state(const SequenceId& id) {
   return *s;
 }
 
-std::string SequenceReports::write(const SequenceId& id) {
+std::string SequenceReports::write(const SequenceId& id, const std::vector<FrameIndex>& lost, std::size_t tail_lost) {
   State& s = state(id);
   const auto summary = s.scorer.summary();
-  nlohmann::json j = {{"sensor", sensor_}, {"sequence", id}, {"timing", s.latency.toJson()}};
+  nlohmann::json j = {{"sensor", sensor_},
+                      {"sequence", id},
+                      {"timing", s.latency.toJson()},
+                      {"complete", lost.empty() && tail_lost == 0},
+                      {"lost_frames", lost},
+                      {"lost_after_last", tail_lost}};
   if (summary.frames > 0) j["metrics"] = metrics::toJson(summary);
-  const std::string text = (summary.frames > 0 ? metrics::formatText(summary) : std::string()) + s.latency.formatTable();
+  std::string text = (summary.frames > 0 ? metrics::formatText(summary) : std::string()) + s.latency.formatTable();
+  if (!lost.empty()) {
+    std::string frames;
+    for (FrameIndex f : lost) frames += (frames.empty() ? "" : ", ") + std::to_string(f);
+    text += "INCOMPLETE: " + std::to_string(lost.size()) + " frame(s) lost, not scored: " + frames + "\n";
+  }
+  if (tail_lost > 0) text += "INCOMPLETE: " + std::to_string(tail_lost) + " frame(s) after the last one never came\n";
   metrics::writeReportFiles(std::filesystem::path(report_dir_) / ("sequence_" + id), j, text);
   return text;
 }

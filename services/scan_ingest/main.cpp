@@ -12,6 +12,7 @@
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/service_node.hpp"
 #include "pls4d/service/shutdown.hpp"
 #include "pls4d/service/stage_timer.hpp"
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
     service::StageTimer timer("scan_ingest");
+    service::SampleGuard guard("scan_ingest");
     auto next = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < sequence.size() && !shutdown.requested(); ++i) {
       if (options.rate_hz > 0) {
@@ -74,24 +76,28 @@ int main(int argc, char** argv) {
         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
             std::chrono::duration<double>(1.0 / options.rate_hz));
       }
-      timer.received();
-      transport::RawScan scan;
-      scan.header.sensor_id = common.sensor_id;
-      scan.header.sequence = sequence.id();
-      scan.header.frame = static_cast<FrameIndex>(i);
-      scan.header.sensor_stamp_ns = service::nowNs();  // a replay: acquisition is now
-      scan.cloud = sequence.scan(i);
-      if (options.publish_ground_truth && sequence.hasLabels()) {
+      // A frame that cannot be read (a truncated .bin, a bad .label) is dropped, named in the
+      // log; the replay goes on, and the metrics sink reports the frame as lost.
+      guard.run(scans.topicName(), sequence.id(), static_cast<FrameIndex>(i), [&] {
+        timer.received();
+        transport::RawScan scan;
+        scan.header.sensor_id = common.sensor_id;
+        scan.header.sequence = sequence.id();
+        scan.header.frame = static_cast<FrameIndex>(i);
+        scan.header.sensor_stamp_ns = service::nowNs();  // a replay: acquisition is now
+        scan.cloud = sequence.scan(i);
         transport::GroundTruthLabels gt;
-        gt.header = scan.header;
-        gt.labels = sequence.labels(i);
-        labels.write(gt);
-      }
-      const auto timing = timer.finish(scan.header);
-      scans.write(scan);
-      if (common.publish_timing) timings.write(timing);
+        if (options.publish_ground_truth && sequence.hasLabels()) gt.labels = sequence.labels(i);
+        if (!gt.labels.empty()) {
+          gt.header = scan.header;
+          labels.write(gt);
+        }
+        const auto timing = timer.finish(scan.header);
+        scans.write(scan);
+        if (common.publish_timing) timings.write(timing);
+      });
     }
-    spdlog::info("done");
+    spdlog::info("done; {} of {} frames sent", sequence.size() - guard.dropped(), sequence.size());
     return 0;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

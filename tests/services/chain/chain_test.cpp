@@ -157,6 +157,29 @@ TEST_F(ChainTest, TwoSensorsAreEachServedByTheirOwnWorkers) {
           << stage << " of sensor " << who << " did not process exactly its own " << kFrames << " frames";
 }
 
+// A frame that cannot be read (its .bin truncated) is dropped by scan_ingest, which goes on;
+// the sink gives it up after lost_frame_timeout_ms, names it, writes a report that says it is
+// incomplete, and the launch ends non-zero naming the frame. (It used to hang: scan_ingest
+// stopped at the bad frame, unnoticed, and the sink waited for --frames forever.)
+TEST_F(ChainTest, AnUnreadableFrameIsReportedLostAndTheRestArrives) {
+  synth(1);
+  replaceInFile(config_ / "stage_services.yaml", "lost_frame_timeout_ms: *[0-9]+", "lost_frame_timeout_ms: 1500");
+  const auto bin = dataset_ / "sequences" / "00" / "velodyne" / "000001.bin";
+  fs::resize_file(bin, fs::file_size(bin) - 6);
+  const int rc = run(launchCommand("00", tmp_.path() / "services", "lost", 66));
+  const std::string log = readFile(tmp_.path() / "services.log");
+  EXPECT_EQ(rc, 3) << log;
+  EXPECT_NE(log.find("sequence 00 frame 1 lost"), std::string::npos) << log;
+  const std::string report = readFile(tmp_.path() / "services" / "metrics" / "sequence_00.json");
+  EXPECT_NE(report.find("\"complete\": false"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"lost_frames\": [\n    1\n  ]"), std::string::npos) << report;
+  for (int f : {0, 2, 3, 4}) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.label", f);
+    EXPECT_TRUE(fs::exists(tmp_.path() / "services" / "sequences" / "00" / "predictions" / name)) << name;
+  }
+}
+
 TEST_F(ChainTest, NetworkBackendGivesBitIdenticalPredictionsToo) {
   synth(1);
   std::string checkpoint = (fs::path(defaultConfigDir()) / "model" / "cpu_small.pt").string();

@@ -21,6 +21,7 @@ const char* kValid = R"(stage_services:
   wait_for_readers_s: 2.5
   volume_sampler: {feedback_timeout_ms: 120}
   inference: {ground_truth_timeout_ms: 900}
+  metrics_sink: {lost_frame_timeout_ms: 700}
 )";
 
 TEST(StageServiceOptionsTest, LoadsTheShippedFile) {
@@ -35,6 +36,7 @@ TEST(StageServiceOptionsTest, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(o.wait_for_readers_s, 2.5);
   EXPECT_EQ(o.feedback_timeout_ms, 120);
   EXPECT_EQ(o.ground_truth_timeout_ms, 900);
+  EXPECT_EQ(o.lost_frame_timeout_ms, 700);
 }
 
 void expectConfigError(const std::string& text, const std::string& field) {
@@ -58,6 +60,7 @@ TEST(StageServiceOptionsTest, RejectsBadFilesNamingTheField) {
   expectConfigError("other: 1\n", "stage_services");
   expectConfigError("stage_services: [1\n", "YAML");
   expectConfigError(text + "  wait_for_readers_s: 3\n", "wait_for_readers_s");  // duplicate key
+  expectConfigError(std::string(kValid).replace(std::string(kValid).find("700"), 3, "0"), "lost_frame_timeout_ms");
 }
 
 TEST(StageServiceOptionsTest, MissingFileIsAnIoError) {

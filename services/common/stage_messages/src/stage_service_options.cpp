@@ -19,6 +19,10 @@ StageServiceOptions loadStageServiceOptions(const std::string& path) {
   o.ground_truth_timeout_ms = inference.get<int>("ground_truth_timeout_ms");
   inference.inRange("ground_truth_timeout_ms", o.ground_truth_timeout_ms, 0, 3'600'000);
   inference.rejectUnknown();
+  yaml::YamlSection sink = s.section("metrics_sink");
+  o.lost_frame_timeout_ms = sink.get<int>("lost_frame_timeout_ms");
+  sink.inRange("lost_frame_timeout_ms", o.lost_frame_timeout_ms, 1, 3'600'000);
+  sink.rejectUnknown();
   s.rejectUnknown();
   return o;
 }
