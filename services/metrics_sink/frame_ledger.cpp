@@ -48,6 +48,20 @@ std::vector<FrameIndex> FrameLedger::lost(const SequenceId& sequence) const {
   return {it->second.lost.begin(), it->second.lost.end()};
 }
 
+std::vector<FrameIndex> FrameLedger::notScored(const SequenceId& sequence) const {
+  const auto it = sequences_.find(sequence);
+  if (it == sequences_.end()) return {};
+  std::set<FrameIndex> all = it->second.lost;
+  all.insert(it->second.unscored.begin(), it->second.unscored.end());
+  return {all.begin(), all.end()};
+}
+
+std::size_t FrameLedger::unscoredCount() const {
+  std::size_t n = 0;
+  for (const auto& [id, s] : sequences_) n += s.unscored.size();
+  return n;
+}
+
 std::size_t FrameLedger::lostCount() const {
   std::size_t n = tail_lost_;
   for (const auto& [id, s] : sequences_) n += s.lost.size();

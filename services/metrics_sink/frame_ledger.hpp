@@ -26,9 +26,15 @@ class FrameLedger {
   // arrived for `lost_after`); then they are counted in lostCount() (they have no number).
   bool giveUpTail(std::size_t expected, Clock::time_point now);
 
+  // A received frame that could not be scored (its ground truth or prediction was rejected).
+  void unscored(const SequenceId& sequence, FrameIndex frame) { sequences_[sequence].unscored.insert(frame); }
+
+  // Lost frames of `sequence`, ascending; notScored adds the unscored ones (for the report).
   std::vector<FrameIndex> lost(const SequenceId& sequence) const;
+  std::vector<FrameIndex> notScored(const SequenceId& sequence) const;
   std::size_t receivedCount() const { return received_; }
   std::size_t lostCount() const;
+  std::size_t unscoredCount() const;
   // Frames given up by giveUpTail (after the last one received; their numbers are unknown).
   std::size_t tailLost() const { return tail_lost_; }
 
@@ -37,6 +43,7 @@ class FrameLedger {
     std::set<FrameIndex> seen;
     std::map<FrameIndex, Clock::time_point> missing;  // frame -> when a later frame showed it missing
     std::set<FrameIndex> lost;
+    std::set<FrameIndex> unscored;
   };
   std::chrono::milliseconds lost_after_;
   std::map<SequenceId, Sequence> sequences_;

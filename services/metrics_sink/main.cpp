@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
       reports.write(service::toMetricsMessage(sequences.scorer(id).summary(), last_header));
     };
     auto writeReport = [&](const SequenceId& id, std::size_t tail_lost) {
-      const std::string text = sequences.write(id, ledger.lost(id), tail_lost);
+      const std::string text = sequences.write(id, ledger.notScored(id), tail_lost);
       std::fputs(("sequence " + id + " (sensor " + common.sensor_id + ")\n" + text).c_str(), stdout);
       std::fflush(stdout);
       spdlog::info("sequence {}: report in {}/sequence_{}.json", id, report_dir, id);
@@ -76,16 +76,19 @@ int main(int argc, char** argv) {
         shutdown, node.waitset(),
         [&] {
           for (auto& g : truth.take(16)) {
-            guard.run(truth.topicName(), g.header.sequence, g.header.frame, [&] {
+            const bool scored = guard.run(truth.topicName(), g.header.sequence, g.header.frame, [&] {
               if (sequences.scorer(g.header.sequence).addTruth(g.header.frame, std::move(g.labels)))
                 publishMetrics(g.header.sequence);
             });
+            if (!scored) ledger.unscored(g.header.sequence, g.header.frame);
           }
           for (auto& t : stage_timings.take(64))
             if (t.stage == "volume_sampler.feedback_late") sequences.latency(t.header.sequence).countLate();
           for (auto& msg : scans.take(8)) {
-            ledger.received(msg.header.sequence, msg.header.frame, std::chrono::steady_clock::now());
-            guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
+            const SequenceId sequence = msg.header.sequence;
+            const FrameIndex frame = msg.header.frame;
+            ledger.received(sequence, frame, std::chrono::steady_clock::now());
+            const bool scored = guard.run(scans.topicName(), sequence, frame, [&] {
               const auto now = service::nowNs();
               if (!current.empty() && msg.header.sequence != current) writeReport(current, 0);  // sequence ended
               current = msg.header.sequence;
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
               last_header = msg.header;
               if (sequences.scorer(current).addPrediction(msg.header.frame, std::move(raw))) publishMetrics(current);
             });
+            if (!scored) ledger.unscored(sequence, frame);
           }
           const auto now = std::chrono::steady_clock::now();
           for (const auto& f : ledger.declareLost(now))
@@ -114,8 +118,9 @@ int main(int argc, char** argv) {
       }
     }
     spdlog::info("processed {} frames", ledger.receivedCount());
-    if (ledger.lostCount() > 0) {
-      spdlog::error("incomplete: {} frame(s) lost (numbered in the report of their sequence)", ledger.lostCount());
+    if (ledger.lostCount() + ledger.unscoredCount() > 0) {
+      spdlog::error("incomplete: {} frame(s) lost, {} not scored (numbered in the report of their sequence)",
+                    ledger.lostCount(), ledger.unscoredCount());
       if (rc == 0) rc = 3;
     }
     return rc;

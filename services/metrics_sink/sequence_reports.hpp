@@ -20,8 +20,9 @@ class SequenceReports {
   metrics::SequenceScorer& scorer(const SequenceId& id) { return state(id).scorer; }
   StageLatency& latency(const SequenceId& id) { return state(id).latency; }
   // Writes the report files (pls4d::Error kIo naming the file when it cannot) and returns the
-  // text, for the console. `lost`: the sequence's frames given up as lost, `tail_lost`: frames
-  // after its last one that never came; with either, the report says it is incomplete.
+  // text, for the console. `lost`: the sequence's frames given up as lost or not scored,
+  // `tail_lost`: frames after its last one that never came; with either, the report says it
+  // is incomplete.
   std::string write(const SequenceId& id, const std::vector<FrameIndex>& lost = {}, std::size_t tail_lost = 0);
 
  private:

@@ -180,6 +180,23 @@ TEST_F(ChainTest, AnUnreadableFrameIsReportedLostAndTheRestArrives) {
   }
 }
 
+// One ground-truth frame with a label id the dev kit does not know: that frame is not scored,
+// every other one is, and the report and the exit status say so. (It used to stay pending and
+// be retried with every later frame, which then failed too: the report covered 1 frame.)
+TEST_F(ChainTest, ABadGroundTruthFrameSpoilsNoOther) {
+  synth(1);
+  const auto label = dataset_ / "sequences" / "00" / "labels" / "000001.label";
+  std::string bytes = readFile(label);
+  const std::uint32_t unknown = 0xFFFFu;  // not in learning_map
+  std::memcpy(bytes.data(), &unknown, 4);
+  std::ofstream(label, std::ios::binary) << bytes;
+  const int rc = run(launchCommand("00", tmp_.path() / "services", "badgt", 67));
+  EXPECT_EQ(rc, 3) << readFile(tmp_.path() / "services.log");
+  const std::string report = readFile(tmp_.path() / "services" / "metrics" / "sequence_00.json");
+  EXPECT_NE(report.find("\"frames\": " + std::to_string(kFrames - 1)), std::string::npos) << report;
+  EXPECT_NE(report.find("\"complete\": false"), std::string::npos) << report;
+}
+
 TEST_F(ChainTest, NetworkBackendGivesBitIdenticalPredictionsToo) {
   synth(1);
   std::string checkpoint = (fs::path(defaultConfigDir()) / "model" / "cpu_small.pt").string();

@@ -60,5 +60,16 @@ TEST(FrameLedgerTest, TheTailIsGivenUpAfterSilence) {
   EXPECT_EQ(ledger.receivedCount() + ledger.lostCount(), 5u);
 }
 
+TEST(FrameLedgerTest, UnscoredFramesAreReportedButStillCountAsReceived) {
+  FrameLedger ledger(milliseconds(1000));
+  ledger.received("00", 0, t0);
+  ledger.received("00", 1, t0);
+  ledger.unscored("00", 1);
+  EXPECT_EQ(ledger.receivedCount(), 2u);  // --frames still ends at the right count
+  EXPECT_EQ(ledger.lostCount(), 0u);
+  EXPECT_EQ(ledger.unscoredCount(), 1u);
+  EXPECT_EQ(ledger.notScored("00"), (std::vector<FrameIndex>{1}));
+}
+
 }  // namespace
 }  // namespace pls4d::metrics_sink
