@@ -286,6 +286,23 @@ TEST_F(InferenceTest, IsDeterministic) {
   EXPECT_EQ(a.objectness, b.objectness);
 }
 
+// One point far from the rest must leave every other point's outputs as they were: the centre
+// of the volume (and so every voxel border) used to move with the far point.
+TEST_F(InferenceTest, AFarPointChangesNoOtherPointsOutputs) {
+  const auto net = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  const auto before = net.infer(input_);
+  auto with_far = input_;
+  with_far.xyzt.insert(with_far.xyzt.end(), {1000.0f + 600.0f, 3.0f, 0.5f, 0.0f});
+  with_far.sensor_z.push_back(0.5f);
+  const auto after = net.infer(with_far);
+  const std::size_t n = input_.size();
+  ASSERT_EQ(after.size(), n + 1);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < n; ++i) changed += before.semantic[i] != after.semantic[i] ? 1 : 0;
+  EXPECT_EQ(changed, 0u);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(before.objectness[i], after.objectness[i], 1e-4f) << i;
+}
+
 TEST_F(InferenceTest, RejectsBadInputAndOptions) {
   const auto net = PanopticNetwork::load(path("net.pt"));
   auto bad = input_;

@@ -1,5 +1,6 @@
 #include "pls4d/model/inference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pls4d/core/error.hpp"
@@ -61,21 +62,31 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
     throw Error(ErrorCode::kInvalidArgument, "NetworkInput.xyzt",
                 std::to_string(input.xyzt.size()) + " values for " + std::to_string(n) + " points (need 4 per point)");
   }
-  // Centre the volume (in double) so that float coordinates keep millimetres far from the origin.
-  double c[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) c[d] += input.xyzt[4 * i + static_cast<std::size_t>(d)];
-  std::vector<Eigen::Vector3f> points(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d) {
-      const float v = input.xyzt[4 * i + static_cast<std::size_t>(d)];
-      if (!std::isfinite(v) || !std::isfinite(input.sensor_z[i])) {
+      if (!std::isfinite(input.xyzt[4 * i + static_cast<std::size_t>(d)]) || !std::isfinite(input.sensor_z[i])) {
         throw Error(ErrorCode::kInvalidArgument, "NetworkInput", "non-finite value at point " + std::to_string(i));
       }
-      points[i][d] = static_cast<float>(v - c[d] / static_cast<double>(n));
     }
   }
   const auto& arch = architecture();
+  // Centred, so that float coordinates keep millimetres far from the origin, on the per-axis
+  // median snapped to a multiple of the coarsest grid: every level's voxels are then those of
+  // the uncentred volume, and one far point cannot move them. (The mean moved every voxel
+  // border by 4 mm for one point 500 m out, which changed 4% of a real scan's labels.)
+  const double snap = arch.first_grid * std::ldexp(1.0, arch.numLevels() - 1);
+  double c[3];
+  {
+    std::vector<float> axis(n);
+    for (int d = 0; d < 3; ++d) {
+      for (std::size_t i = 0; i < n; ++i) axis[i] = input.xyzt[4 * i + static_cast<std::size_t>(d)];
+      std::nth_element(axis.begin(), axis.begin() + static_cast<std::ptrdiff_t>(n / 2), axis.end());
+      c[d] = std::round(static_cast<double>(axis[n / 2]) / snap) * snap;
+    }
+  }
+  std::vector<Eigen::Vector3f> points(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) points[i][d] = static_cast<float>(input.xyzt[4 * i + static_cast<std::size_t>(d)] - c[d]);
   const auto pyramid = buildPointPyramid(points, pyramidOptions(arch, impl_->options.subsample_input, impl_->options.threads));
   const auto& to0 = pyramid.input_to_level0;
   const std::size_t n0 = pyramid.levels[0].size();

@@ -155,15 +155,16 @@ std::vector<std::size_t> spatialOrder(const std::vector<Eigen::Vector3f>& points
   if (!(cell > 0.0f) || !std::isfinite(cell)) {
     throw Error(ErrorCode::kInvalidArgument, "spatialOrder: cell", "must be positive, got " + std::to_string(cell));
   }
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-  for (const auto& p : points) lo = lo.cwiseMin(p);
+  // Cells of a grid fixed at the origin, not at the cloud's corner: one far point must not move
+  // every other point's cell (it did, and so changed thousands of labels elsewhere).
+  constexpr double kHalf = 1 << 20;
   std::vector<std::pair<uint64_t, std::size_t>> keys(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     uint64_t code = 0;
     for (int a = 0; a < 3; ++a) {
-      // Clamped to 21 bits: beyond 2^21 cells the order is coarser, never wrong.
-      const double c = std::floor((static_cast<double>(points[i][a]) - lo[a]) / cell);
-      code |= spreadBits(static_cast<uint64_t>(std::clamp(c, 0.0, 2097151.0))) << a;
+      // Clamped to 21 bits (+-2^20 cells): beyond that the order is coarser, never wrong.
+      const double c = std::floor(static_cast<double>(points[i][a]) / cell) + kHalf;
+      code |= spreadBits(static_cast<uint64_t>(std::clamp(c, 0.0, 2 * kHalf - 1))) << a;
     }
     keys[i] = {code, i};
   }
