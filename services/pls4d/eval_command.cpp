@@ -1,4 +1,6 @@
 // pls4d eval: scores predictions against SemanticKITTI ground truth (LSTQ, PQ, MOTSA/PTQ).
+#include <algorithm>
+#include <mutex>
 #include <chrono>
 #include <exception>
 #include <filesystem>
@@ -7,6 +9,8 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -105,27 +109,59 @@ int runEval(const EvalArgs& a) {
   }
   spdlog::info("eval: {} sequences, {} frames", opened.size(), total);
   const auto start = std::chrono::steady_clock::now();
-  auto last_report = start;
-  std::size_t done = 0;
-  for (const auto& s : opened) {
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const auto gt = s.labels(i);
-      const auto pred = kitti::readPrediction(a.predictions, s.id(), static_cast<FrameIndex>(i), gt.size());
-      ev.addFrame(s.id(), gt, pred, s.labelPath(i).string(),
-                  kitti::predictionPath(a.predictions, s.id(), static_cast<FrameIndex>(i)).string());
-      ++done;
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_report).count() >= a.progress_every && done < total) {
-        const double elapsed = std::chrono::duration<double>(now - start).count();
-        const double rate = static_cast<double>(done) / elapsed;
-        spdlog::info("eval: {}/{} frames (sequence {}), {:.1f} frames/s, about {:.0f} s left", done, total, s.id(),
-                     rate, static_cast<double>(total - done) / rate);
-        last_report = now;
-      }
+  // Sequences are independent: two contiguous groups of them are scored in two threads, each by
+  // its own evaluator, merged in sequence order (Evaluator::merge equals one evaluator that saw
+  // the frames in that order, up to the last digit of floating-point sums). Two on every machine,
+  // not one per core, so that a report is the same to the last digit wherever it is made.
+  const std::size_t groups = std::min<std::size_t>(2, opened.size());
+  std::vector<std::size_t> first(groups + 1, opened.size());  // group g: opened[first[g], first[g + 1])
+  first[0] = 0;
+  {
+    std::size_t frames = 0, g = 1;
+    for (std::size_t k = 0; k < opened.size() && g < groups; ++k) {
+      frames += opened[k].size();
+      if (frames * groups >= total * g) first[g++] = k + 1;
     }
   }
+  std::vector<metrics::Evaluator> evaluators(groups, ev);
+  std::vector<std::exception_ptr> failures(groups);
+  std::mutex progress;  // guards done and last_report
+  std::size_t done = 0;
+  auto last_report = start;
+  auto score = [&](std::size_t g) {
+    try {
+      for (std::size_t k = first[g]; k < first[g + 1]; ++k) {
+        const auto& s = opened[k];
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          const auto gt = s.labels(i);
+          const auto pred = kitti::readPrediction(a.predictions, s.id(), static_cast<FrameIndex>(i), gt.size());
+          evaluators[g].addFrame(s.id(), gt, pred, s.labelPath(i).string(),
+                                 kitti::predictionPath(a.predictions, s.id(), static_cast<FrameIndex>(i)).string());
+          const std::lock_guard<std::mutex> lock(progress);
+          ++done;
+          const auto now = std::chrono::steady_clock::now();
+          if (std::chrono::duration<double>(now - last_report).count() >= a.progress_every && done < total) {
+            const double rate = static_cast<double>(done) / std::chrono::duration<double>(now - start).count();
+            spdlog::info("eval: {}/{} frames (sequence {}), {:.1f} frames/s, about {:.0f} s left", done, total, s.id(),
+                         rate, static_cast<double>(total - done) / rate);
+            last_report = now;
+          }
+        }
+      }
+    } catch (...) {
+      failures[g] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> workers;
+  for (std::size_t g = 1; g < groups; ++g) workers.emplace_back(score, g);
+  score(0);
+  for (auto& w : workers) w.join();
+  for (const auto& f : failures)
+    if (f) std::rethrow_exception(f);  // the first group's error first: the first bad file in order
+  ev = std::move(evaluators[0]);
+  for (std::size_t g = 1; g < groups; ++g) ev.merge(evaluators[g]);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  spdlog::info("eval: {} frames scored in {:.2f} s", done, elapsed);
+  spdlog::info("eval: {} frames scored in {:.2f} s on {} thread(s)", done, elapsed, groups);
   const auto summary = ev.summary();
   std::string text;
   if (a.format == "json") text = metrics::toJson(summary).dump(2) + "\n";

@@ -210,8 +210,10 @@ TEST_F(EvalCliTest, JsonOnStdoutIsNotMixedWithLogLines) {
 TEST_F(EvalCliTest, ProgressLineReportsFramesDone) {
   const auto r = evalBad("gt", {"--sequences", "08,01", "--progress-every", "0"});
   ASSERT_EQ(r.rc, 0) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("eval: 1/5 frames (sequence 08)"));
-  EXPECT_THAT(r.out, HasSubstr("eval: 4/5 frames (sequence 01)"));
+  // The two sequences are scored in two threads: every count appears once, in order, each
+  // naming the sequence of the frame just scored.
+  for (int done = 1; done <= 4; ++done) EXPECT_THAT(r.out, HasSubstr("eval: " + std::to_string(done) + "/5 frames (sequence 0"));
+  EXPECT_THAT(r.out, Not(HasSubstr("eval: 5/5 frames")));
   EXPECT_THAT(r.out, HasSubstr("frames/s"));
 }
 
