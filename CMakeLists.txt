@@ -57,7 +57,7 @@ function(pls4d_add_library name)
 endfunction()
 
 # Libraries in dependency order; a library whose folder is not there yet is skipped.
-set(PLS4D_LIBS core kitti synth metrics alignment volume clustering tracking model transport pipeline)
+set(PLS4D_LIBS core kitti synth metrics alignment volume clustering tracking model interop render transport pipeline client)
 foreach(lib ${PLS4D_LIBS})
   if(EXISTS ${PROJECT_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
     add_subdirectory(libs/${lib})

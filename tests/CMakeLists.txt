@@ -30,7 +30,7 @@ endfunction()
 pls4d_add_test(testing_test LABEL unit SOURCES testing/test_paths_test.cpp)
 
 # Each library's tests live in tests/<lib>/; folders not there yet are skipped.
-set(PLS4D_TEST_DIRS core kitti synth metrics alignment volume clustering tracking model transport pipeline services
+set(PLS4D_TEST_DIRS core kitti synth metrics alignment volume clustering tracking model interop render transport pipeline services client
     CACHE STRING "Test folders to build (all by default; a subset speeds up work on one library)")
 foreach(dir ${PLS4D_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
