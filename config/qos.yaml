@@ -24,6 +24,14 @@ profiles:
     history: keep_last
     depth: 5
     durability: volatile
+  # The public output for other software (ROS 2 nodes, rviz, Foxglove): the newest scan only,
+  # never blocking. A slow, stuck or dead subscriber changes nothing in the pipeline. For a
+  # recorder that must not miss a scan: reliability: reliable, history: keep_all with limits.
+  public:
+    reliability: best_effort
+    history: keep_last
+    depth: 1
+    durability: volatile
   # Small reports (timings, metrics): reliable, a late joiner gets the latest few.
   report:
     reliability: reliable
@@ -32,8 +40,9 @@ profiles:
     max_blocking_time_ms: 100
     durability: transient_local
 
-# Logical topic -> DDS topic name and profile. Keys: sensor_id in every message;
-# partitions: the sensor id.
+# Logical topic -> DDS topic name and profile. Keys: sensor_id in every pls4d message;
+# partitions: the sensor id, except where partitioned: false (the ROS 2-shaped outputs, named
+# rt/<ROS topic> as rmw_cyclonedds names them, in the default partition, without keys).
 topics:
   raw_scan:       {name: pls4d/raw_scan,       profile: lossless}
   aligned_scan:   {name: pls4d/aligned_scan,   profile: lossless}
@@ -43,3 +52,5 @@ topics:
   labelled_scan:  {name: pls4d/labelled_scan,  profile: lossless}
   metrics:        {name: pls4d/metrics,        profile: report}
   stage_timing:   {name: pls4d/stage_timing,   profile: report}
+  labelled_points: {name: rt/pls4d/labelled_points, profile: public, partitioned: false}
+  instances:       {name: rt/pls4d/instances,       profile: public, partitioned: false}

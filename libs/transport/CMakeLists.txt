@@ -6,6 +6,7 @@ set_target_properties(CycloneDDS::ddsc PROPERTIES IMPORTED_GLOBAL TRUE)
 pls4d_add_library(transport
   SOURCES
     src/convert.cpp
+    src/convert_ros.cpp
     src/dds_error.cpp
     src/dds_qos.cpp
     src/entity.cpp
@@ -17,8 +18,8 @@ pls4d_add_library(transport
     src/topic.cpp
     src/waitset.cpp
     src/writer.cpp
-  DEPS pls4d::core
-  PRIVATE_DEPS pls4d::idl CycloneDDS::ddsc yaml-cpp spdlog::spdlog)
+  DEPS pls4d::core pls4d::interop
+  PRIVATE_DEPS pls4d::idl pls4d::labelled_points_idl CycloneDDS::ddsc yaml-cpp spdlog::spdlog)
 
 if(PLS4D_BUILD_BENCHMARKS)
   add_executable(bench_transport bench/bench_transport.cpp)

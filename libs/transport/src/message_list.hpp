@@ -8,4 +8,6 @@
   X(NetworkOutput)                          \
   X(LabelledScan)                           \
   X(MetricsReport)                          \
-  X(StageTiming)
+  X(StageTiming)                            \
+  X(PointCloud2)                            \
+  X(InstanceArray)

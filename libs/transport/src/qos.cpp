@@ -81,7 +81,7 @@ TransportConfig parseTransportConfig(const std::string& yaml_text, const std::st
     for (const auto& kv : top.get<YAML::Node>("topics")) {
       const std::string& key = kv.first.Scalar();
       yaml::YamlSection t(kv.second, topics.where(key));
-      TopicConfig topic{t.get<std::string>("name"), t.get<std::string>("profile")};
+      TopicConfig topic{t.get<std::string>("name"), t.get<std::string>("profile"), t.get<bool>("partitioned", true)};
       t.rejectUnknown();
       if (config.profiles.count(topic.profile) == 0)
         throw Error(ErrorCode::kConfig, t.where("profile"), "unknown profile '" + topic.profile + "'");

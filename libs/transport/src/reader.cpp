@@ -59,12 +59,7 @@ std::vector<M> Reader<M>::take(std::size_t max) {
   for (int32_t i = 0; i < n; ++i) {
     if (!infos[static_cast<std::size_t>(i)].valid_data) continue;  // dispose/unregister notices
     const auto& sample = *static_cast<const Idl*>(samples[static_cast<std::size_t>(i)]);
-    const std::uint32_t version = detail::schemaVersionOf(sample);
-    if (version != kSchemaVersion)
-      throw Error(ErrorCode::kMismatch, topic_name_,
-                  "sample from sensor '" + std::string(sample.sensor_id) + "' has schema version " +
-                      std::to_string(version) + " but this service was built for schema version " +
-                      std::to_string(kSchemaVersion) + " (idl/pls4d.idl): rebuild the older service");
+    detail::checkSchemaVersion(sample, topic_name_);
     M m;
     detail::fromIdl(sample, m, topic_name_);
     out.push_back(std::move(m));

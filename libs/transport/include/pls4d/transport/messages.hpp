@@ -8,6 +8,7 @@
 #include "pls4d/core/ids.hpp"
 #include "pls4d/core/point_cloud.hpp"
 #include "pls4d/core/pose.hpp"
+#include "pls4d/interop/point_cloud2.hpp"
 
 namespace pls4d::transport {
 
@@ -130,5 +131,10 @@ struct StageTiming {
            latency_ms == o.latency_ms;
   }
 };
+
+// The public, ROS 2-shaped outputs (idl/labelled_points.idl, config/qos.yaml topics
+// labelled_points and instances): the plain values of pls4d::interop.
+using PointCloud2 = interop::PointCloud2;
+using InstanceArray = interop::InstanceArray;
 
 }  // namespace pls4d::transport

@@ -26,6 +26,9 @@ struct QosProfile {
 struct TopicConfig {
   std::string name;     // DDS topic name
   std::string profile;  // key into TransportConfig::profiles
+  // In the sensor's partition (the pipeline's own topics); false for the public, ROS 2-shaped
+  // outputs, which a ROS 2 node reads in the default partition.
+  bool partitioned = true;
 };
 
 struct TransportConfig {

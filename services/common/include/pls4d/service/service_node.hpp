@@ -16,7 +16,8 @@ namespace pls4d::service {
 
 // The DDS wiring every service main needs: the transport environment, a participant on the
 // common options' domain, topics by their key in config/qos.yaml with that topic's QoS profile,
-// readers (attached to the node's waitset) and writers in the sensor's partition. The node owns
+// readers (attached to the node's waitset) and writers in the sensor's partition (the public
+// outputs in the default one). The node owns
 // every entity; they are deleted newest first, the waitset before them.
 class ServiceNode {
  public:
@@ -27,13 +28,13 @@ class ServiceNode {
 
   template <typename M>
   transport::Reader<M>& reader(const std::string& topic_key) {
-    auto& r = own<transport::Reader<M>>(topic<M>(topic_key), config_.topicProfile(topic_key), sensor_);
+    auto& r = own<transport::Reader<M>>(topic<M>(topic_key), config_.topicProfile(topic_key), partition(topic_key));
     waitset_->attach(r);
     return r;
   }
   template <typename M>
   transport::Writer<M>& writer(const std::string& topic_key) {
-    return own<transport::Writer<M>>(topic<M>(topic_key), config_.topicProfile(topic_key), sensor_);
+    return own<transport::Writer<M>>(topic<M>(topic_key), config_.topicProfile(topic_key), partition(topic_key));
   }
   transport::WaitSet& waitset() { return *waitset_; }
 
@@ -54,6 +55,8 @@ class ServiceNode {
     owned_.push_back(std::move(box));
     return value;
   }
+  // The sensor's partition, or the default one for topics outside it (qos.yaml partitioned: false).
+  std::string partition(const std::string& key) const { return config_.topic(key).partitioned ? sensor_ : ""; }
   template <typename M>
   const transport::Topic<M>& topic(const std::string& key) {
     return own<transport::Topic<M>>(*participant_, config_.topic(key).name);
