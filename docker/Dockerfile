@@ -11,11 +11,12 @@ COPY scripts/ scripts/
 RUN scripts/setup && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPLS4D_BUILD_TESTS=OFF -DPLS4D_BUILD_BENCHMARKS=OFF \
- && cmake --build /build --target pls4d pls4d-network scan_ingest ego_align volume_sampler inference tracker metrics_sink \
+ && cmake --build /build --target pls4d pls4d-network pls4d-pcl scan_ingest ego_align volume_sampler inference tracker \
+      metrics_sink public_output \
  && mkdir -p /opt/pls4d/bin \
- && for s in scan_ingest ego_align volume_sampler inference tracker metrics_sink; do \
+ && for s in scan_ingest ego_align volume_sampler inference tracker metrics_sink public_output; do \
       cp /build/services/$s/$s /opt/pls4d/bin/; done \
- && cp /build/services/pls4d/pls4d /build/services/pls4d/pls4d-network /opt/pls4d/bin/
+ && cp /build/services/pls4d/pls4d /build/services/pls4d/pls4d-network /build/services/pls4d/pls4d-pcl /opt/pls4d/bin/
 
 FROM debian:12 AS runtime
 ENV DEBIAN_FRONTEND=noninteractive

@@ -1,4 +1,4 @@
-# The six pls4d services for one sequence (docker/Dockerfile image). DDS stays on loopback:
+# The pls4d services for one sequence (docker/Dockerfile image). DDS stays on loopback:
 # every service uses the host network and config/cyclonedds.xml pins Cyclone to `lo`.
 #   DATASET=/path/to/kitti SEQUENCE=08 docker-compose -f docker/docker-compose.yml up
 # The consumers start first; scan_ingest waits for its reader (scan_ingest.wait_for_readers_s).
@@ -21,10 +21,16 @@ services:
   metrics_sink:
     <<: *service
     command: ["metrics_sink", "--out", "/out", "--report-dir", "/out/metrics"]
+  # rt/pls4d/labelled_points and rt/pls4d/instances for ROS 2 nodes, rviz and Foxglove (best
+  # effort: an outside subscriber never slows the pipeline); RECORD=/out/run.mcap records them.
+  public_output:
+    <<: *service
+    command: ["sh", "-c", "exec public_output $${RECORD:+--record $$RECORD}"]  # $$: for the shell
+    depends_on: [metrics_sink]
   tracker:
     <<: *service
     command: ["tracker"]
-    depends_on: [metrics_sink]
+    depends_on: [public_output]
   inference:
     <<: *service
     command: ["inference"]

@@ -7,3 +7,4 @@ add_subdirectory(volume_sampler)
 add_subdirectory(inference)
 add_subdirectory(tracker)
 add_subdirectory(metrics_sink)
+add_subdirectory(public_output)  # the ROS 2-shaped output for other software

@@ -8,6 +8,7 @@
 #include "pls4d/alignment/aligner.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for-readers-s", wait_s,
                  "wait this long for a pls4d/aligned_scan reader before the first write")
       ->capture_default_str();
+  std::string output_file = configPath("public_output.yaml");
+  app.add_option("--public-output-config", output_file,
+                 "public output YAML: when enabled, public_output is a second reader to wait for")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
@@ -52,8 +57,10 @@ int main(int argc, char** argv) {
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("ego_align");
     service::SampleGuard guard("ego_align");
-    // Discovery is asynchronous: a scan written before the sampler matched would be lost.
-    service::StagePublisher<transport::AlignedScan> publisher(aligned, timings, common.publish_timing, 1, wait_s);
+    // Discovery is asynchronous: a scan written before the sampler (and public_output) matched
+    // would be lost.
+    const int readers = 1 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
+    service::StagePublisher<transport::AlignedScan> publisher(aligned, timings, common.publish_timing, readers, wait_s);
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
     return service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& scan : scans.take(4)) {

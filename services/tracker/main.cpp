@@ -7,6 +7,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/pipeline/track_stage.hpp"
 #include "pls4d/service/logging.hpp"
@@ -32,6 +33,10 @@ int main(int argc, char** argv) {
   app.add_option("--pipeline-config", pipeline_file, "pipeline YAML naming the stage configs")->capture_default_str();
   app.add_option("--stage-config", stage_file, "stage services YAML")->capture_default_str();
   app.add_option("--tracking-config", tracking_file, "override the pipeline's tracking YAML (e.g. tracker: kalman)");
+  std::string output_file = configPath("public_output.yaml");
+  app.add_option("--public-output-config", output_file,
+                 "public output YAML: when enabled, public_output is a third reader to wait for")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
@@ -48,8 +53,9 @@ int main(int argc, char** argv) {
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("tracker");
     service::SampleGuard guard("tracker");
-    // Two readers: the sampler (feedback) and the metrics sink.
-    service::StagePublisher<transport::LabelledScan> publisher(scans, timings, common.publish_timing, 2,
+    // Readers: the sampler (feedback), the metrics sink and, when enabled, public_output.
+    const int readers = 2 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
+    service::StagePublisher<transport::LabelledScan> publisher(scans, timings, common.publish_timing, readers,
                                                                stage_options.wait_for_readers_s);
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
 

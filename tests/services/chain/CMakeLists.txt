@@ -6,7 +6,7 @@ if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracke
     SOURCES chain_test.cpp
     LIBS pls4d::core)
   target_compile_definitions(chain_test PRIVATE PLS4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(chain_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align)
+  add_dependencies(chain_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align public_output)
 endif()
 # Every service answers --help and exits with 0 on SIGTERM (processes, own DDS domain 65).
 if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
@@ -14,5 +14,6 @@ if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracke
   pls4d_add_test(service_lifecycle_test LABEL integration
     SOURCES service_lifecycle_test.cpp
     LIBS pls4d::core)
-  add_dependencies(service_lifecycle_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align)
+  add_dependencies(service_lifecycle_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align
+    public_output)
 endif()

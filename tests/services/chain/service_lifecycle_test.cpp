@@ -139,7 +139,7 @@ TEST(TensorProcessTest, RunsTheWidestBlasKernelsTheCpuSupports) {
 
 INSTANTIATE_TEST_SUITE_P(AllServices, ServiceLifecycleTest,
                          ::testing::Values("scan_ingest", "ego_align", "volume_sampler", "inference", "tracker",
-                                           "metrics_sink"));
+                                           "metrics_sink", "public_output"));
 
 }  // namespace
 }  // namespace pls4d

@@ -1,5 +1,5 @@
 // The runtime image installs only docker/runtime-packages.txt: every shared library that the
-// eight binaries load must come from those packages or their Depends (docker/check-runtime-packages).
+// ten binaries load must come from those packages or their Depends (docker/check-runtime-packages).
 #include <cstdlib>
 #include <string>
 
@@ -14,9 +14,11 @@ TEST(DockerRuntimeTest, RuntimePackagesProvideEveryLibraryOfTheBinaries) {
   if (std::system("command -v dpkg-query > /dev/null 2>&1 && command -v apt-get > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "not a Debian system: runtime packages not checked";
   std::string command = std::string(PLS4D_SOURCE_DIR) + "/docker/check-runtime-packages";
-  for (const char* s : {"pls4d", "scan_ingest", "ego_align", "volume_sampler", "inference", "tracker", "metrics_sink"})
+  for (const char* s : {"pls4d", "scan_ingest", "ego_align", "volume_sampler", "inference", "tracker", "metrics_sink",
+                        "public_output"})
     command += " " + (testing::binaryDir() / "services" / s / s).string();
-  command += " " + (testing::binaryDir() / "services" / "pls4d" / "pls4d-network").string();
+  for (const char* s : {"pls4d-network", "pls4d-pcl"})
+    command += " " + (testing::binaryDir() / "services" / "pls4d" / s).string();
   // Exit 1: a library not provided (the script names binary, library and package); 2: cannot check.
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }

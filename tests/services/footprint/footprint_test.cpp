@@ -87,6 +87,7 @@ fs::path serviceBinary(const std::string& folder, const std::string& name) {
 const std::vector<std::pair<std::string, std::string>> kTorchFree = {
     {"pls4d", "pls4d"},           {"scan_ingest", "scan_ingest"}, {"ego_align", "ego_align"},
     {"volume_sampler", "volume_sampler"}, {"tracker", "tracker"}, {"metrics_sink", "metrics_sink"},
+    {"public_output", "public_output"},
 };
 
 TEST(FootprintTest, TheDetectionSeesTorchInTheNetworkBinaries) {

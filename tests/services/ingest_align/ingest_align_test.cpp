@@ -65,7 +65,13 @@ void expectSequenceArrivesAligned(const std::filesystem::path& root) {
 
   const std::vector<std::string> common = {"--domain", std::to_string(kTestDomain), "--sensor", sensor,
                                            "--log-level", "warn"};
-  std::vector<std::string> align_args = {(bin / "ego_align" / "ego_align").string(), dir.string()};
+  // This process is the only reader of aligned_scan: public_output is not expected.
+  testing::TempDir tmp("pls4d-ingest-align");
+  const auto no_public = tmp.path() / "public_output.yaml";
+  std::ofstream(no_public) << "public_output:\n  enabled: false\n  frame_id: velodyne\n  join_buffer_frames: 32\n"
+                              "  velocity_max_gap_frames: 2\n  scan_period_s: 0.1037\n";
+  std::vector<std::string> align_args = {(bin / "ego_align" / "ego_align").string(), dir.string(),
+                                         "--public-output-config", no_public.string()};
   align_args.insert(align_args.end(), common.begin(), common.end());
   Child align(align_args);
   ASSERT_TRUE(align.started());

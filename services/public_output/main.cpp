@@ -1,0 +1,95 @@
+// public_output: the pipeline's result for other software. Joins each scan's geometry
+// (pls4d/aligned_scan) with its labels (pls4d/labelled_scan) and publishes, through
+// interop::PublicOutputBuilder (the call `pls4d run --publish` makes), the ROS 2-shaped
+// rt/pls4d/labelled_points (sensor_msgs/PointCloud2) and rt/pls4d/instances, best effort
+// (qos.yaml), so no outside subscriber can slow or change the pipeline. --record writes both to
+// an MCAP file.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <memory>
+
+#include "frame_join.hpp"
+#include "pls4d/core/error.hpp"
+#include "pls4d/core/paths.hpp"
+#include "pls4d/interop/labelled_points_recorder.hpp"
+#include "pls4d/interop/public_output.hpp"
+#include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/service/logging.hpp"
+#include "pls4d/service/main_loop.hpp"
+#include "pls4d/service/options.hpp"
+#include "pls4d/service/sample_guard.hpp"
+#include "pls4d/service/service_node.hpp"
+#include "pls4d/service/stage_messages.hpp"
+
+using namespace pls4d;
+
+int main(int argc, char** argv) {
+  service::ShutdownWatcher shutdown;  // before any thread
+  CLI::App app{"public_output: publish labelled scans as rt/pls4d/labelled_points (ROS 2 PointCloud2) and "
+               "rt/pls4d/instances, optionally recorded to MCAP"};
+  service::CommonCli cli;
+  service::addCommonOptions(app, cli);
+  std::string pipeline_file = configPath("pipeline.yaml"), output_file = configPath("public_output.yaml");
+  std::string record_file;
+  std::size_t expect_frames = 0;
+  app.add_option("--pipeline-config", pipeline_file, "pipeline YAML (label configuration)")->capture_default_str();
+  app.add_option("--public-output-config", output_file, "public output YAML (frame_id, join buffer)")
+      ->capture_default_str();
+  app.add_option("--record", record_file, "also write both topics to this MCAP file (ROS 2 schemas, CDR)");
+  app.add_option("--frames", expect_frames, "exit once this many scans were published (0 = run until a signal)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto common = service::resolveCommonOptions(cli);
+    service::setupLogging("public_output", common.log_level);
+    const LabelConfig labels = LabelConfig::load(pipeline::loadPipelineOptions(pipeline_file).label_config);
+    const auto options = interop::loadPublicOutputOptions(output_file);
+    interop::PublicOutputBuilder builder(labels, options);
+    std::unique_ptr<interop::LabelledPointsRecorder> recorder;
+    if (!record_file.empty()) recorder = std::make_unique<interop::LabelledPointsRecorder>(record_file);
+
+    service::ServiceNode node(common);
+    auto& aligned = node.reader<transport::AlignedScan>("aligned_scan");
+    auto& scans = node.reader<transport::LabelledScan>("labelled_scan");
+    auto& points = node.writer<transport::PointCloud2>("labelled_points");
+    auto& instances = node.writer<transport::InstanceArray>("instances");
+    public_output::FrameJoin<alignment::AlignedScan, std::vector<std::uint32_t>> join(
+        static_cast<std::size_t>(options.join_buffer_frames));
+    service::SampleGuard guard("public_output");
+    std::size_t published = 0;
+    spdlog::info("ready: sensor {}, publishing {} and {}{}", common.sensor_id, points.topicName(),
+                 instances.topicName(), record_file.empty() ? "" : ", recording to " + record_file);
+
+    const auto publish = [&](const auto& pair) {
+      const interop::PublicScan out = builder.build(pair.first, pair.second);
+      points.write(out.points);
+      instances.write(out.instances);
+      if (recorder) recorder->record(out.points, out.instances, out.points.header.stamp.toNanoseconds());
+      ++published;
+    };
+    const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
+      for (auto& msg : aligned.take(4)) {
+        guard.run(aligned.topicName(), msg.header.sequence, msg.header.frame, [&] {
+          const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
+          if (auto pair = join.addFirst(key, service::toAlignedScan(msg))) publish(*pair);
+        });
+      }
+      for (auto& msg : scans.take(4)) {
+        guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
+          const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
+          if (auto pair = join.addSecond(key, service::toRawLabels(msg, labels))) publish(*pair);
+        });
+      }
+      for (const auto& [sequence, frame] : join.takeDropped())
+        spdlog::warn("frame {} of sequence {} dropped from the public output: its scan or its labels never came",
+                     frame, sequence);
+      return expect_frames == 0 || published < expect_frames;
+    });
+    if (recorder) recorder->close();
+    spdlog::info("published {} scans", published);
+    return rc;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}
