@@ -10,9 +10,11 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "public_output_sink.hpp"
 #include "pls4d/alignment/pose_table.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/metrics/evaluator.hpp"
 #include "pls4d/metrics/report.hpp"
@@ -33,6 +35,8 @@ struct RunArgs {
   int max_frames = 0;
   bool identity_poses = false;
   bool overwrite = false;
+  PublicOutputArgs output;
+  std::string public_output_config = configPath("public_output.yaml");
 };
 
 std::vector<std::string> splitList(const std::string& list) {
@@ -75,6 +79,11 @@ int runPipeline(const RunArgs& args) {
   LabelConfig labels = LabelConfig::load(options.label_config);
   auto backend = pipeline::CreateInferenceBackend(options, labels);
   pipeline::Pipeline chain(options, std::move(labels), std::move(backend));
+  std::unique_ptr<PublicOutputSink> output;
+  if (args.output.enabled())
+    output = std::make_unique<PublicOutputSink>(args.output, chain.labels(),
+                                                interop::loadPublicOutputOptions(args.public_output_config));
+  alignment::AlignedScan aligned;
 
   metrics::Evaluator evaluator(chain.labels(), metrics::loadMetricsOptions(args.metrics_config));
   bool have_ground_truth = true;
@@ -89,8 +98,9 @@ int runPipeline(const RunArgs& args) {
     have_ground_truth = have_ground_truth && seq.hasLabels();
     for (std::size_t i = 0; i < n; ++i) {
       const kitti::Frame frame = seq.frame(i);
-      const pipeline::LabelledScan scan = chain.process(frame);
+      const pipeline::LabelledScan scan = chain.process(frame, output ? &aligned : nullptr);
       kitti::writePrediction(args.out, id, frame.id.frame, scan.labels);
+      if (output) output->add(aligned, scan.labels);
       if (seq.hasLabels()) evaluator.addFrame(id, frame.labels, scan.labels, seq.labelPath(i).string(), "prediction");
       total_ms.push_back(scan.timings.totalMs());
       inference_ms.push_back(scan.timings.inference_ms);
@@ -104,6 +114,7 @@ int runPipeline(const RunArgs& args) {
       }
     }
   }
+  if (output) output->close();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   spdlog::info("run: {} frames in {:.1f} s, median {:.0f} ms per scan (network {:.0f} ms); predictions in {}",
                frames_done, seconds, median(total_ms), median(inference_ms),
@@ -145,6 +156,17 @@ Command addRunCommand(CLI::App& parent) {
                 "clear a non-empty --out (a run's outputs only) first; without it such an --out is an error");
   app->add_flag("--identity-poses", args->identity_poses,
                 "align a sequence without poses.txt with identity poses (a static sensor); otherwise an error");
+  app->add_flag("--publish", args->output.publish,
+                "also publish each scan on rt/pls4d/labelled_points (ROS 2 PointCloud2) and rt/pls4d/instances");
+  app->add_option("--domain", args->output.domain, "DDS domain of --publish (a ROS 2 node's ROS_DOMAIN_ID)")
+      ->capture_default_str();
+  app->add_option("--publish-wait-readers", args->output.wait_for_readers,
+                  "with --publish: wait up to 10 s for this many subscribers before the first scan")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--record", args->output.record,
+                  "write the labelled points and instances to this MCAP file (ROS 2 schemas; Foxglove opens it)");
+  app->add_option("--public-output-config", args->public_output_config, "public output YAML (frame_id)")
+      ->capture_default_str();
   return {app, [args] { return runPipeline(*args); }};
 }
 

@@ -22,8 +22,9 @@ class Pipeline {
   Pipeline(const PipelineOptions& options, LabelConfig labels, std::unique_ptr<InferenceBackend> backend);
 
   // Frames of a sequence in order; a new sequence resets the window and the tracks.
-  // Frame labels are only read by the oracle backend.
-  LabelledScan process(const kitti::Frame& frame);
+  // Frame labels are only read by the oracle backend. With `aligned`, also gives a copy of the
+  // scan as aligned (for the public output, which needs its pose and world points).
+  LabelledScan process(const kitti::Frame& frame, alignment::AlignedScan* aligned = nullptr);
 
   const LabelConfig& labels() const { return labels_; }
 
