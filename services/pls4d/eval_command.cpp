@@ -2,10 +2,12 @@
 #include <algorithm>
 #include <mutex>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -22,6 +24,8 @@
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/metrics/evaluator.hpp"
 #include "pls4d/metrics/report.hpp"
+#include "pls4d/render/bar_chart.hpp"
+#include "pls4d/render/png.hpp"
 
 namespace pls4d::cli {
 namespace {
@@ -30,7 +34,7 @@ namespace fs = std::filesystem;
 
 struct EvalArgs {
   std::string dataset, predictions, sequences, split, data_cfg, metrics_cfg, metrics = "lstq,pq,mots", format = "text",
-                                                                             output;
+                                                                             output, plot;
   int min_inst_points = -1;
   double progress_every = 2.0;  // seconds between progress lines
 };
@@ -89,12 +93,53 @@ void writeReport(const std::string& text, const std::string& output) {
   writeFileAtomically(output, text);
 }
 
+// --plot: per-class bars of the figures the summary holds, one PNG per group of figures.
+void writePlots(const metrics::EvalSummary& s, const fs::path& dir) {
+  constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> classes(s.class_names.begin() + 1, s.class_names.end());  // class 0 is ignored
+  auto perClass = [&](const std::vector<double>& v, bool things_only) {
+    std::vector<double> out;
+    for (std::size_t c = 1; c < s.class_names.size(); ++c)
+      out.push_back(things_only && !s.thing[c] ? kUndefined : v[c]);
+    return out;
+  };
+  std::vector<std::pair<std::string, std::vector<render::BarSeries>>> charts;  // file stem, series
+  std::vector<render::BarSeries> main;
+  const auto& iou = s.panoptic ? s.panoptic->iou_per_class : s.lstq->iou_per_class;  // --plot needs one of them
+  main.push_back({"IoU", perClass(iou, false)});
+  if (s.lstq) main.push_back({"S_assoc", perClass(s.lstq->assoc_per_class, true)});
+  if (s.panoptic) main.push_back({"PQ", perClass(s.panoptic->pq_per_class, false)});
+  charts.emplace_back("per_class", std::move(main));
+  if (s.panoptic) {
+    charts.emplace_back("panoptic_per_class",
+                        std::vector<render::BarSeries>{{"PQ", perClass(s.panoptic->pq_per_class, false)},
+                                                       {"SQ", perClass(s.panoptic->sq_per_class, false)},
+                                                       {"RQ", perClass(s.panoptic->rq_per_class, false)}});
+  }
+  for (const auto& [stem, series] : charts) {
+    std::string title = "per class:";
+    for (const auto& se : series) title += (&se == &series.front() ? " " : ", ") + se.name;
+    title += " (" + std::to_string(s.frames) + " frames; no bar: undefined)";
+    const fs::path file = dir / (stem + ".png");
+    render::writePng(file, render::renderBarChart(classes, series, {title}).image);
+    spdlog::info("eval: wrote {}", file.string());
+  }
+}
+
 int runEval(const EvalArgs& a) {
   const LabelConfig labels = a.data_cfg.empty() ? LabelConfig::loadDefault() : LabelConfig::load(a.data_cfg);
   metrics::MetricsOptions options =
       a.metrics_cfg.empty() ? metrics::loadDefaultMetricsOptions() : metrics::loadMetricsOptions(a.metrics_cfg);
   if (a.min_inst_points >= 0) options.min_inst_points = static_cast<std::uint32_t>(a.min_inst_points);
-  metrics::Evaluator ev(labels, options, metrics::MetricSet::parse(a.metrics));
+  const auto metric_set = metrics::MetricSet::parse(a.metrics);
+  if (!a.plot.empty() && !metric_set.lstq && !metric_set.panoptic) {
+    throw Error(ErrorCode::kInvalidArgument, "--plot",
+                "per-class figures (IoU, S_assoc, PQ) need lstq or pq in --metrics (got '" + a.metrics + "')");
+  }
+  if (!a.plot.empty() && fs::exists(a.plot) && !fs::is_directory(a.plot)) {
+    throw Error(ErrorCode::kIo, a.plot, "--plot needs a folder, this is a file");
+  }
+  metrics::Evaluator ev(labels, options, metric_set);
 
   const kitti::Dataset dataset(a.dataset);
   const auto seqs = a.sequences.empty() ? labels.split(a.split.empty() ? "valid" : a.split) : parseSequences(a.sequences);
@@ -168,6 +213,7 @@ int runEval(const EvalArgs& a) {
   else if (a.format == "markdown") text = metrics::formatMarkdown(summary);
   else text = metrics::formatText(summary);
   writeReport(text, a.output);
+  if (!a.plot.empty()) writePlots(summary, a.plot);
   return 0;
 }
 
@@ -198,6 +244,9 @@ Command addEvalCommand(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json", "markdown"}));
   app->add_option("--output", args->output, "write the report here instead of stdout");
+  app->add_option("--plot", args->plot,
+                  "also draw per-class bars as PNG: PLOT/per_class.png (IoU, S_assoc, PQ) and, with pq,\n"
+                  "PLOT/panoptic_per_class.png (PQ, SQ, RQ)");
   app->add_option("--progress-every", args->progress_every, "seconds between progress lines on stderr")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
