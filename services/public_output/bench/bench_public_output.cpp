@@ -1,11 +1,12 @@
 // Benchmark: does a subscriber that never reads rt/pls4d/labelled_points slow the pipeline?
 // Replays one sequence through scripts/launch (as fast as the chain goes) alternately without
-// and with such a subscriber, `--repeats` times each, and prints the median throughput of
-// both, their ratio, and whether the predictions were identical; --json writes the same.
+// and with such a subscriber, `--repeats` times each, and prints the median throughput (the
+// sink's report: scans/s from the first to the last labelled scan, so start-up is left out)
+// and end-to-end latency of both, their ratio, and whether the predictions were identical;
+// --json writes the same.
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   fs::remove_all(out);
   fs::create_directories(out);
   transport::prepareTransport();
-  std::vector<double> alone, stuck;
+  std::vector<double> alone, stuck, alone_latency, stuck_latency;
   bool identical = true;
   for (int r = 0; r < 2 * repeats; ++r) {
     const bool with_stuck = r % 2 == 1;
@@ -92,16 +93,17 @@ int main(int argc, char** argv) {
     const std::string cmd = std::string(PLS4D_SOURCE_DIR) + "/scripts/launch --dataset " + dataset + " --sequence " +
                             sequence + " --build " + build + " --backend " + backend + " --rate 0 --domain " +
                             std::to_string(domain) + " --out " + dir.string() + " > " + dir.string() + ".log 2>&1";
-    const auto t0 = std::chrono::steady_clock::now();
     const int rc = std::system(cmd.c_str());
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) {
       std::fprintf(stderr, "bench_public_output: launch failed, see %s.log\n", dir.c_str());
       return 1;
     }
-    (with_stuck ? stuck : alone).push_back(static_cast<double>(frames) / s);
-    std::printf("run %d/%d %-6s %.2f scans/s\n", r + 1, 2 * repeats, with_stuck ? "stuck" : "alone",
-                static_cast<double>(frames) / s);
+    const auto report = nlohmann::json::parse(readFile(dir / "metrics" / ("sequence_" + sequence + ".json")));
+    const double scans_per_s = report["timing"]["throughput_scans_per_s"].get<double>();
+    (with_stuck ? stuck : alone).push_back(scans_per_s);
+    (with_stuck ? stuck_latency : alone_latency).push_back(report["timing"]["end_to_end_ms_p50"].get<double>());
+    std::printf("run %d/%d %-6s %.2f scans/s, end-to-end p50 %.0f ms\n", r + 1, 2 * repeats,
+                with_stuck ? "stuck" : "alone", scans_per_s, report["timing"]["end_to_end_ms_p50"].get<double>());
     std::fflush(stdout);
     if (with_stuck) {
       const fs::path a = fs::path(out) / ("alone_" + std::to_string(r / 2)) / "sequences" / sequence / "predictions";
@@ -111,13 +113,16 @@ int main(int argc, char** argv) {
     }
   }
   const double ratio = median(stuck) / median(alone);
-  std::printf("\n| subscriber | median scans/s (whole launch, %zu frames) |\n|---|---|\n", frames);
-  std::printf("| none | %.2f |\n| never reads | %.2f |\n", median(alone), median(stuck));
+  std::printf("\n| subscriber | median scans/s (%zu frames) | median end-to-end p50 (ms) |\n|---|---|---|\n", frames);
+  std::printf("| none | %.2f | %.0f |\n| never reads | %.2f | %.0f |\n", median(alone), median(alone_latency),
+              median(stuck), median(stuck_latency));
   std::printf("ratio never-reads / none: %.3f; predictions identical: %s\n", ratio, identical ? "yes" : "no");
   if (!json_path.empty()) {
     nlohmann::json j = {{"frames", frames},          {"repeats", repeats},
                         {"alone_scans_per_s", alone}, {"stuck_scans_per_s", stuck},
                         {"median_alone", median(alone)}, {"median_stuck", median(stuck)},
+                        {"median_latency_ms_alone", median(alone_latency)},
+                        {"median_latency_ms_stuck", median(stuck_latency)},
                         {"ratio", ratio},            {"identical", identical}};
     std::ofstream(json_path) << j.dump(2) << "\n";
   }
