@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test helpers: where ../shared/data is, temporary folders.
-add_library(pls4d_testing STATIC testing/test_paths.cpp)
+add_library(pls4d_testing STATIC testing/test_paths.cpp testing/process.cpp)
 add_library(pls4d::testing ALIAS pls4d_testing)
 target_include_directories(pls4d_testing PUBLIC testing/include)
 target_link_libraries(pls4d_testing PUBLIC pls4d::core GTest::gtest PRIVATE pls4d_warnings)

@@ -2,7 +2,7 @@
 # LibTorch and only export loads PCL's I/O (VTK, about 67 libraries): `pls4d` (synth, eval,
 # render), `pls4d-network` (train, run) and `pls4d-pcl` (export), which
 # `pls4d train|run|export` executes. One file per subcommand.
-add_library(pls4d_cli_common STATIC run_commands.cpp)
+add_library(pls4d_cli_common STATIC run_commands.cpp sequence_list.cpp)
 target_link_libraries(pls4d_cli_common PUBLIC pls4d::core CLI11::CLI11 spdlog::spdlog PRIVATE pls4d_warnings)
 
 add_executable(pls4d main.cpp synth_command.cpp eval_command.cpp render_command.cpp)

@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "sequence_list.hpp"
 #include "pls4d/core/atomic_file.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
@@ -38,22 +39,6 @@ struct EvalArgs {
   int min_inst_points = -1;
   double progress_every = 2.0;  // seconds between progress lines
 };
-
-// "8,09" -> {"08", "09"}; empty or repeated entries are errors (a repeated sequence would be
-// scored twice).
-std::vector<std::string> parseSequences(const std::string& s) {
-  std::vector<std::string> out;
-  std::set<std::string> seen;
-  std::stringstream ss(s);
-  for (std::string w; std::getline(ss, w, ',');) {
-    if (w.empty()) continue;
-    if (w.size() < 2) w = "0" + w;
-    if (!seen.insert(w).second) throw Error(ErrorCode::kInvalidArgument, "--sequences", "sequence " + w + " listed twice");
-    out.push_back(w);
-  }
-  if (out.empty()) throw Error(ErrorCode::kInvalidArgument, "--sequences", "no sequence in '" + s + "'");
-  return out;
-}
 
 // Every frame of the sequence needs its prediction file and no file may be left over; checked
 // before scoring so a bad submission fails in seconds, naming the first offending file.

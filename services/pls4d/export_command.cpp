@@ -22,6 +22,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "sequence_list.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/ids.hpp"
 #include "pls4d/core/label_config.hpp"
@@ -43,21 +44,6 @@ Format parseFormat(const std::string& s) {
   if (s == "pcd") return Format::kPcd;
   if (s == "ply") return Format::kPly;
   throw Error(ErrorCode::kInvalidArgument, "--format", "unknown format '" + s + "' (pcd or ply)");
-}
-
-// "8,09" -> {"08", "09"}, as pls4d eval reads it.
-std::vector<std::string> parseSequences(const std::string& s) {
-  std::vector<std::string> out;
-  std::set<std::string> seen;
-  std::stringstream ss(s);
-  for (std::string w; std::getline(ss, w, ',');) {
-    if (w.empty()) continue;
-    if (w.size() < 2) w = "0" + w;
-    if (!seen.insert(w).second) throw Error(ErrorCode::kInvalidArgument, "--sequences", "sequence " + w + " listed twice");
-    out.push_back(w);
-  }
-  if (out.empty()) throw Error(ErrorCode::kInvalidArgument, "--sequences", "no sequence in '" + s + "'");
-  return out;
 }
 
 // The file's size in bytes, or an Error naming it.

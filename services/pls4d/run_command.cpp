@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "public_output_sink.hpp"
+#include "sequence_list.hpp"
 #include "pls4d/alignment/pose_table.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -39,20 +40,6 @@ struct RunArgs {
   std::string public_output_config = configPath("public_output.yaml");
 };
 
-std::vector<std::string> splitList(const std::string& list) {
-  std::vector<std::string> items;
-  std::string item;
-  for (char c : list + ",") {
-    if (c == ',') {
-      if (!item.empty()) items.push_back(item);
-      item.clear();
-    } else if (c != ' ') {
-      item += c;
-    }
-  }
-  return items;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -64,7 +51,7 @@ int runPipeline(const RunArgs& args) {
   if (!args.backend.empty()) options.backend = pipeline::parseBackend(args.backend, "--backend");
   if (!args.checkpoint.empty()) options.checkpoint = args.checkpoint;
   const kitti::Dataset dataset(args.dataset);
-  const auto ids = args.sequences.empty() ? dataset.sequenceIds() : splitList(args.sequences);
+  const auto ids = args.sequences.empty() ? dataset.sequenceIds() : parseSequences(args.sequences);
   // Before anything is loaded or written: every sequence opens and every pose is checked (no
   // poses.txt is an error unless asked for; a pose that is not rigid is named with its frame).
   std::vector<kitti::Sequence> sequences;

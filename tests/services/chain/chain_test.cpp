@@ -9,13 +9,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "pls4d/core/paths.hpp"
+#include "pls4d/testing/process.hpp"
 #include "pls4d/testing/test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -25,24 +25,8 @@ namespace {
 
 constexpr int kFrames = 5;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void replaceInFile(const fs::path& p, const std::string& pattern, const std::string& with) {
-  const std::string text = readFile(p);
-  const std::string out = std::regex_replace(text, std::regex(pattern), with);
-  ASSERT_NE(out, text) << "pattern " << pattern << " not in " << p;
-  std::ofstream(p) << out;
-}
-
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using testing::readFile;
+int run(const std::string& cmd) { return testing::runShell(cmd); }
 
 class ChainTest : public ::testing::Test {
  protected:
@@ -53,8 +37,8 @@ class ChainTest : public ::testing::Test {
     // loaded machine reaches (a cut window would rightly differ from the runner).
     config_ = tmp_.path() / "config";
     fs::copy(defaultConfigDir(), config_, fs::copy_options::recursive);
-    replaceInFile(config_ / "synth.yaml", "azimuth_steps: *[0-9]+", "azimuth_steps: 512");
-    replaceInFile(config_ / "stage_services.yaml", "feedback_timeout_ms: *[0-9]+", "feedback_timeout_ms: 120000");
+    ASSERT_TRUE(testing::replaceInFile(config_ / "synth.yaml", "azimuth_steps: *[0-9]+", "azimuth_steps: 512"));
+    ASSERT_TRUE(testing::replaceInFile(config_ / "stage_services.yaml", "feedback_timeout_ms: *[0-9]+", "feedback_timeout_ms: 120000"));
     dataset_ = tmp_.path() / "data";
   }
 
@@ -124,7 +108,7 @@ TEST_F(ChainTest, SixServicesGiveBitIdenticalPredictionsToTheAllInOneRunner) {
 
 TEST_F(ChainTest, KalmanTrackerIsAConfigurationChangeAndProducesLabels) {
   synth(1);
-  replaceInFile(config_ / "tracking.yaml", "tracker: *association", "tracker: kalman");
+  ASSERT_TRUE(testing::replaceInFile(config_ / "tracking.yaml", "tracker: *association", "tracker: kalman"));
   ASSERT_EQ(runner(tmp_.path() / "run"), 0) << readFile(tmp_.path() / "run.log");
   ASSERT_EQ(run(launchCommand("00", tmp_.path() / "services", "kalman", 62)), 0)
       << readFile(tmp_.path() / "services.log");
@@ -163,7 +147,7 @@ TEST_F(ChainTest, TwoSensorsAreEachServedByTheirOwnWorkers) {
 // stopped at the bad frame, unnoticed, and the sink waited for --frames forever.)
 TEST_F(ChainTest, AnUnreadableFrameIsReportedLostAndTheRestArrives) {
   synth(1);
-  replaceInFile(config_ / "stage_services.yaml", "lost_frame_timeout_ms: *[0-9]+", "lost_frame_timeout_ms: 1500");
+  ASSERT_TRUE(testing::replaceInFile(config_ / "stage_services.yaml", "lost_frame_timeout_ms: *[0-9]+", "lost_frame_timeout_ms: 1500"));
   const auto bin = dataset_ / "sequences" / "00" / "velodyne" / "000001.bin";
   fs::resize_file(bin, fs::file_size(bin) - 6);
   const int rc = run(launchCommand("00", tmp_.path() / "services", "lost", 66));

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "pls4d/testing/process.hpp"
 #include "pls4d/testing/test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -18,18 +19,8 @@ namespace fs = std::filesystem;
 namespace pls4d {
 namespace {
 
-struct Result {
-  int rc = -1;
-  std::string out;
-};
-
-Result run(const std::string& cmd, const fs::path& log) {
-  const int status = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+using Result = testing::CommandResult;
+Result run(const std::string& cmd, const fs::path& log) { return testing::runLogged(cmd, log); }
 
 class BadInputCliTest : public ::testing::Test {
  protected:

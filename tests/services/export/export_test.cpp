@@ -22,6 +22,7 @@
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/interop/label_colors.hpp"
 #include "pls4d/kitti/files.hpp"
+#include "pls4d/testing/process.hpp"
 #include "pls4d/testing/test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -31,18 +32,8 @@ namespace {
 
 constexpr int kFrames = 2;
 
-struct Result {
-  int rc = -1;
-  std::string out;
-};
-
-Result run(const std::string& cmd, const fs::path& log) {
-  const int status = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+using Result = testing::CommandResult;
+Result run(const std::string& cmd, const fs::path& log) { return testing::runLogged(cmd, log); }
 
 std::string pls4d() { return (testing::binaryDir() / "services" / "pls4d" / "pls4d").string(); }
 

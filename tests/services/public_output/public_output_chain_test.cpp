@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -21,6 +20,7 @@
 
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/labelled_points.hpp"
+#include "pls4d/testing/process.hpp"
 #include "pls4d/testing/test_paths.hpp"
 #include "pls4d/transport/environment.hpp"
 #include "pls4d/transport/participant.hpp"
@@ -35,24 +35,8 @@ namespace {
 
 constexpr int kFrames = 5;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void replaceInFile(const fs::path& p, const std::string& pattern, const std::string& with) {
-  const std::string text = readFile(p);
-  const std::string out = std::regex_replace(text, std::regex(pattern), with);
-  ASSERT_NE(out, text) << "pattern " << pattern << " not in " << p;
-  std::ofstream(p) << out;
-}
-
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using testing::readFile;
+int run(const std::string& cmd) { return testing::runShell(cmd); }
 
 std::vector<std::uint32_t> readLabelFile(const fs::path& p) {
   const std::string bytes = readFile(p);
@@ -68,8 +52,8 @@ class PublicOutputChainTest : public ::testing::Test {
     pls4d_ = (bin_ / "services" / "pls4d" / "pls4d").string();
     config_ = tmp_.path() / "config";
     fs::copy(defaultConfigDir(), config_, fs::copy_options::recursive);
-    replaceInFile(config_ / "synth.yaml", "azimuth_steps: *[0-9]+", "azimuth_steps: 512");
-    replaceInFile(config_ / "stage_services.yaml", "feedback_timeout_ms: *[0-9]+", "feedback_timeout_ms: 120000");
+    ASSERT_TRUE(testing::replaceInFile(config_ / "synth.yaml", "azimuth_steps: *[0-9]+", "azimuth_steps: 512"));
+    ASSERT_TRUE(testing::replaceInFile(config_ / "stage_services.yaml", "feedback_timeout_ms: *[0-9]+", "feedback_timeout_ms: 120000"));
     dataset_ = tmp_.path() / "data";
     ASSERT_EQ(run(pls4d_ + " synth --out " + dataset_.string() + " --sequences 1 --frames " + std::to_string(kFrames) +
                   " --config " + (config_ / "synth.yaml").string() + " > " + (tmp_.path() / "synth.log").string() +
@@ -213,9 +197,9 @@ void expectCloudsMatchPredictions(const std::vector<transport::PointCloud2>& clo
 TEST_F(PublicOutputChainTest, LiveSubscriberGetsEveryScanFromRunPublishAndFromLaunch) {
   // reliable: the option qos.yaml offers for a subscriber that must not miss a scan (the
   // default, best effort, may drop one under load, which would make this test flaky).
-  replaceInFile(config_ / "qos.yaml", "public:\n    reliability: best_effort\n    history: keep_last\n    depth: 1",
+  ASSERT_TRUE(testing::replaceInFile(config_ / "qos.yaml", "public:\n    reliability: best_effort\n    history: keep_last\n    depth: 1",
                 "public:\n    reliability: reliable\n    history: keep_all\n    max_samples: 8\n"
-                "    max_instances: 1\n    max_samples_per_instance: 8\n    max_blocking_time_ms: 10000");
+                "    max_instances: 1\n    max_samples_per_instance: 8\n    max_blocking_time_ms: 10000"));
   {
     Subscriber sub(73, true, true);
     ASSERT_EQ(runner(tmp_.path() / "run", "--publish --domain 73 --publish-wait-readers 1"), 0)
