@@ -2,13 +2,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test helpers: where ../shared/data is, temporary folders.
-add_library(pls4d_testing STATIC testing/test_paths.cpp testing/process.cpp)
+add_library(pls4d_testing STATIC testing/test_paths.cpp testing/process.cpp testing/node_tools.cpp)
 add_library(pls4d::testing ALIAS pls4d_testing)
 target_include_directories(pls4d_testing PUBLIC testing/include)
 target_link_libraries(pls4d_testing PUBLIC pls4d::core GTest::gtest PRIVATE pls4d_warnings)
 target_compile_definitions(pls4d_testing PRIVATE
   PLS4D_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-  PLS4D_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  PLS4D_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  PLS4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # pls4d_add_test(<name> LABEL <unit|integration|realdata> SOURCES ... LIBS ...)
 # One gtest executable; every TEST inside it becomes a ctest test with that label.

@@ -16,6 +16,7 @@
 #include "pls4d/interop/labelled_points.hpp"
 #include "pls4d/interop/labelled_points_recorder.hpp"
 #include "pls4d/interop/ros_cdr.hpp"
+#include "pls4d/testing/node_tools.hpp"
 #include "pls4d/testing/test_paths.hpp"
 
 namespace pls4d::interop {
@@ -24,28 +25,6 @@ namespace {
 using nlohmann::json;
 
 const std::filesystem::path kNodeDir = std::filesystem::path(PLS4D_SOURCE_DIR) / "tests" / "node";
-
-// /usr/bin/node, else the first `node` on PATH; empty when there is none.
-std::string findNode() {
-  if (::access("/usr/bin/node", X_OK) == 0) return "/usr/bin/node";
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path != nullptr ? path : "");
-  for (std::string dir; std::getline(dirs, dir, ':');) {
-    const std::string candidate = dir + "/node";
-    if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return {};
-}
-
-// Empty when node and the pinned packages are there, else what is missing.
-std::string missingReaders(const std::string& node) {
-  if (node.empty()) return "node is not installed (not /usr/bin/node, not on PATH)";
-  for (const char* package : {"@mcap/core", "@foxglove/rosmsg", "@foxglove/rosmsg2-serialization",
-                              "@foxglove/rosmsg-msgs-common", "@foxglove/crc"})
-    if (!std::filesystem::exists(kNodeDir / "node_modules" / package / "package.json"))
-      return std::string(package) + " is not installed in " + (kNodeDir / "node_modules").string();
-  return {};
-}
 
 struct NodeResult {
   int exit_code = -1;
@@ -71,12 +50,11 @@ NodeResult runNode(const std::string& node, const std::string& script, const std
   return r;
 }
 
-// Fails (never skips) the test when the JavaScript readers are missing: they are part of the
-// test setup, and a test that passes without reading anything proves nothing.
-#define PLS4D_REQUIRE_NODE_READERS(node)                                  \
-  const std::string node = findNode();                                    \
-  if (const std::string missing = missingReaders(node); !missing.empty()) \
-  GTEST_FAIL() << missing << ": run scripts/setup (it installs nodejs and runs npm ci in tests/node)"
+// The JavaScript readers run where scripts/setup installed them; a test without them skips, or
+// fails with CI=true (pls4d/testing/node_tools.hpp).
+#define PLS4D_REQUIRE_NODE_READERS(node) \
+  PLS4D_REQUIRE_NODE_TOOLS();            \
+  const std::string node = ::pls4d::testing::nodeExecutable()
 
 json runChecker(const std::string& node, const std::string& script, const std::filesystem::path& file,
                 const std::filesystem::path& scratch) {

@@ -12,6 +12,7 @@
 #include "labelled_points.h"
 #include "pls4d/interop/labelled_points.hpp"
 #include "pls4d/interop/ros_cdr.hpp"
+#include "pls4d/testing/node_tools.hpp"
 #include "pls4d/testing/test_paths.hpp"
 #include "pls4d/transport/topic.hpp"
 
@@ -142,13 +143,21 @@ TEST_F(RosOutputTest, WireBytesAreRos2Cdr) {
   ASSERT_GE(instances_wire.size(), expected_instances.size());
   EXPECT_TRUE(std::equal(expected_instances.begin() + 4, expected_instances.end(), instances_wire.begin() + 4));
   EXPECT_EQ(interop::decodeInstanceArrayCdr(instances_wire), instances);
+}
 
-  // And ROS's own definition decodes the captured wire bytes (Foxglove's reader under Node).
+TEST_F(RosOutputTest, CapturedWireBytesDecodeWithRosOwnDefinition) {
+  PLS4D_REQUIRE_NODE_TOOLS();
+  const PointCloud2 cloud = sampleCloud(rng_, 1000);
+  const auto points_wire = wireBytes(participant(), &sensor_msgs_msg_dds__PointCloud2__desc, cloud, lossless(),
+                                     uniqueTopic("rt/wire_node"));
+  ASSERT_FALSE(points_wire.empty()) << "no sample received";
+  // Foxglove's ROS 2 reader, with sensor_msgs/PointCloud2 as ROS 2 Humble defines it.
   pls4d::testing::TempDir dir("pls4d-wire");
   const auto file = dir.path() / "points.cdr";
   std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(points_wire.data()),
                                              static_cast<std::streamsize>(points_wire.size()));
-  const std::string cmd = "node " PLS4D_SOURCE_DIR "/tests/node/check_cdr.js " + file.string() + " 2>&1";
+  const std::string cmd = pls4d::testing::nodeExecutable() + " " + pls4d::testing::nodeToolsDir() + "/check_cdr.js " +
+                          file.string() + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string output;

@@ -20,6 +20,7 @@
 
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/labelled_points.hpp"
+#include "pls4d/testing/node_tools.hpp"
 #include "pls4d/testing/process.hpp"
 #include "pls4d/testing/test_paths.hpp"
 #include "pls4d/transport/environment.hpp"
@@ -77,7 +78,7 @@ class PublicOutputChainTest : public ::testing::Test {
 
   // node check_mcap.js --labels all, parsed.
   nlohmann::json decodeRecording(const fs::path& mcap) {
-    const std::string cmd = "node " + std::string(PLS4D_SOURCE_DIR) + "/tests/node/check_mcap.js " + mcap.string() +
+    const std::string cmd = testing::nodeExecutable() + " " + testing::nodeToolsDir() + "/check_mcap.js " + mcap.string() +
                             " --labels all > " + mcap.string() + ".json 2> " + mcap.string() + ".err";
     EXPECT_EQ(run(cmd), 0) << "node check_mcap.js failed (scripts/setup installs tests/node): "
                            << readFile(mcap.string() + ".err");
@@ -107,6 +108,7 @@ class PublicOutputChainTest : public ::testing::Test {
 };
 
 TEST_F(PublicOutputChainTest, RecordingsOfRunAndLaunchDecodeAsRos2WithThePredictedLabels) {
+  PLS4D_REQUIRE_NODE_TOOLS();
   ASSERT_EQ(runner(tmp_.path() / "run", "--record " + (tmp_.path() / "run.mcap").string()), 0)
       << readFile(tmp_.path() / "run.log");
   ASSERT_EQ(launch(tmp_.path() / "svc", 72, "--record " + (tmp_.path() / "svc.mcap").string()), 0)
