@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "pls4d/interop/labelled_points_recorder.hpp"
@@ -58,7 +59,7 @@ PublicOutputSink::PublicOutputSink(const PublicOutputArgs& args, const LabelConf
 PublicOutputSink::~PublicOutputSink() = default;
 
 void PublicOutputSink::add(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels) {
-  const interop::PublicScan out = impl_->builder.build(scan, labels);
+  const interop::PublicScan out = impl_->builder.build(scan, labels, std::llround(scan.stamp * 1e9));
   if (impl_->writers) {
     impl_->writers->points.write(out.points);
     impl_->writers->instances.write(out.instances);

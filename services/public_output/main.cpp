@@ -53,25 +53,35 @@ int main(int argc, char** argv) {
     auto& scans = node.reader<transport::LabelledScan>("labelled_scan");
     auto& points = node.writer<transport::PointCloud2>("labelled_points");
     auto& instances = node.writer<transport::InstanceArray>("instances");
-    public_output::FrameJoin<alignment::AlignedScan, std::vector<std::uint32_t>> join(
-        static_cast<std::size_t>(options.join_buffer_frames));
+    // The scan keeps its exact stamp (ns) beside it: AlignedScan's is a double.
+    using Scan = std::pair<alignment::AlignedScan, std::int64_t>;
+    public_output::FrameJoin<Scan, std::vector<std::uint32_t>> join(static_cast<std::size_t>(options.join_buffer_frames));
     service::SampleGuard guard("public_output");
     std::size_t published = 0;
+    bool recording_failed = false;
     spdlog::info("ready: sensor {}, publishing {} and {}{}", common.sensor_id, points.topicName(),
                  instances.topicName(), record_file.empty() ? "" : ", recording to " + record_file);
 
     const auto publish = [&](const auto& pair) {
-      const interop::PublicScan out = builder.build(pair.first, pair.second);
+      const interop::PublicScan out = builder.build(pair.first.first, pair.second, pair.first.second);
       points.write(out.points);
       instances.write(out.instances);
-      if (recorder) recorder->record(out.points, out.instances, out.points.header.stamp.toNanoseconds());
       ++published;
+      if (!recorder) return;
+      try {
+        recorder->record(out.points, out.instances, out.points.header.stamp.toNanoseconds());
+      } catch (const Error& e) {  // e.g. a full disk: the topics go on, the recording stops
+        spdlog::error("recording stopped at frame {} of sequence {}: {}", pair.key.second, pair.key.first, e.what());
+        recorder.reset();
+        recording_failed = true;
+      }
     };
     const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& msg : aligned.take(4)) {
         guard.run(aligned.topicName(), msg.header.sequence, msg.header.frame, [&] {
           const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
-          if (auto pair = join.addFirst(key, service::toAlignedScan(msg))) publish(*pair);
+          if (auto pair = join.addFirst(key, Scan{service::toAlignedScan(msg), msg.header.sensor_stamp_ns}))
+            publish(*pair);
         });
       }
       for (auto& msg : scans.take(4)) {
@@ -87,7 +97,8 @@ int main(int argc, char** argv) {
     });
     if (recorder) recorder->close();
     spdlog::info("published {} scans", published);
-    return rc;
+    if (recording_failed) spdlog::error("the recording {} is incomplete (left as {}.partial)", record_file, record_file);
+    return recording_failed && rc == 0 ? 2 : rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());
     return 2;

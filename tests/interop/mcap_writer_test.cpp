@@ -72,7 +72,8 @@ TEST(McapWriterTest, HasHeaderChunkIndexesSummaryAndFooterInOrder) {
     const auto b = w.addChannel(s, "/b", "cdr");
     w.write(a, 0, 10, 10, std::vector<std::uint8_t>{0, 1, 0, 0, 1});
     w.write(b, 0, 20, 20, std::vector<std::uint8_t>{0, 1, 0, 0, 2});
-  }  // the destructor closes
+    w.close();
+  }
   const std::string file = readAll(path);
   // Header, Chunk, 2 Message Index, Data End, 1 Schema, 2 Channel, Statistics, Chunk Index,
   // 4 Summary Offset, Footer.
@@ -152,6 +153,18 @@ TEST(McapWriterTest, AFullDiskIsAnIoErrorAndLeavesNoCompleteFile) {
     EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(McapWriterTest, AWriterDestroyedWithoutCloseLeavesOnlyThePartialFile) {
+  testing::TempDir dir;
+  const auto path = dir.path() / "rec.mcap";
+  {
+    McapWriter w(path);
+    const auto s = w.addSchema("pkg/msg/T", "ros2msg", "uint8 x\n");
+    w.write(w.addChannel(s, "/a", "cdr"), 0, 10, 10, std::vector<std::uint8_t>{0, 1, 0, 0, 1});
+  }  // as when an exception unwinds a run: the recording may be incomplete
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "rec.mcap.partial"));
 }
 
 }  // namespace

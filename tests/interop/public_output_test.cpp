@@ -136,6 +136,16 @@ TEST(InstanceVelocitiesTest, ANewSequenceOrALongGapStartsWithoutVelocity) {
   EXPECT_FALSE(b[0].has_velocity);
   v.update(c, "01", 5, Pose::Identity());  // unseen for 4 frames > 2
   EXPECT_FALSE(c[0].has_velocity);
+  auto d = oneInstanceAt(4, 0), e = oneInstanceAt(5, 0);
+  v.update(d, "01", 6, Pose::Identity());
+  EXPECT_TRUE(d[0].has_velocity);
+  v.update(e, "01", 7, Pose::Identity());
+  auto again = oneInstanceAt(1, 0);
+  v.update(again, "01", 0, Pose::Identity());  // the sequence replayed from its start
+  auto next = oneInstanceAt(9, 0);
+  v.update(next, "01", 1, Pose::Identity());  // compared with frame 0 of this pass, not frame 7
+  ASSERT_TRUE(next[0].has_velocity);
+  EXPECT_NEAR(next[0].velocity[0], 80.0f, 1e-3);
 }
 
 TEST(PublicOutputOptionsTest, ShippedFileLoadsAndBadValuesNameTheirField) {

@@ -229,6 +229,7 @@ TEST(RecordingNodeTest, ManyChunksAreIndexed) {
       const std::int64_t t = kT0 + f * kPeriod;
       recorder.record(makeLabelledPointCloud(scan.points, scan.labels, config, t, "velodyne"), makeInstances(f, t), t);
     }
+    recorder.close();
   }
   const json s = runChecker(node, "check_mcap.js", path, dir.path());
   ASSERT_FALSE(s.is_null());
@@ -261,6 +262,7 @@ TEST(RecordingNodeTest, TheCheckerRejectsATruncatedRecording) {
     const Scan scan = makeScan(20, 0);
     recorder.record(makeLabelledPointCloud(scan.points, scan.labels, config, kT0, "velodyne"), makeInstances(0, kT0),
                     kT0);
+    recorder.close();
   }
   const auto size = std::filesystem::file_size(path);
   std::filesystem::resize_file(path, size - 20);  // footer and closing magic cut off

@@ -82,8 +82,11 @@ LabelledScan convert(const Cloud2& msg, const std::string& topic) {
   const auto label = *fieldOffset(msg, topic, "label", {kUint32}, true);
   const auto rgb = fieldOffset(msg, topic, "rgb", {kFloat32, kUint32}, false);  // packed 0x00RRGGBB either way
   const std::uint64_t points = static_cast<std::uint64_t>(msg.width_) * msg.height_;
+  // Checked by division: width*height*point_step of a hostile sample can wrap past 2^64.
+  const bool fits = msg.point_step_ != 0 && points <= msg.data_._length / msg.point_step_ &&
+                    points * msg.point_step_ == msg.data_._length;
   const std::uint64_t expected = points * msg.point_step_;
-  if (msg.data_._length != expected)
+  if (!fits)
     throw Rejected{topic + ": field 'data' has " + std::to_string(msg.data_._length) +
                    " bytes but width*height*point_step = " + std::to_string(msg.width_) + "*" +
                    std::to_string(msg.height_) + "*" + std::to_string(msg.point_step_) + " = " +

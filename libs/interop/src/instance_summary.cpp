@@ -59,10 +59,13 @@ std::vector<Instance> summariseInstances(const PointCloud& sensor_points, const 
 
 void InstanceVelocities::update(std::vector<Instance>& instances, const SequenceId& sequence, FrameIndex frame,
                                 const Pose& sensor_to_world) {
-  if (sequence != sequence_) {
+  // A new sequence, or the same one replayed from an earlier frame: no motion to compare with.
+  if (sequence != sequence_ || (has_frame_ && frame < last_frame_)) {
     tracks_.clear();
     sequence_ = sequence;
   }
+  has_frame_ = true;
+  last_frame_ = frame;
   const Eigen::Matrix3d world_to_sensor = sensor_to_world.rotation().transpose();
   for (Instance& inst : instances) {
     const Eigen::Vector3d local(inst.centroid[0], inst.centroid[1], inst.centroid[2]);

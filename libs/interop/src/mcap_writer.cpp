@@ -104,11 +104,12 @@ McapWriter::McapWriter(std::filesystem::path path, Options options)
 }
 
 McapWriter::~McapWriter() {
-  try {
-    close();
-  } catch (const std::exception& e) {
-    spdlog::error("MCAP recording not completed: {}", e.what());
-  }
+  // Only close() completes a recording: a writer destroyed without it (an exception unwinding
+  // the run) leaves `<path>.partial`, never a truncated file under the final name.
+  if (file_ == nullptr) return;
+  std::fclose(file_);
+  file_ = nullptr;
+  spdlog::warn("MCAP recording {} not closed: left as {}", path_.string(), partial_path_.string());
 }
 
 void McapWriter::requireOpen(const char* operation) const {

@@ -1,7 +1,5 @@
 #include "pls4d/interop/public_output.hpp"
 
-#include <cmath>
-
 #include "pls4d/interop/labelled_points.hpp"
 
 namespace pls4d::interop {
@@ -24,9 +22,9 @@ PointCloud sensorPoints(const alignment::AlignedScan& scan) {
 PublicOutputBuilder::PublicOutputBuilder(const LabelConfig& labels, const PublicOutputOptions& options)
     : labels_(labels), options_(options), velocities_(options.velocity_max_gap_frames, options.scan_period_s) {}
 
-PublicScan PublicOutputBuilder::build(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels) {
+PublicScan PublicOutputBuilder::build(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels,
+                                      std::int64_t stamp_ns) {
   const PointCloud local = sensorPoints(scan);
-  const auto stamp_ns = static_cast<std::int64_t>(std::llround(scan.stamp * 1e9));
   PublicScan out;
   out.points = makeLabelledPointCloud(local, labels, labels_, stamp_ns, options_.frame_id);
   out.instances.header = out.points.header;

@@ -34,6 +34,7 @@ Rgb Image::at(int x, int y) const {
 void Image::fillRect(const Rect& r, Rgb c) {
   const int x0 = std::max(r.x, 0), x1 = std::min(r.x + r.width, width_);
   const int y0 = std::max(r.y, 0), y1 = std::min(r.y + r.height, height_);
+  if (x0 >= x1 || y0 >= y1) return;  // wholly outside: offset(x0, y) would point past the image
   for (int y = y0; y < y1; ++y) {
     auto* p = &rgb_[offset(x0, y)];
     for (int x = x0; x < x1; ++x, p += 3) p[0] = c.r, p[1] = c.g, p[2] = c.b;

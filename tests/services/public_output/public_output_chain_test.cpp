@@ -25,6 +25,7 @@
 #include "pls4d/testing/test_paths.hpp"
 #include "pls4d/transport/environment.hpp"
 #include "pls4d/transport/participant.hpp"
+#include "pls4d/transport/qos.hpp"
 #include "pls4d/transport/reader.hpp"
 #include "pls4d/transport/topic.hpp"
 #include "pls4d/transport/waitset.hpp"
@@ -216,6 +217,10 @@ TEST_F(PublicOutputChainTest, LiveSubscriberGetsEveryScanFromRunPublishAndFromLa
 }
 
 TEST_F(PublicOutputChainTest, ASubscriberThatNeverReadsChangesNothing) {
+  // What makes it so: the shipped public profile never waits for a subscriber.
+  const auto qos = transport::loadTransportConfig((config_ / "qos.yaml").string()).topicProfile("labelled_points");
+  ASSERT_EQ(qos.reliability, transport::Reliability::kBestEffort);
+  ASSERT_EQ(qos.history, transport::History::kKeepLast);
   ASSERT_EQ(launch(tmp_.path() / "alone", 75, ""), 0) << readFile(tmp_.path() / "alone.log");
   {
     Subscriber stuck(76, false, false);  // matches the best-effort writer, never takes a sample

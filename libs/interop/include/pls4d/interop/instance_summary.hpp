@@ -21,7 +21,7 @@ std::vector<Instance> summariseInstances(const PointCloud& sensor_points, const 
 // sequence: v = (c_f - c_prev) / ((f - prev) * scan_period_s), in the current sensor's axes.
 // Time comes from frame numbers, not stamps: a replay stamps scans with the time it sends them,
 // which at any rate but the sensor's would scale every velocity. A track unseen for more than
-// max_gap_frames frames, or a new sequence, starts again without one.
+// max_gap_frames frames, a new sequence or a replay from an earlier frame starts without one.
 class InstanceVelocities {
  public:
   InstanceVelocities(int max_gap_frames, double scan_period_s)
@@ -38,6 +38,8 @@ class InstanceVelocities {
   int max_gap_frames_;
   double scan_period_s_;
   SequenceId sequence_;
+  bool has_frame_ = false;
+  FrameIndex last_frame_ = 0;
   std::map<std::uint32_t, Seen> tracks_;
 };
 

@@ -19,7 +19,8 @@ extern const char* const kDefaultOfferedQos;
 
 class LabelledPointsRecorder {
  public:
-  // Opens `<path>.partial`; close() (or the destructor) renames it to `path`. Throws pls4d::Error.
+  // Opens `<path>.partial`; close() renames it to `path` (without close() it stays .partial).
+  // Throws pls4d::Error.
   explicit LabelledPointsRecorder(const std::filesystem::path& path, McapWriter::Options options = {},
                                   const std::string& offered_qos = kDefaultOfferedQos);
 

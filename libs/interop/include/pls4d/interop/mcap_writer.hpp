@@ -27,7 +27,7 @@ class McapWriter {
   // Opens `<path>.partial` (creating the folder). Throws pls4d::Error (kIo) naming the file.
   explicit McapWriter(std::filesystem::path path);
   McapWriter(std::filesystem::path path, Options options);
-  // Calls close(); an error there is logged, not thrown.
+  // Without close() the recording stays `<path>.partial` (logged): it may be incomplete.
   ~McapWriter();
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;

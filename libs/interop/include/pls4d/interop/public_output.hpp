@@ -26,9 +26,11 @@ PointCloud sensorPoints(const alignment::AlignedScan& scan);
 class PublicOutputBuilder {
  public:
   PublicOutputBuilder(const LabelConfig& labels, const PublicOutputOptions& options);
-  // labels: the scan's .label values (raw id | instance << 16), one per point of `scan`.
+  // labels: the scan's .label values (raw id | instance << 16), one per point of `scan`;
+  // stamp_ns: the scan's time as the pipeline carries it (exact, where scan.stamp is a double).
   // Scans of a sequence in frame order (velocities come from the previous scans).
-  PublicScan build(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels);
+  PublicScan build(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels,
+                   std::int64_t stamp_ns);
 
  private:
   const LabelConfig& labels_;
