@@ -26,7 +26,9 @@ profiles:
     durability: volatile
   # The public output for other software (ROS 2 nodes, rviz, Foxglove): the newest scan only,
   # never blocking. A slow, stuck or dead subscriber changes nothing in the pipeline. For a
-  # recorder that must not miss a scan: reliability: reliable, history: keep_all with limits.
+  # recorder that must not miss a scan: reliability: reliable, history: keep_all with limits;
+  # then a subscriber that stops reading stalls public_output and, through its lossless inputs,
+  # the pipeline (prefer public_output --record, which never waits for anyone).
   public:
     reliability: best_effort
     history: keep_last
