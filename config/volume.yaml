@@ -3,6 +3,11 @@
 alignment:
   # Largest |R^T R - I| entry and |det R - 1| accepted in a pose (poses.txt has 6 digits).
   rotation_tolerance: 1.0e-4
+  # Validity range of a point, metres from the sensor (HDL-64E: about 0.9 to 120 m). A point
+  # outside it, or not finite, is dropped and counted per scan (log, metrics): it takes no part
+  # in the volume, the network or the clustering, and is labelled 0 (unlabeled).
+  min_range: 0.9
+  max_range: 120.0
 
 volume:
   # Which past points join the current scan: thing | importance | decay | stride.

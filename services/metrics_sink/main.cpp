@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
               if (!current.empty() && msg.header.sequence != current) writeReport(current, 0);  // sequence ended
               current = msg.header.sequence;
               sequences.latency(current).add(msg.header, now);
+              sequences.countInvalid(current, msg.invalid_points);
               auto raw = service::toRawLabels(msg, labels);
               if (!out_root.empty()) kitti::writePrediction(out_root, current, msg.header.frame, raw);
               last_header = msg.header;

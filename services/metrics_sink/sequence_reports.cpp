@@ -21,6 +21,13 @@ SequenceReports::State& SequenceReports::state(const SequenceId& id) {
   return *s;
 }
 
+void SequenceReports::countInvalid(const SequenceId& id, std::size_t points) {
+  if (points == 0) return;
+  State& s = state(id);
+  s.invalid_points += points;
+  ++s.scans_with_invalid;
+}
+
 std::string SequenceReports::write(const SequenceId& id, const std::vector<FrameIndex>& lost, std::size_t tail_lost) {
   State& s = state(id);
   const auto summary = s.scorer.summary();
@@ -29,9 +36,14 @@ std::string SequenceReports::write(const SequenceId& id, const std::vector<Frame
                       {"timing", s.latency.toJson()},
                       {"complete", lost.empty() && tail_lost == 0},
                       {"lost_frames", lost},
-                      {"lost_after_last", tail_lost}};
+                      {"lost_after_last", tail_lost},
+                      {"invalid_points", {{"points", s.invalid_points}, {"scans", s.scans_with_invalid}}}};
   if (summary.frames > 0) j["metrics"] = metrics::toJson(summary);
   std::string text = (summary.frames > 0 ? metrics::formatText(summary) : std::string()) + s.latency.formatTable();
+  if (s.invalid_points > 0) {
+    text += "points outside the validity range (dropped, label 0): " + std::to_string(s.invalid_points) + " in " +
+            std::to_string(s.scans_with_invalid) + " scan(s)\n";
+  }
   if (!lost.empty()) {
     std::string frames;
     for (FrameIndex f : lost) frames += (frames.empty() ? "" : ", ") + std::to_string(f);

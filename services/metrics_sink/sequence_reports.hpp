@@ -19,6 +19,8 @@ class SequenceReports {
 
   metrics::SequenceScorer& scorer(const SequenceId& id) { return state(id).scorer; }
   StageLatency& latency(const SequenceId& id) { return state(id).latency; }
+  // Points of a scan dropped by the validity range (reported per sequence).
+  void countInvalid(const SequenceId& id, std::size_t points);
   // Writes the report files (pls4d::Error kIo naming the file when it cannot) and returns the
   // text, for the console. `lost`: the sequence's frames given up as lost or not scored,
   // `tail_lost`: frames after its last one that never came; with either, the report says it
@@ -29,6 +31,7 @@ class SequenceReports {
   struct State {
     metrics::SequenceScorer scorer;
     StageLatency latency;
+    std::size_t invalid_points = 0, scans_with_invalid = 0;
   };
   State& state(const SequenceId& id);
 

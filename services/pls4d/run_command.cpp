@@ -75,7 +75,7 @@ int runPipeline(const RunArgs& args) {
   metrics::Evaluator evaluator(chain.labels(), metrics::loadMetricsOptions(args.metrics_config));
   bool have_ground_truth = true;
   std::vector<double> total_ms, inference_ms;
-  std::size_t frames_done = 0;
+  std::size_t frames_done = 0, invalid_points = 0, scans_with_invalid = 0;
   const auto t_start = std::chrono::steady_clock::now();
   auto last_log = t_start;
 
@@ -89,6 +89,8 @@ int runPipeline(const RunArgs& args) {
       kitti::writePrediction(args.out, id, frame.id.frame, scan.labels);
       if (output) output->add(aligned, scan.labels);
       if (seq.hasLabels()) evaluator.addFrame(id, frame.labels, scan.labels, seq.labelPath(i).string(), "prediction");
+      invalid_points += scan.invalid_points;
+      scans_with_invalid += scan.invalid_points > 0 ? 1 : 0;
       total_ms.push_back(scan.timings.totalMs());
       inference_ms.push_back(scan.timings.inference_ms);
       ++frames_done;
@@ -106,6 +108,10 @@ int runPipeline(const RunArgs& args) {
   spdlog::info("run: {} frames in {:.1f} s, median {:.0f} ms per scan (network {:.0f} ms); predictions in {}",
                frames_done, seconds, median(total_ms), median(inference_ms),
                (std::filesystem::path(args.out) / "sequences").string());
+  if (invalid_points > 0) {
+    spdlog::warn("run: {} points in {} scan(s) outside the validity range (volume.yaml alignment: min_range, "
+                 "max_range): dropped, labelled 0", invalid_points, scans_with_invalid);
+  }
 
   if (have_ground_truth && frames_done > 0) {
     const auto summary = evaluator.summary();
@@ -116,6 +122,7 @@ int runPipeline(const RunArgs& args) {
                 {"median_ms_per_scan", median(total_ms)},
                 {"median_network_ms", median(inference_ms)},
                 {"backend", pipeline::toString(options.backend)},
+                {"invalid_points", {{"points", invalid_points}, {"scans", scans_with_invalid}}},
                 {"predictions", (std::filesystem::path(args.out) / "sequences").string()}};
     const auto base = std::filesystem::path(args.out) / "metrics";
     metrics::writeReportFiles(base, j, metrics::formatText(summary));

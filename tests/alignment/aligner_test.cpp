@@ -1,5 +1,6 @@
 #include "pls4d/alignment/aligner.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -59,7 +60,9 @@ TEST(AlignerTest, StaticPointsSeenFromTwoPosesCoincide) {
 
 TEST(AlignerTest, OutputIsRelativeToTheFirstPoseOfTheSequence) {
   const Pose first = makePose(0.3, 0.0, {1000, -500, 20});
-  Aligner aligner;
+  AlignmentOptions at_the_sensor;  // the point at the sensor itself is what this test looks at
+  at_the_sensor.min_range = 0.0;
+  Aligner aligner(at_the_sensor);
   PointCloud origin_point;
   origin_point.push_back(0, 0, 0, 1.0f);
   const auto s = aligner.align({"00", 0}, origin_point, first, 0.0);
@@ -138,6 +141,34 @@ TEST(AlignerTest, MissingPoseThrows) {
   const PoseTable table(std::vector<Pose>(2, Pose::Identity()), "poses.txt", 1e-4);
   EXPECT_THROW(aligner.align({"07", 5}, PointCloud(), table, 0.0), Error);
   EXPECT_NO_THROW(aligner.align({"07", 1}, PointCloud(), table, 0.0));
+}
+
+// Points outside the validity range get no position (NaN) and are counted; the others are
+// moved as before, so no absurd coordinate is ever transformed or cast.
+TEST(AlignerTest, PointsOutsideTheValidityRangeAreDroppedAndCounted) {
+  AlignmentOptions options;
+  options.min_range = 0.9;
+  options.max_range = 120.0;
+  Aligner aligner(options);
+  PointCloud cloud;
+  cloud.push_back(10.0f, 0.0f, -1.0f, 0.3f);   // valid
+  cloud.push_back(1e30f, 0.0f, 0.0f, 0.3f);    // absurd
+  cloud.push_back(1e10f, 2.0f, 0.0f, 0.3f);    // absurd
+  cloud.push_back(0.0f, 500.0f, 0.0f, 0.3f);   // beyond the sensor's range
+  cloud.push_back(0.0f, 0.0f, 0.0f, 0.3f);     // a zeroed point
+  cloud.push_back(0.0f, 119.0f, 10.0f, 0.3f);  // just inside
+  const Pose pose = makePose(0.3, 0.0, {100.0, 50.0, 2.0});
+  const AlignedScan a = aligner.align({"07", 0}, cloud, pose, 0.0);
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_EQ(a.invalid_points, 4u);
+  const std::vector<bool> expected = {true, false, false, false, false, true};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.valid(i), expected[i]) << "point " << i;
+    if (!expected[i]) EXPECT_TRUE(std::isnan(a.sensor_z[i])) << i;
+  }
+  const Eigen::Vector3d w = pose * Eigen::Vector3d(10.0, 0.0, -1.0) - aligner.origin();
+  EXPECT_NEAR((a.world_points.xyz(0).cast<double>() - w).norm(), 0.0, 1e-4);
+  EXPECT_FLOAT_EQ(a.sensor_z[5], 10.0f);
 }
 
 }  // namespace

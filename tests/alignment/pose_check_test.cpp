@@ -97,6 +97,8 @@ TEST(AlignmentOptionsTest, LoadsShippedConfig) {
   EXPECT_GT(options.rotation_tolerance, 0.0);
   EXPECT_LT(options.rotation_tolerance, 1e-2);
   EXPECT_DOUBLE_EQ(options.rotation_tolerance, AlignmentOptions{}.rotation_tolerance);  // no drift
+  EXPECT_DOUBLE_EQ(options.min_range, AlignmentOptions{}.min_range);
+  EXPECT_DOUBLE_EQ(options.max_range, AlignmentOptions{}.max_range);
 }
 
 TEST(AlignmentOptionsTest, RejectsMissingFileSectionAndBadValue) {
@@ -119,6 +121,12 @@ TEST(AlignmentOptionsTest, RejectsMissingFileSectionAndBadValue) {
   EXPECT_EQ(code(write("alignment: {rotation_tolerance: abc}\n")), ErrorCode::kConfig);
   EXPECT_EQ(code(write("alignment: {rotation_tolerance: -1}\n")), ErrorCode::kConfig);
   EXPECT_EQ(code(write("alignment: [\n")), ErrorCode::kConfig);
+  const std::string range = "rotation_tolerance: 1.0e-4, ";
+  EXPECT_EQ(code(write("alignment: {" + range + "max_range: 120}\n")), ErrorCode::kConfig);  // min_range missing
+  EXPECT_EQ(code(write("alignment: {" + range + "min_range: 5, max_range: 5}\n")), ErrorCode::kConfig);
+  EXPECT_EQ(code(write("alignment: {" + range + "min_range: -1, max_range: 5}\n")), ErrorCode::kConfig);
+  EXPECT_EQ(code(write("alignment: {" + range + "min_range: 0, max_range: 1e9}\n")), ErrorCode::kConfig);
+  EXPECT_NO_THROW(loadAlignmentOptions(write("alignment: {" + range + "min_range: 0, max_range: 200}\n")));
 }
 
 }  // namespace

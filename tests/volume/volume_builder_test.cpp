@@ -30,7 +30,8 @@ struct Drive {
       ScanPredictions p;
       std::vector<std::uint32_t> l;
       for (std::size_t i = 0; i < n; ++i) {
-        const float r = 70.0f * std::sqrt(u(rng)), a = 6.2831853f * u(rng);
+        // From 1 m: nearer points would be outside the validity range of the Aligner.
+        const float r = 1.0f + 69.0f * std::sqrt(u(rng)), a = 6.2831853f * u(rng);
         cloud.push_back(r * std::cos(a), r * std::sin(a), -1.7f + 3.0f * u(rng), u(rng));
         const bool thing = i % 4 == 0;
         p.learning_class.push_back(thing ? 1 : 9);
@@ -233,6 +234,27 @@ TEST(VolumeBuilderTest, EveryVolumePointMapsBackToItsRawPoint) {
   }
 }
 
+// Invalid points (no position: outside the validity range) join no volume, neither from the
+// current scan nor as past candidates; the current scan's raw size is kept for its labels.
+TEST(VolumeBuilderTest, InvalidPointsJoinNoVolume) {
+  Drive d(3, 2000, 7);
+  for (auto& s : d.scans) {
+    for (std::size_t i = 0; i < s.size(); i += 3) {
+      float* p = s.world_points.data() + i * PointCloud::kStride;
+      p[0] = p[1] = p[2] = std::numeric_limits<float>::quiet_NaN();
+      ++s.invalid_points;
+    }
+  }
+  const VolumeBuilder builder(options(Strategy::kImportance, 3));
+  const Volume v = builder.build(d.window(2, 3));
+  EXPECT_EQ(v.currentScanSize(), d.scans[2].size());
+  EXPECT_EQ(v.currentSize(), d.scans[2].size() - d.scans[2].invalid_points);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(v.xyz[3 * k]) && std::isfinite(v.z_sensor[k])) << "volume point " << k;
+    ASSERT_NE(v.source_index[k] % 3, 0u) << "volume point " << k << " is an invalid raw point";
+  }
+}
+
 TEST(VolumeBuilderTest, IsDeterministicForASeed) {
   const Drive d(4, 8000, 9);
   VolumeOptions o = options(Strategy::kImportance, 4);
@@ -291,7 +313,7 @@ TEST(VolumeBuilderTest, SkippedStrideScansTakeLabelsFromTheNearestVolumePoints) 
   PointCloud world;
   std::vector<std::uint32_t> truth;
   for (int i = 0; i < 3000; ++i) {
-    world.push_back(u(rng), u(rng), 0.1f * u(rng), 0);
+    world.push_back(25.0f + u(rng), u(rng), 0.1f * u(rng), 0);  // all inside the validity range
     truth.push_back(static_cast<std::uint32_t>(i % 5));
   }
   alignment::Aligner aligner;

@@ -1,5 +1,7 @@
 #include "pls4d/alignment/aligner.hpp"
 
+#include <limits>
+
 #include <spdlog/spdlog.h>
 
 #include "pls4d/alignment/pose_check.hpp"
@@ -52,8 +54,19 @@ AlignedScan Aligner::align(const FrameId& id, const PointCloud& sensor_points, c
   out.sensor_z.resize(n);
   const float* in = sensor_points.data();
   float* dst = out.world_points.data();
+  const double min2 = options_.min_range * options_.min_range, max2 = options_.max_range * options_.max_range;
+  constexpr float kNoPosition = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = in + i * PointCloud::kStride;
+    const double r2 = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
+    if (!(r2 >= min2 && r2 <= max2)) {  // also false for NaN: nothing outside is ever transformed
+      float* q = dst + i * PointCloud::kStride;
+      q[0] = q[1] = q[2] = kNoPosition;
+      q[3] = p[3];
+      out.sensor_z[i] = kNoPosition;
+      ++out.invalid_points;
+      continue;
+    }
     const Eigen::Vector3d w = r * Eigen::Vector3d(p[0], p[1], p[2]) + t;
     float* q = dst + i * PointCloud::kStride;
     q[0] = static_cast<float>(w.x());
@@ -63,6 +76,10 @@ AlignedScan Aligner::align(const FrameId& id, const PointCloud& sensor_points, c
     out.sensor_z[i] = p[2];
   }
   if (sensor_points.hasTime()) out.world_points.time() = sensor_points.time();
+  if (out.invalid_points > 0) {
+    spdlog::warn("{}: {} of {} points outside the validity range [{}, {}] m from the sensor: dropped (label 0)",
+                 frameWhere(id), out.invalid_points, n, options_.min_range, options_.max_range);
+  }
   return out;
 }
 

@@ -12,6 +12,12 @@ AlignmentOptions loadAlignmentOptions(const std::string& path) {
   if (!(options.rotation_tolerance > 0.0 && options.rotation_tolerance < 0.1)) {
     throw Error(ErrorCode::kConfig, s.where("rotation_tolerance"), "must be in (0, 0.1)");
   }
+  options.min_range = s.get<double>("min_range");
+  options.max_range = s.get<double>("max_range");
+  if (!(options.min_range >= 0.0)) throw Error(ErrorCode::kConfig, s.where("min_range"), "must be >= 0");
+  if (!(options.max_range > options.min_range && options.max_range <= 1000.0)) {
+    throw Error(ErrorCode::kConfig, s.where("max_range"), "must be in (min_range, 1000] m");
+  }
   s.rejectUnknown();
   return options;
 }

@@ -27,6 +27,7 @@ PublicScan PublicOutputBuilder::build(const alignment::AlignedScan& scan, const 
   const PointCloud local = sensorPoints(scan);
   PublicScan out;
   out.points = makeLabelledPointCloud(local, labels, labels_, stamp_ns, options_.frame_id);
+  out.points.is_dense = scan.invalid_points == 0;  // ROS: NaN coordinates mark invalid points
   out.instances.header = out.points.header;
   out.instances.sequence_id = scan.id.sequence;
   out.instances.frame = scan.id.frame;

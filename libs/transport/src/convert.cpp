@@ -129,6 +129,7 @@ void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
   borrow(out.source_index, m.source_index, "source_index");
   out.feature_dim = m.feature_dim;
   borrow(out.features, m.features, "features");
+  out.current_scan_size = m.current_scan_size;
 }
 
 void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& where) {
@@ -144,6 +145,7 @@ void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& whe
   out.source_index = copyOut<std::uint32_t>(in.source_index);
   out.feature_dim = in.feature_dim;
   out.features = copyOut<float>(in.features);
+  out.current_scan_size = in.current_scan_size;
 }
 
 void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratch) {
@@ -158,6 +160,7 @@ void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratc
   borrow(out.embedding, m.embedding, "embedding");
   out.variance_dim = m.variance_dim;
   borrow(out.variance, m.variance, "variance");
+  out.current_scan_size = m.current_scan_size;
 }
 
 void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::string& where) {
@@ -181,6 +184,7 @@ void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::s
   out.embedding = copyOut<float>(in.embedding);
   out.variance_dim = in.variance_dim;
   out.variance = copyOut<float>(in.variance);
+  out.current_scan_size = in.current_scan_size;
 }
 
 void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch) {
@@ -189,6 +193,7 @@ void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch)
   borrow(out.instance_id, m.instance_id, "instance_id");
   borrow(out.objectness, m.objectness, "objectness");
   borrow(out.confidence, m.confidence, "confidence");
+  out.invalid_points = m.invalid_points;
 }
 
 void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::string& where) {
@@ -201,6 +206,7 @@ void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::str
   out.instance_id = copyOut<std::uint32_t>(in.instance_id);
   out.objectness = copyOut<float>(in.objectness);
   out.confidence = copyOut<float>(in.confidence);
+  out.invalid_points = in.invalid_points;
 }
 
 void toIdl(const MetricsReport& m, pls4d_msg_MetricsReport& out, Scratch& scratch) {

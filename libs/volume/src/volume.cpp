@@ -22,8 +22,12 @@ GridResult subsampleVolume(const Volume& volume, float voxel_size) {
 
 std::vector<std::uint32_t> labelsForScan(const Volume& volume, const std::vector<std::uint32_t>& volume_labels,
                                          const alignment::AlignedScan& scan) {
-  return transferLabelsNearest(volume.xyz.data(), volume.size(), 3, volume_labels, scan.world_points.data(),
-                               scan.size(), PointCloud::kStride);
+  std::vector<std::uint32_t> labels = transferLabelsNearest(volume.xyz.data(), volume.size(), 3, volume_labels,
+                                                            scan.world_points.data(), scan.size(), PointCloud::kStride);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.valid(i)) labels[i] = 0;  // no position, no neighbour: unlabeled
+  }
+  return labels;
 }
 
 }  // namespace pls4d::volume

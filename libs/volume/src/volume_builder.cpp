@@ -133,7 +133,7 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
     for (std::size_t i = 0; i < s.size(); ++i) {
       const float* p = s.world_points.data() + i * PointCloud::kStride;
       const double dx = p[0] - centre.x(), dy = p[1] - centre.y(), dz = p[2] - centre.z();
-      if (dx * dx + dy * dy + dz * dz > r2) continue;
+      if (!(dx * dx + dy * dy + dz * dz <= r2)) continue;  // also drops invalid (NaN) points
       c.push_back(static_cast<std::uint32_t>(i));
       things += isThing(cls[i]) ? 1 : 0;
     }
@@ -199,7 +199,10 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
 
   v.scan_begin.push_back(0);
   v.frames.push_back(cur.id.frame);
-  for (std::uint32_t i = 0; i < cur.size(); ++i) append(window[0], 0, i);
+  v.current_scan_size = cur.size();
+  for (std::uint32_t i = 0; i < cur.size(); ++i) {
+    if (cur.valid(i)) append(window[0], 0, i);
+  }
   v.scan_begin.push_back(v.size());
   for (std::size_t o = 1; o <= m; ++o) {
     v.frames.push_back(window[o].scan->id.frame);

@@ -2,6 +2,6 @@
 if(TARGET pls4d AND TARGET pls4d-network AND TARGET ego_align AND TARGET scan_ingest)
   pls4d_add_test(bad_input_cli_test LABEL integration
     SOURCES bad_input_cli_test.cpp
-    LIBS pls4d::core)
+    LIBS pls4d::core nlohmann_json::nlohmann_json)
   add_dependencies(bad_input_cli_test pls4d pls4d-network ego_align scan_ingest)
 endif()

@@ -3,13 +3,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdlib>
+#include <iterator>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "pls4d/testing/process.hpp"
 #include "pls4d/testing/test_paths.hpp"
@@ -81,6 +85,50 @@ TEST_F(BadInputCliTest, ARerunIntoAnEarlierOutNeedsOverwrite) {
   EXPECT_NE(refused.out.find("--overwrite"), std::string::npos) << refused.out;
   const auto again = runner("--max-frames 1 --overwrite");
   EXPECT_EQ(again.rc, 0) << again.out;
+}
+
+// Absurd coordinates pass the reader (they are finite) but not the validity range: with the
+// network, the run that holds them labels every other point exactly as the run in which the
+// same points were zeroed (also outside the range), gives them 0 and counts them.
+std::vector<std::uint32_t> readLabels(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<std::uint32_t> v((fs::file_size(file)) / 4);
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * 4));
+  return v;
+}
+
+void setPoints(const fs::path& bin, const std::vector<std::array<float, 3>>& xyz) {
+  std::fstream f(bin, std::ios::binary | std::ios::in | std::ios::out);
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    f.seekp(static_cast<std::streamoff>(i * 16));
+    f.write(reinterpret_cast<const char*>(xyz[i].data()), 12);
+  }
+}
+
+TEST_F(BadInputCliTest, AbsurdPointsAreDroppedCountedAndChangeNoOtherLabel) {
+  const fs::path bin = sequence() / "velodyne" / "000001.bin";
+  setPoints(bin, {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}});
+  const auto plain = run(pls4d_ + " run --backend network --dataset " + data().string() + " --out " +
+                             (tmp_.path() / "zeroed").string(),
+                         tmp_.path() / "zeroed.log");
+  ASSERT_EQ(plain.rc, 0) << plain.out;
+  setPoints(bin, {{1e30f, 0, 0}, {1e10f, 2, 0}, {0, 600, 1}});
+  const auto absurd = run(pls4d_ + " run --backend network --dataset " + data().string() + " --out " +
+                              (tmp_.path() / "absurd").string(),
+                          tmp_.path() / "absurd.log");
+  ASSERT_EQ(absurd.rc, 0) << absurd.out;
+  EXPECT_NE(absurd.out.find("3 of "), std::string::npos) << absurd.out;  // the frame's log line
+  const auto a = readLabels(tmp_.path() / "absurd" / "sequences" / "00" / "predictions" / "000001.label");
+  const auto z = readLabels(tmp_.path() / "zeroed" / "sequences" / "00" / "predictions" / "000001.label");
+  ASSERT_EQ(a.size(), z.size());
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(a[i], 0u) << "point " << i;
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != z[i] ? 1 : 0;
+  EXPECT_EQ(differ, 0u) << "of " << a.size();
+  std::ifstream in(tmp_.path() / "absurd" / "metrics.json");
+  const auto metrics = nlohmann::json::parse(in);
+  EXPECT_EQ(metrics["run"]["invalid_points"]["points"], 3) << metrics.dump();
+  EXPECT_EQ(metrics["run"]["invalid_points"]["scans"], 1) << metrics.dump();
 }
 
 TEST_F(BadInputCliTest, NegativeMaxFramesIsRefused) {

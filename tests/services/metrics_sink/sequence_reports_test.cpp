@@ -35,6 +35,20 @@ TEST(SequenceReportsTest, WritesJsonAndTablesForTheSequence) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "r" / "sequence_07.txt"));
 }
 
+TEST(SequenceReportsTest, CountsPointsOutsideTheValidityRange) {
+  testing::TempDir dir;
+  SequenceReports reports(LabelConfig::loadDefault(), metrics::MetricsOptions{}, "lidar", (dir.path() / "r").string());
+  reports.countInvalid("07", 0);
+  reports.countInvalid("07", 3);
+  reports.countInvalid("07", 2);
+  const std::string text = reports.write("07");
+  EXPECT_NE(text.find("validity range (dropped, label 0): 5 in 2 scan(s)"), std::string::npos) << text;
+  std::ifstream in(dir.path() / "r" / "sequence_07.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["invalid_points"]["points"], 5);
+  EXPECT_EQ(j["invalid_points"]["scans"], 2);
+}
+
 TEST(SequenceReportsTest, AReportFolderThatCannotBeMadeIsAnErrorNotACrash) {
   testing::TempDir dir;
   std::ofstream(dir.path() / "file") << "x";

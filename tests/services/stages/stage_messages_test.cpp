@@ -100,6 +100,41 @@ TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
   EXPECT_EQ(fb.objectness, out.feedback.objectness);
 }
 
+// The current scan's raw size (invalid points included) crosses both volume messages, and the
+// count of invalid points the labelled scan; a size below the current points is refused.
+TEST(StageMessagesTest, TheCurrentScanSizeAndInvalidCountSurviveTheMessages) {
+  auto v = randomVolume(5);
+  v.current_scan_size = 200;  // 150 of its points were invalid
+  EXPECT_EQ(toVolume(toVolumeMessage(v, header())).currentScanSize(), 200u);
+  model::NetworkOutput out;
+  out.embedding_dim = 1;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out.semantic.push_back(1);
+    out.semantic_probability.push_back(1.f);
+    out.objectness.push_back(0.5f);
+    out.embedding.push_back(0.f);
+    out.variance.push_back(1.f);
+  }
+  EXPECT_EQ(toVolume(toOutputMessage(v, out, header())).currentScanSize(), 200u);
+  auto bad = toVolumeMessage(v, header());
+  bad.current_scan_size = 10;  // fewer than the 50 current points
+  try {
+    toVolume(bad);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kMismatch);
+    EXPECT_EQ(e.where(), "Volume4D.current_scan_size");
+  }
+  pipeline::TrackOutput labelled;
+  labelled.scan.labels.assign(4, 0);
+  labelled.scan.objectness.assign(4, 0.f);
+  labelled.scan.confidence.assign(4, 0.f);
+  labelled.feedback.learning_class.assign(4, 0);
+  labelled.feedback.objectness.assign(4, 0.f);
+  labelled.scan.invalid_points = 3;
+  EXPECT_EQ(toLabelledMessage(labelled, header()).invalid_points, 3u);
+}
+
 TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
   auto msg = toVolumeMessage(randomVolume(5), header());
   msg.source_index.pop_back();

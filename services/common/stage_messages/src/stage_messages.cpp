@@ -43,6 +43,15 @@ void splitXyzt(const std::vector<float>& xyzt, volume::Volume& v) {
   }
 }
 
+// A current scan smaller than its points in the volume cannot be (0 = the whole scan is there).
+std::size_t checkedScanSize(std::uint32_t size, const volume::Volume& v, const char* field) {
+  if (size != 0 && size < v.currentSize()) {
+    throw Error(ErrorCode::kMismatch, field,
+                std::to_string(size) + " is less than the " + std::to_string(v.currentSize()) + " current points");
+  }
+  return size;
+}
+
 std::vector<float> joinXyzt(const volume::Volume& v) {
   const std::size_t n = v.size();
   std::vector<float> xyzt(n * 4);
@@ -68,6 +77,7 @@ alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg) {
   s.pose_in_origin = msg.pose;
   s.pose_in_origin.translation() = msg.pose.translation() - msg.origin;  // as Aligner::align
   s.stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
+  for (std::size_t i = 0; i < s.size(); ++i) s.invalid_points += s.valid(i) ? 0 : 1;  // NaN marks them
   return s;
 }
 
@@ -80,6 +90,7 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
   m.source_index = volume.source_index;
   m.feature_dim = 1;
   m.features = volume.z_sensor;
+  m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
 }
 
@@ -97,6 +108,7 @@ volume::Volume toVolume(const transport::Volume4D& msg) {
   v.source_frame.assign(msg.source_frame.begin(), msg.source_frame.end());
   v.source_index = msg.source_index;
   rebuildWindow(v, msg.header.frame, msg.num_scans);
+  v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "Volume4D.current_scan_size");
   return v;
 }
 
@@ -116,6 +128,7 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
   m.embedding = out.embedding;
   m.variance_dim = n > 0 ? static_cast<std::uint32_t>(out.variance.size() / n) : 0;
   m.variance = out.variance;
+  m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
 }
 
@@ -131,6 +144,7 @@ volume::Volume toVolume(const transport::NetworkOutput& msg) {
   std::uint32_t scans = 1;
   for (float t : v.t) scans = std::max(scans, static_cast<std::uint32_t>(t) + 1);
   rebuildWindow(v, msg.header.frame, scans);
+  v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "NetworkOutput.current_scan_size");
   return v;
 }
 
@@ -159,6 +173,7 @@ transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, tran
   for (std::size_t i = 0; i < m; ++i) msg.instance_id[i] = instanceOf(out.scan.labels[i]);
   msg.objectness = out.scan.objectness;
   msg.confidence = out.scan.confidence;
+  msg.invalid_points = static_cast<std::uint32_t>(out.scan.invalid_points);
   return msg;
 }
 

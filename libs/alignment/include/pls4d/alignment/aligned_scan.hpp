@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,7 +16,8 @@ namespace pls4d::alignment {
 struct AlignedScan {
   FrameId id;
   // x, y, z in origin-relative world coordinates (axes of the world frame), remission kept;
-  // point i is raw point i of the scan (same order, same count).
+  // point i is raw point i of the scan (same order, same count). A point outside the validity
+  // range (AlignmentOptions) has NaN x, y, z: it has no position and takes part in nothing.
   PointCloud world_points;
   // z of each point in this scan's own sensor frame: the network's input feature is [1, z].
   std::vector<float> sensor_z;
@@ -23,8 +25,11 @@ struct AlignedScan {
   Pose pose_in_origin = Pose::Identity();     // sensor to origin-relative world
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // world position of the origin
   double stamp = 0.0;                         // seconds
+  std::size_t invalid_points = 0;             // points dropped by the validity range
 
   std::size_t size() const { return world_points.size(); }
+  // Whether point i has a position (is inside the validity range).
+  bool valid(std::size_t i) const { return !std::isnan(world_points.data()[i * PointCloud::kStride]); }
   // Sensor position in origin-relative coordinates (centre of the volume's radius filter).
   Eigen::Vector3d sensorPosition() const { return pose_in_origin.translation(); }
 };

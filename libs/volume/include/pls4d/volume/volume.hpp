@@ -9,8 +9,9 @@
 
 namespace pls4d::volume {
 
-// A 4D volume: all points of the current scan followed by the points sampled from the past
-// scans, in order of offset. Structure of arrays, one entry per volume point; every point maps
+// A 4D volume: all valid points of the current scan followed by the points sampled from the
+// past scans, in order of offset (points outside the validity range never join, see
+// alignment::AlignedScan::valid). Structure of arrays, one entry per volume point; every point maps
 // back to its raw point through (source_frame, source_index).
 struct Volume {
   SequenceId sequence;
@@ -27,9 +28,13 @@ struct Volume {
   std::vector<FrameIndex> frames;
   std::vector<std::size_t> scan_begin;  // frames.size() + 1
   std::vector<int> skipped_offsets;
+  // Raw points of the current scan, its invalid ones included (0: all are in the volume).
+  std::size_t current_scan_size = 0;
 
   std::size_t size() const { return t.size(); }
   std::size_t currentSize() const { return scan_begin.size() > 1 ? scan_begin[1] : 0; }
+  // Raw points of the current scan: the size of its labels.
+  std::size_t currentScanSize() const { return current_scan_size > 0 ? current_scan_size : currentSize(); }
 };
 
 // Joint grid subsampling of a volume into the network input: voxel barycentres, features
@@ -40,7 +45,7 @@ GridResult subsampleVolume(const Volume& volume, float voxel_size);
 // Labels (or predicted ids) for every raw point of `scan` from the nearest volume point, given one
 // label per volume point (e.g. voxel predictions taken back with point_to_voxel). This is how the
 // stride strategy's skipped scans, and the unsampled points of past scans, get predictions
-// (supplementary Sec. A). Throws pls4d::Error (kMismatch) when the labels do not match the
+// (supplementary Sec. A). Invalid points of `scan` get 0. Throws pls4d::Error (kMismatch) when the labels do not match the
 // volume, kInvalidArgument for an empty volume with a non-empty scan.
 std::vector<std::uint32_t> labelsForScan(const Volume& volume, const std::vector<std::uint32_t>& volume_labels,
                                          const alignment::AlignedScan& scan);
