@@ -21,6 +21,10 @@
       <Peers>
         <Peer address="127.0.0.1"/>
       </Peers>
+      <!-- A killed service's readers are dropped after this long without its heartbeat (default
+           10 s). Until then a reliable writer keeps waiting on their acknowledgements, so this is
+           how long a crash downstream stalls the stream before the restarted service takes over. -->
+      <LeaseDuration>2s</LeaseDuration>
     </Discovery>
     <Internal>
       <!-- 4 MB socket buffers for 2 MB scans, asked for with max, not min: a min above the

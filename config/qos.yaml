@@ -8,16 +8,23 @@
 #     reliable keep_all must be bounded: a full reader makes the writer block (backpressure)
 #   max_blocking_time_ms: how long a reliable write may block before it fails
 #   durability: volatile | transient_local
+#   durable_depth: transient_local only: samples per instance kept for a reader that joins late
+#     (at most a reader's max_samples_per_instance, or max_samples: a late reader gets no more)
 profiles:
-  # The lossless pipeline: nothing dropped, a slow stage stalls its producer.
+  # The lossless pipeline: nothing dropped, a slow stage stalls its producer. Each writer keeps
+  # its last 8 samples for a reader that joins late: a service restarted after a crash gets
+  # back what it had taken but not finished, and the window of past scans it needs. A reader
+  # holds twice that: one whose cache is full of that history when a new sample comes was
+  # seen to lose the new one for good (Cyclone 0.10).
   lossless:
     reliability: reliable
     history: keep_all
-    max_samples: 8
+    max_samples: 16
     max_instances: 4
-    max_samples_per_instance: 8
+    max_samples_per_instance: 16
     max_blocking_time_ms: 10000
-    durability: volatile
+    durability: transient_local
+    durable_depth: 8
   # Sensor-style mirrors (visualisation, monitoring): newest data, never blocks the pipeline.
   sensor:
     reliability: best_effort

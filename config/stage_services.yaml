@@ -1,5 +1,6 @@
 # The stage services of the streaming pipeline (services/volume_sampler, inference, tracker,
-# metrics_sink); read by pls4d::service::loadStageServiceOptions. Every key is required.
+# metrics_sink); read by pls4d::service::loadStageServiceOptions. Every key is required but
+# feedback_stall_timeout_ms.
 # Which stage configs they run comes from pipeline.yaml, as for `pls4d run`.
 stage_services:
   # Before its first write a stage waits this long for a reader of its output (the launch
@@ -11,6 +12,11 @@ stage_services:
     # window cut at the newest scan still without predictions (pipeline::VolumeStage), logs it
     # and publishes a StageTiming "volume_sampler.feedback_late".
     feedback_timeout_ms: 500
+    # While no prediction arrives at all (the chain after the sampler has stopped: a service
+    # died and is being restarted, which takes the DDS lease of 2 s plus its start-up), a scan
+    # is held up to this long instead: cutting windows then would cost accuracy for good,
+    # waiting costs only latency. Below feedback_timeout_ms it acts as that.
+    feedback_stall_timeout_ms: 8000
   inference:
     # Oracle backend only: how long a volume waits for the ground truth of its frames.
     ground_truth_timeout_ms: 5000
@@ -18,4 +24,4 @@ stage_services:
     # A frame still missing this long after a later frame of its sequence arrived is reported
     # as lost (by number, in the log and the report, which then says it is incomplete); with
     # --frames N, frames that never come after the last one are given up this long after it.
-    lost_frame_timeout_ms: 5000
+    lost_frame_timeout_ms: 15000

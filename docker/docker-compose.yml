@@ -2,6 +2,8 @@
 # every service uses the host network and config/cyclonedds.xml pins Cyclone to `lo`.
 #   DATASET=/path/to/kitti SEQUENCE=08 docker-compose -f docker/docker-compose.yml up
 # The consumers start first; scan_ingest waits for its reader (scan_ingest.wait_for_readers_s).
+# A service that crashes is restarted and resumes from /out/state (service::FrameLog) and the
+# transient_local topics. /out/state belongs to one run: clear it before the next.
 version: "3.8"
 
 x-service: &service
@@ -9,13 +11,16 @@ x-service: &service
   network_mode: host
   environment:
     PLS4D_CONFIG_DIR: /opt/pls4d/config
+    PLS4D_STATE_DIR: /out/state
     CYCLONEDDS_URI: file:///opt/pls4d/config/cyclonedds.xml
   volumes:
     - ../config:/opt/pls4d/config:ro
     - ${DATASET:-../data}:/data:ro
     - ${OUT:-../out/compose}:/out
   stop_signal: SIGTERM
-  restart: "no"
+  # on-failure: a crash (or kill -9) restarts it; a clean exit (scan_ingest and the sink end
+  # by themselves) does not.
+  restart: on-failure
 
 services:
   metrics_sink:

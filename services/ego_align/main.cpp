@@ -4,12 +4,15 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstring>
+#include <utility>
 
 #include "pls4d/alignment/aligner.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/kitti/sequence.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -19,6 +22,23 @@
 #include "pls4d/service/stage_timer.hpp"
 
 using namespace pls4d;
+
+namespace {
+
+// The state ego_align keeps: the origin of the sequence it aligns (sequence, x, y, z).
+std::string encodeOrigin(const SequenceId& sequence, const Eigen::Vector3d& origin) {
+  std::string s(reinterpret_cast<const char*>(origin.data()), 3 * sizeof(double));
+  return s + sequence;
+}
+
+std::pair<SequenceId, Eigen::Vector3d> decodeOrigin(const std::string& state, const std::string& file) {
+  if (state.size() < 3 * sizeof(double)) throw Error(ErrorCode::kFormat, file, "state too short for an origin");
+  Eigen::Vector3d origin;
+  std::memcpy(origin.data(), state.data(), 3 * sizeof(double));
+  return {state.substr(3 * sizeof(double)), origin};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
@@ -61,9 +81,19 @@ int main(int argc, char** argv) {
     // would be lost.
     const int readers = 1 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
     service::StagePublisher<transport::AlignedScan> publisher(aligned, timings, common.publish_timing, readers, wait_s);
+    // The origin of the sequence is saved with each frame: a restarted ego_align keeps it, so
+    // its scans stay in the frame of those it published before.
+    const std::string state_file = service::stateFile(common.state_dir, "ego_align", common.sensor_id);
+    service::FrameLog log(state_file);
+    if (log.restored() && !log.state().empty()) {
+      const auto [seq, origin] = decodeOrigin(log.state(), state_file);
+      aligner.restoreOrigin(seq, origin);
+      spdlog::info("resumed from {}: sequence {} keeps its origin", state_file, seq);
+    }
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
     return service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& scan : scans.take(4)) {
+        if (service::alreadyDone(log, scan.header, scans.topicName())) continue;
         guard.run(scans.topicName(), scan.header.sequence, scan.header.frame, [&] {
           timer.received();
           const FrameId id{scan.header.sequence, scan.header.frame};
@@ -78,6 +108,7 @@ int main(int argc, char** argv) {
           out.origin = result.origin;
           const auto timing = timer.finish(out.header);
           publisher.publish(out, timing);
+          log.markDone(service::frameOf(out.header), encodeOrigin(aligner.originSequence(), aligner.origin()));
         });
       }
       return true;

@@ -10,6 +10,7 @@
 #include "pls4d/pipeline/ground_truth_buffer.hpp"
 #include "pls4d/pipeline/head_of_line_queue.hpp"
 #include "pls4d/pipeline/network_backend.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
     const auto gt_timeout = std::chrono::milliseconds(stage_options.ground_truth_timeout_ms);
     service::StagePublisher<transport::NetworkOutput> publisher(outputs, timings, common.publish_timing, 1,
                                                                 stage_options.wait_for_readers_s);
+    service::FrameLog log(service::stateFile(common.state_dir, "inference", common.sensor_id));
     spdlog::info("ready: sensor {}, backend {}", common.sensor_id, pipeline::toString(options.backend));
 
     const int rc = service::runMainLoop(
@@ -69,7 +71,9 @@ int main(int argc, char** argv) {
           if (truth) {
             for (auto& g : truth->take(16)) gt.add(g.header.sequence, g.header.frame, std::move(g.labels));
           }
-          for (auto& v : volumes.take(4)) pending.push(std::move(v), Clock::now());
+          for (auto& v : volumes.take(4)) {
+            if (!service::alreadyDone(log, v.header, volumes.topicName())) pending.push(std::move(v), Clock::now());
+          }
           while (!pending.empty()) {
             const auto& msg = pending.front();
             try {
@@ -86,6 +90,7 @@ int main(int argc, char** argv) {
               auto out = service::toOutputMessage(volume, result, msg.header);
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
+              log.markDone(service::frameOf(out.header));
               // Past scans stay in later windows for tau - 1 frames; older ground truth is dropped.
               gt.forgetBefore(msg.header.frame, 16);
             } catch (const Error& e) {  // a bad volume is dropped; the service goes on

@@ -12,6 +12,7 @@
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -21,6 +22,7 @@
 #include "pls4d/service/stage_timer.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "frame_ledger.hpp"
+#include "scored_inputs.hpp"
 #include "sequence_reports.hpp"
 
 using namespace pls4d;
@@ -69,6 +71,23 @@ int main(int argc, char** argv) {
       spdlog::info("sequence {}: report in {}/sequence_{}.json", id, report_dir, id);
     };
     SequenceId current;
+    // With a state folder every frame's two halves are kept as they arrive: a restarted sink
+    // scores them again and skips what it is sent a second time (transient_local topics).
+    const metrics_sink::ScoredInputs kept(common.state_dir.empty()
+                                              ? std::filesystem::path()
+                                              : std::filesystem::path(common.state_dir) /
+                                                    ("metrics_sink-" + common.sensor_id));
+    std::size_t restored = 0;
+    current = kept.replay(
+        [&](const SequenceId& seq, FrameIndex frame, std::vector<std::uint32_t> l) {
+          sequences.scorer(seq).addTruth(frame, std::move(l));
+        },
+        [&](const SequenceId& seq, FrameIndex frame, std::vector<std::uint32_t> l) {
+          ledger.received(seq, frame, std::chrono::steady_clock::now());
+          sequences.scorer(seq).addPrediction(frame, std::move(l));
+          ++restored;
+        });
+    if (restored > 0) spdlog::info("resumed: {} frame(s) scored before the restart", restored);
     service::SampleGuard guard("metrics_sink");
     spdlog::info("ready: sensor {}, predictions {}", common.sensor_id, out_root.empty() ? "not written" : out_root);
 
@@ -76,7 +95,12 @@ int main(int argc, char** argv) {
         shutdown, node.waitset(),
         [&] {
           for (auto& g : truth.take(16)) {
+            if (kept.hasTruth(g.header.sequence, g.header.frame)) {
+              service::logSkipped(truth.topicName(), g.header.sequence, g.header.frame);
+              continue;
+            }
             const bool scored = guard.run(truth.topicName(), g.header.sequence, g.header.frame, [&] {
+              kept.addTruth(g.header.sequence, g.header.frame, g.labels);
               if (sequences.scorer(g.header.sequence).addTruth(g.header.frame, std::move(g.labels)))
                 publishMetrics(g.header.sequence);
             });
@@ -87,6 +111,10 @@ int main(int argc, char** argv) {
           for (auto& msg : scans.take(8)) {
             const SequenceId sequence = msg.header.sequence;
             const FrameIndex frame = msg.header.frame;
+            if (kept.hasPrediction(sequence, frame)) {
+              service::logSkipped(scans.topicName(), sequence, frame);
+              continue;
+            }
             ledger.received(sequence, frame, std::chrono::steady_clock::now());
             const bool scored = guard.run(scans.topicName(), sequence, frame, [&] {
               const auto now = service::nowNs();
@@ -97,6 +125,7 @@ int main(int argc, char** argv) {
               auto raw = service::toRawLabels(msg, labels);
               if (!out_root.empty()) kitti::writePrediction(out_root, current, msg.header.frame, raw);
               last_header = msg.header;
+              kept.addPrediction(current, msg.header.frame, raw);
               if (sequences.scorer(current).addPrediction(msg.header.frame, std::move(raw))) publishMetrics(current);
             });
             if (!scored) ledger.unscored(sequence, frame);

@@ -15,6 +15,7 @@
 #include "pls4d/interop/labelled_points_recorder.hpp"
 #include "pls4d/interop/public_output.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -57,7 +58,18 @@ int main(int argc, char** argv) {
     using Scan = std::pair<alignment::AlignedScan, std::int64_t>;
     public_output::FrameJoin<Scan, std::vector<std::uint32_t>> join(static_cast<std::size_t>(options.join_buffer_frames));
     service::SampleGuard guard("public_output");
+    // What a restarted public_output is sent again (transient_local) was published already;
+    // the count of scans published survives it too (--frames).
+    const std::string state_file = service::stateFile(common.state_dir, "public_output", common.sensor_id);
+    service::FrameLog log(state_file);
     std::size_t published = 0;
+    if (log.restored()) {
+      try {
+        published = std::stoul(log.state());
+      } catch (const std::exception&) {
+        throw Error(ErrorCode::kFormat, state_file, "no count of published scans in it");
+      }
+    }
     bool recording_failed = false;
     spdlog::info("ready: sensor {}, publishing {} and {}{}", common.sensor_id, points.topicName(),
                  instances.topicName(), record_file.empty() ? "" : ", recording to " + record_file);
@@ -67,6 +79,7 @@ int main(int argc, char** argv) {
       points.write(out.points);
       instances.write(out.instances);
       ++published;
+      log.markDone({pair.key.first, pair.key.second, pair.first.second}, std::to_string(published));
       if (!recorder) return;
       try {
         recorder->record(out.points, out.instances, out.points.header.stamp.toNanoseconds());
@@ -78,6 +91,7 @@ int main(int argc, char** argv) {
     };
     const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& msg : aligned.take(4)) {
+        if (service::alreadyDone(log, msg.header, aligned.topicName())) continue;
         guard.run(aligned.topicName(), msg.header.sequence, msg.header.frame, [&] {
           const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
           if (auto pair = join.addFirst(key, Scan{service::toAlignedScan(msg), msg.header.sensor_stamp_ns}))
@@ -85,6 +99,7 @@ int main(int argc, char** argv) {
         });
       }
       for (auto& msg : scans.take(4)) {
+        if (service::alreadyDone(log, msg.header, scans.topicName())) continue;
         guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
           const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
           if (auto pair = join.addSecond(key, service::toRawLabels(msg, labels))) publish(*pair);

@@ -1,6 +1,7 @@
 // scan_ingest: replays a SemanticKITTI-layout sequence as RawScan (and GroundTruthLabels) at a
 // fixed rate, or as fast as the lossless pipeline takes it (the writer blocks: backpressure).
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
@@ -69,8 +71,30 @@ int main(int argc, char** argv) {
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
     service::StageTimer timer("scan_ingest");
     service::SampleGuard guard("scan_ingest");
+    // Each frame is logged (with its stamp) before it is sent. A restarted scan_ingest sends
+    // the last logged frame again with the same stamp (a reader that has it skips it, one that
+    // missed it processes it) and goes on from there.
+    const std::string state_file = service::stateFile(common.state_dir, "scan_ingest", common.sensor_id);
+    service::FrameLog log(state_file);
+    std::size_t first = 0;
+    std::optional<service::LoggedFrame> resend;
+    if (const auto last = log.last(); last && last->sequence == sequence.id() && last->frame < sequence.size()) {
+      first = last->frame;
+      resend = last;
+      spdlog::info("resuming from {}: frame {} again, then on", state_file, first);
+    }
+    // While a reader is gone (its service died and is restarting) the replay waits for it,
+    // up to wait_for_readers_s, instead of sending into the void.
+    const auto waitForReaders = [&] {
+      if (matched()) return;
+      spdlog::warn("a reader of {} or {} is gone; waiting up to {} s", scans.topicName(), labels.topicName(),
+                   options.wait_for_readers_s);
+      const auto until = std::chrono::steady_clock::now() + wait;
+      while (!matched() && !shutdown.requested() && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    };
     auto next = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < sequence.size() && !shutdown.requested(); ++i) {
+    for (std::size_t i = first; i < sequence.size() && !shutdown.requested(); ++i) {
       if (options.rate_hz > 0) {
         std::this_thread::sleep_until(next);
         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -85,9 +109,12 @@ int main(int argc, char** argv) {
         scan.header.sequence = sequence.id();
         scan.header.frame = static_cast<FrameIndex>(i);
         scan.header.sensor_stamp_ns = service::nowNs();  // a replay: acquisition is now
+        if (resend && resend->frame == i) scan.header.sensor_stamp_ns = resend->stamp_ns;
         scan.cloud = sequence.scan(i);
         transport::GroundTruthLabels gt;
         if (options.publish_ground_truth && sequence.hasLabels()) gt.labels = sequence.labels(i);
+        if (!resend || resend->frame != i) log.markDone(service::frameOf(scan.header));
+        waitForReaders();
         if (!gt.labels.empty()) {
           gt.header = scan.header;
           labels.write(gt);

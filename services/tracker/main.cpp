@@ -10,6 +10,7 @@
 #include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/pipeline/track_stage.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -57,10 +58,19 @@ int main(int argc, char** argv) {
     const int readers = 2 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
     service::StagePublisher<transport::LabelledScan> publisher(scans, timings, common.publish_timing, readers,
                                                                stage_options.wait_for_readers_s);
+    // The tracks and the next id are saved with each frame, so a restarted tracker continues
+    // above every id it issued, with its open tracks.
+    service::FrameLog log(service::stateFile(common.state_dir, "tracker", common.sensor_id));
+    if (log.restored() && !log.state().empty()) {
+      stage.restoreState(log.state());
+      spdlog::info("resumed from {} after frame {}", service::stateFile(common.state_dir, "tracker", common.sensor_id),
+                   log.last() ? log.last()->frame : 0);
+    }
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
 
     const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& msg : inputs.take(4)) {
+        if (service::alreadyDone(log, msg.header, inputs.topicName())) continue;
         guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {
           timer.received();
           const volume::Volume volume = service::toVolume(msg);
@@ -69,6 +79,7 @@ int main(int argc, char** argv) {
           auto out = service::toLabelledMessage(result, std::move(msg.header));
           const auto timing = timer.finish(out.header);
           publisher.publish(out, timing, service::payloadBytes(out));
+          log.markDone(service::frameOf(out.header), stage.saveState());
         });
       }
       return true;

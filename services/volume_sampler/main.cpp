@@ -13,6 +13,7 @@
 #include "pls4d/pipeline/head_of_line_queue.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/pipeline/volume_stage.hpp"
+#include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -54,26 +55,38 @@ int main(int argc, char** argv) {
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("volume_sampler");
     service::SampleGuard guard("volume_sampler");
-    pipeline::FeedbackWait wait(tau, timeout);
+    pipeline::FeedbackWait wait(tau, timeout, std::chrono::milliseconds(stage_options.feedback_stall_timeout_ms));
     pipeline::HeadOfLineQueue<transport::AlignedScan> pending;
     service::StagePublisher<transport::Volume4D> publisher(volumes, timings, common.publish_timing, 1,
                                                            stage_options.wait_for_readers_s);
     std::size_t late = 0, volume_points = 0;
+    // A restarted sampler is sent the last scans and predictions again (transient_local): the
+    // scans it had sent volumes for rebuild its window instead of being sent again.
+    service::FrameLog log(service::stateFile(common.state_dir, "volume_sampler", common.sensor_id));
     spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms", common.sensor_id, tau, timeout.count());
 
     const int rc = service::runMainLoop(
         shutdown, node.waitset(),
         [&] {
           for (auto& fb : feedback.take(16)) {
-            wait.predictionArrived(fb.header.sequence, fb.header.frame);
+            wait.predictionArrived(fb.header.sequence, fb.header.frame, Clock::now());
             stage.setPredictions({fb.header.sequence, fb.header.frame}, service::toPredictions(fb));
           }
           for (auto& s : scans.take(8)) pending.push(std::move(s), Clock::now());
           while (!pending.empty()) {
             const auto& msg = pending.front();
+            if (log.done(service::frameOf(msg.header))) {
+              const FrameId id{msg.header.sequence, msg.header.frame};
+              stage.remember(service::toAlignedScan(msg));
+              wait.volumeSent(id.sequence, id.frame);
+              if (stage.hasPredictions(id)) wait.predictionArrived(id.sequence, id.frame);
+              spdlog::info("frame {}: sent before the restart, back in the window", id.frame);
+              pending.pop(Clock::now());
+              continue;
+            }
             try {
               const auto waited = pending.waited(Clock::now());
-              if (wait.holds(msg.header.sequence, msg.header.frame, waited)) break;
+              if (wait.holds(msg.header.sequence, msg.header.frame, waited, Clock::now())) break;
               timer.received();
               if (const std::size_t missing = wait.missing(msg.header.sequence, msg.header.frame); missing > 0) {
                 ++late;
@@ -90,6 +103,7 @@ int main(int argc, char** argv) {
               auto out = service::toVolumeMessage(volume, msg.header);
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
+              log.markDone(service::frameOf(out.header));
               volume_points += volume.size();
               spdlog::debug("frame {}: volume of {} scans, {} points", msg.header.frame, out.num_scans, volume.size());
             } catch (const Error& e) {  // a bad scan is dropped; the service goes on

@@ -60,6 +60,34 @@ TEST(FeedbackWaitTest, TauOneNeverWaits) {
   EXPECT_EQ(wait.missing("00", 1), 0u);
 }
 
+// While no prediction arrives at all (the stages after the sampler are down and restarting),
+// the longer stall timeout applies; predictions that keep coming, only late, keep the short one.
+TEST(FeedbackWaitTest, AStalledChainIsWaitedForLongerThanASlowOne) {
+  using Clock = FeedbackWait::Clock;
+  const Clock::time_point t0{};
+  FeedbackWait wait(4, milliseconds(500), milliseconds(8000));
+  wait.volumeSent("00", 0);
+  wait.predictionArrived("00", 0, t0);
+  wait.volumeSent("00", 1);
+  // Frame 2 needs frame 1's predictions. Slow: the last prediction is recent.
+  EXPECT_TRUE(wait.holds("00", 2, milliseconds(400), t0 + milliseconds(400)));
+  EXPECT_FALSE(wait.stalled(t0 + milliseconds(400)));
+  EXPECT_FALSE(wait.holds("00", 2, milliseconds(600), t0 + milliseconds(450)));
+  // Stalled: nothing arrived for longer than the timeout.
+  EXPECT_TRUE(wait.stalled(t0 + milliseconds(600)));
+  EXPECT_TRUE(wait.holds("00", 2, milliseconds(600), t0 + milliseconds(600)));
+  EXPECT_TRUE(wait.holds("00", 2, milliseconds(7900), t0 + milliseconds(7900)));
+  EXPECT_FALSE(wait.holds("00", 2, milliseconds(8000), t0 + milliseconds(8000)));
+  wait.predictionArrived("00", 1, t0 + milliseconds(5000));
+  EXPECT_FALSE(wait.holds("00", 2, milliseconds(0), t0 + milliseconds(5000)));  // nothing missing
+  // Without a stall timeout the old rule stays.
+  FeedbackWait plain(4, milliseconds(500));
+  plain.volumeSent("00", 0);
+  plain.predictionArrived("00", 0, t0);
+  plain.volumeSent("00", 1);
+  EXPECT_FALSE(plain.holds("00", 2, milliseconds(600), t0 + milliseconds(5000)));
+}
+
 TEST(HeadOfLineQueueTest, AnItemsWaitStartsWhenItReachesTheHead) {
   using Clock = HeadOfLineQueue<int>::Clock;
   const Clock::time_point t0{};

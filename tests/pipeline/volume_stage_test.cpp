@@ -75,3 +75,26 @@ TEST(VolumeStageTest, NewSequenceOrFrameGapClearsTheWindow) {
 }
 
 }  // namespace pls4d::pipeline
+
+namespace pls4d::pipeline {
+namespace {
+
+// A restarted sampler rebuilds its window from the scans it had sent volumes for, and is sent
+// their predictions again in any order: predictions before their scan are kept until it comes.
+TEST(VolumeStageTest, ARememberedWindowTakesPredictionsThatCameFirst) {
+  VolumeStage stage(options(4));
+  stage.setPredictions({"00", 5}, predictions(30, 0.5f));  // before any scan
+  stage.setPredictions({"00", 6}, predictions(30, 0.5f));
+  EXPECT_TRUE(stage.hasPredictions({"00", 5}));
+  stage.remember(scan(4, 30));
+  stage.setPredictions({"00", 4}, predictions(30, 0.5f));
+  stage.remember(scan(5, 30));
+  stage.remember(scan(6, 30));
+  EXPECT_TRUE(stage.hasPredictions({"00", 6}));
+  EXPECT_FALSE(stage.hasPredictions({"00", 7}));
+  const auto v = stage.build(scan(7, 30));
+  EXPECT_EQ(v.frames, (std::vector<FrameIndex>{7, 6, 5, 4}));
+}
+
+}  // namespace
+}  // namespace pls4d::pipeline

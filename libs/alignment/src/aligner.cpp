@@ -23,6 +23,12 @@ const Eigen::Vector3d& Aligner::origin() const {
   return *origin_;
 }
 
+void Aligner::restoreOrigin(const SequenceId& sequence, const Eigen::Vector3d& origin) {
+  if (!origin.allFinite()) throw Error(ErrorCode::kInvalidArgument, "Aligner", "origin is not finite");
+  origin_ = origin;
+  origin_sequence_ = sequence;
+}
+
 void Aligner::reset() {
   origin_.reset();
   origin_sequence_.clear();

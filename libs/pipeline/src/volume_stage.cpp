@@ -6,14 +6,38 @@ namespace pls4d::pipeline {
 
 VolumeStage::VolumeStage(const volume::VolumeOptions& options) : builder_(options) {}
 
-volume::Volume VolumeStage::build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
+void VolumeStage::push(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
   const bool continues = !window_.empty() && window_.front().scan.id.sequence == current.id.sequence &&
                          window_.front().scan.id.frame + 1 == current.id.frame;
   if (!continues) window_.clear();
 
+  const FrameId id = current.id;
   window_.push_front(Entry{std::move(current), std::move(labels), std::nullopt});
   const auto tau = static_cast<std::size_t>(builder_.options().tau);
   while (window_.size() > tau) window_.pop_back();
+  for (auto it = early_.begin(); it != early_.end(); ++it) {
+    if (it->first == id) {
+      window_.front().predictions = std::move(it->second);
+      early_.erase(it);
+      break;
+    }
+  }
+}
+
+void VolumeStage::remember(alignment::AlignedScan scan) { push(std::move(scan), std::nullopt); }
+
+bool VolumeStage::hasPredictions(const FrameId& frame) const {
+  for (const Entry& e : window_) {
+    if (e.scan.id == frame) return e.predictions.has_value();
+  }
+  for (const auto& [id, p] : early_) {
+    if (id == frame) return true;
+  }
+  return false;
+}
+
+volume::Volume VolumeStage::build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
+  push(std::move(current), std::move(labels));
 
   std::vector<volume::WindowScan> scans;
   scans.push_back({&window_.front().scan, nullptr, window_.front().labels ? &*window_.front().labels : nullptr});
@@ -35,6 +59,12 @@ void VolumeStage::setPredictions(const FrameId& frame, volume::ScanPredictions p
       e.predictions = std::move(predictions);
       return;
     }
+  }
+  // Not in the window: newer than its front (its scan has not come yet) is kept for a while.
+  if (window_.empty() || frame.sequence != window_.front().scan.id.sequence ||
+      frame.frame > window_.front().scan.id.frame) {
+    early_.emplace_back(frame, std::move(predictions));
+    while (early_.size() > static_cast<std::size_t>(builder_.options().tau)) early_.pop_front();
   }
 }
 

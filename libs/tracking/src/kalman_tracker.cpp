@@ -145,4 +145,52 @@ TrackResult KalmanTracker::track(const TrackerInput& in) {
   return result;
 }
 
+namespace {
+constexpr std::uint32_t kKalmanStateTag = 0x504C4B46;  // "PLKF"
+}  // namespace
+
+std::string KalmanTracker::saveState() const {
+  detail::StateWriter w;
+  w.put(kKalmanStateTag);
+  ids_.save(w);
+  guard_.save(w);
+  w.put(last_frame_);
+  w.put<std::uint64_t>(tracks_.size());
+  for (const Track& t : tracks_) {
+    w.put(std::vector<double>(t.x.data(), t.x.data() + t.x.size()));
+    w.put(std::vector<double>(t.p.data(), t.p.data() + t.p.size()));
+    w.put<std::int32_t>(t.hits);
+    w.put<std::int32_t>(t.misses);
+    w.put(t.id);
+  }
+  return w.take();
+}
+
+void KalmanTracker::restoreState(const std::string& state) {
+  detail::StateReader r(state);
+  if (r.get<std::uint32_t>() != kKalmanStateTag) detail::StateReader::fail("not the state of a Kalman tracker");
+  ids_.restore(r);
+  guard_.restore(r);
+  const auto last_frame = r.get<FrameIndex>();
+  const auto count = r.get<std::uint64_t>();
+  std::vector<Track> tracks;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    Track t;
+    const auto x = r.vector<double>();
+    const auto p = r.vector<double>();
+    if (x.size() != static_cast<std::size_t>(t.x.size()) || p.size() != static_cast<std::size_t>(t.p.size())) {
+      detail::StateReader::fail("track " + std::to_string(i) + " has a state of another size");
+    }
+    std::copy(x.begin(), x.end(), t.x.data());
+    std::copy(p.begin(), p.end(), t.p.data());
+    t.hits = r.get<std::int32_t>();
+    t.misses = r.get<std::int32_t>();
+    t.id = r.get<std::uint32_t>();
+    tracks.push_back(t);
+  }
+  r.finish();
+  last_frame_ = last_frame;
+  tracks_ = std::move(tracks);
+}
+
 }  // namespace pls4d::tracking

@@ -18,6 +18,8 @@ class KalmanTracker : public TrackerInterface {
  public:
   KalmanTracker(const TrackerOptions& options, const LabelConfig& labels);
   TrackResult track(const TrackerInput& input) override;
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
 
  private:
   using State = Eigen::Matrix<double, 9, 1>;  // x y z vx vy vz (m/frame) ex ey ez

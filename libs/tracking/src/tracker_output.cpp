@@ -29,6 +29,24 @@ std::uint32_t IdAllocator::next(const std::function<bool(std::uint32_t)>& in_use
   throw Error(ErrorCode::kInvalidArgument, "tracker", "all instance ids " + std::to_string(first_) + "..65535 are in use");
 }
 
+void IdAllocator::restore(StateReader& r) {
+  const auto next = r.get<std::uint32_t>();
+  if (next < first_ || next > 0xFFFFu) StateReader::fail("next track id " + std::to_string(next) + " out of range");
+  next_ = next;
+}
+
+void SequenceGuard::save(StateWriter& w) const {
+  w.put<std::uint8_t>(started_ ? 1 : 0);
+  w.put(sequence_);
+  w.put(last_frame_);
+}
+
+void SequenceGuard::restore(StateReader& r) {
+  started_ = r.get<std::uint8_t>() != 0;
+  sequence_ = r.string();
+  last_frame_ = r.get<FrameIndex>();
+}
+
 bool SequenceGuard::startsNewSequence(const TrackerInput& in) {
   const bool fresh = !started_ || in.sequence != sequence_;
   if (!fresh && in.current_frame <= last_frame_) {

@@ -6,6 +6,7 @@
 
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/tracking/tracker_input.hpp"
+#include "state_stream.hpp"
 
 namespace pls4d::tracking::detail {
 
@@ -17,6 +18,8 @@ class IdAllocator {
  public:
   explicit IdAllocator(std::uint32_t first = 1) : first_(first), next_(first) {}
   std::uint32_t next(const std::function<bool(std::uint32_t)>& in_use);
+  void save(StateWriter& w) const { w.put(next_); }
+  void restore(StateReader& r);
 
  private:
   std::uint32_t first_;
@@ -27,6 +30,8 @@ class IdAllocator {
 class SequenceGuard {
  public:
   bool startsNewSequence(const TrackerInput& input);
+  void save(StateWriter& w) const;
+  void restore(StateReader& r);
 
  private:
   bool started_ = false;

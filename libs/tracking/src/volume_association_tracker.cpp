@@ -150,4 +150,56 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   return result;
 }
 
+namespace {
+constexpr std::uint32_t kVolumeStateTag = 0x504C5641;  // "PLVA"
+}  // namespace
+
+std::string VolumeAssociationTracker::saveState() const {
+  detail::StateWriter w;
+  w.put(kVolumeStateTag);
+  ids_.save(w);
+  guard_.save(w);
+  w.put<std::uint64_t>(memory_.size());
+  for (const auto& [frame, ids] : memory_) {
+    w.put(frame);
+    w.put(ids);
+  }
+  // Sorted, so that the same tracks always give the same bytes.
+  std::vector<std::pair<std::uint32_t, int>> misses(misses_.begin(), misses_.end());
+  std::sort(misses.begin(), misses.end());
+  std::vector<std::uint32_t> ids;
+  std::vector<std::int32_t> steps;
+  for (const auto& [id, m] : misses) {
+    ids.push_back(id);
+    steps.push_back(m);
+  }
+  w.put(ids);
+  w.put(steps);
+  return w.take();
+}
+
+void VolumeAssociationTracker::restoreState(const std::string& state) {
+  detail::StateReader r(state);
+  if (r.get<std::uint32_t>() != kVolumeStateTag) detail::StateReader::fail("not the state of an association tracker");
+  ids_.restore(r);
+  guard_.restore(r);
+  std::map<FrameIndex, std::vector<std::uint32_t>> memory;
+  const auto scans = r.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < scans; ++i) {
+    const auto frame = r.get<FrameIndex>();
+    memory[frame] = r.vector<std::uint32_t>();
+  }
+  std::unordered_map<std::uint32_t, int> misses;
+  const auto ids = r.vector<std::uint32_t>();
+  const auto steps = r.vector<std::int32_t>();
+  if (ids.size() != steps.size()) detail::StateReader::fail("track ids and their steps differ in number");
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] == 0 || ids[i] > 0xFFFFu) detail::StateReader::fail("track id " + std::to_string(ids[i]) + " out of range");
+    misses[ids[i]] = steps[i];
+  }
+  r.finish();
+  memory_ = std::move(memory);
+  misses_ = std::move(misses);
+}
+
 }  // namespace pls4d::tracking

@@ -22,6 +22,8 @@ class VolumeAssociationTracker : public TrackerInterface {
  public:
   VolumeAssociationTracker(const TrackerOptions& options, const LabelConfig& labels);
   TrackResult track(const TrackerInput& input) override;
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
 
   std::size_t aliveTracks() const { return misses_.size(); }
 

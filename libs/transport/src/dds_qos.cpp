@@ -13,6 +13,12 @@ QosPtr makeEntityQos(const QosProfile& p) {
   dds_qset_resource_limits(q.get(), p.max_samples, p.max_instances, p.max_samples_per_instance);
   dds_qset_durability(q.get(), p.durability == Durability::kVolatile ? DDS_DURABILITY_VOLATILE
                                                                      : DDS_DURABILITY_TRANSIENT_LOCAL);
+  if (p.durability == Durability::kTransientLocal) {
+    // What a late joiner gets: the last durable_depth samples per instance (Cyclone keeps them
+    // in the writer's history cache beside the unacknowledged ones).
+    dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, p.durable_depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
   return q;
 }
 

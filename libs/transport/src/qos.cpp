@@ -43,9 +43,16 @@ QosProfile parseProfile(yaml::YamlSection s) {
   if (d == "volatile") p.durability = Durability::kVolatile;
   else if (d == "transient_local") p.durability = Durability::kTransientLocal;
   else throw Error(ErrorCode::kConfig, s.where("durability"), "'" + d + "' is not volatile or transient_local");
+  p.durable_depth = s.get<std::int32_t>("durable_depth", p.durable_depth);
+  s.inRange<std::int32_t>("durable_depth", p.durable_depth, 1, 1000);
   s.rejectUnknown();
   if (p.max_samples > 0 && p.max_samples_per_instance > p.max_samples)
     throw Error(ErrorCode::kConfig, s.where("max_samples_per_instance"), "larger than max_samples");
+  const std::int32_t cache = p.max_samples_per_instance > 0 ? p.max_samples_per_instance : p.max_samples;
+  if (p.durability == Durability::kTransientLocal && cache > 0 && p.durable_depth > cache)
+    throw Error(ErrorCode::kConfig, s.where("durable_depth"),
+                "larger than a reader's cache (" + std::to_string(cache) +
+                    " samples): a late reader would get only that many of them");
   if (p.history == History::kKeepAll && p.reliability == Reliability::kReliable && p.max_samples == -1)
     throw Error(ErrorCode::kConfig, s.where("max_samples"),
                 "reliable keep_all needs a bound, otherwise a slow stage grows memory instead of applying "

@@ -1,5 +1,7 @@
 #include "pls4d/service/options.hpp"
 
+#include <cstdlib>
+
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/core/yaml_section.hpp"
@@ -12,6 +14,8 @@ void addCommonOptions(CLI::App& app, CommonCli& cli) {
   app.add_option("--sensor", cli.sensor_id, "sensor id: message key and DDS partition");
   app.add_option("--domain", cli.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--log-level", cli.log_level, "trace, debug, info, warn, error or off");
+  app.add_option("--state-dir", cli.state_dir,
+                 "keep the service's progress here so that it resumes after a crash (scripts/launch: OUT/state)");
 }
 
 namespace {
@@ -29,6 +33,7 @@ CommonOptions readCommonOptions(const YAML::Node& root, const std::string& sourc
   o.log_level = s.get<std::string>("log_level", defaults.log_level);
   parseLogLevel(o.log_level, s.where("log_level"));
   o.publish_timing = s.get<bool>("publish_timing", defaults.publish_timing);
+  o.state_dir = s.get<std::string>("state_dir", defaults.state_dir);
   s.rejectUnknown();
   return o;
 }
@@ -46,6 +51,9 @@ CommonOptions loadCommonOptions(const std::string& path) {
 CommonOptions resolveCommonOptions(const CommonCli& cli) {
   CommonOptions o = loadCommonOptions(cli.config_file.empty() ? configPath("services.yaml") : cli.config_file);
   if (!cli.sensor_id.empty()) o.sensor_id = cli.sensor_id;
+  // The environment sits between the YAML and the flag: a container sets it for every service.
+  if (const char* env = std::getenv("PLS4D_STATE_DIR"); env != nullptr && *env != '\0') o.state_dir = env;
+  if (!cli.state_dir.empty()) o.state_dir = cli.state_dir;
   if (cli.domain >= 0) o.domain = static_cast<std::uint32_t>(cli.domain);
   if (!cli.log_level.empty()) {
     parseLogLevel(cli.log_level, "--log-level");

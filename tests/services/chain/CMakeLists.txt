@@ -17,3 +17,13 @@ if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracke
   add_dependencies(service_lifecycle_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align
     public_output)
 endif()
+# kill -9 of each of the six services mid-sequence (scripts/bench_recovery, oracle, 30 frames at
+# 10 Hz): launch restarts it, nothing is lost and LSTQ stays within 0.01 of an undisturbed run.
+if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
+   AND TARGET scan_ingest AND TARGET ego_align AND TARGET public_output)
+  add_test(NAME RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench_recovery --build ${CMAKE_BINARY_DIR}
+            --out ${CMAKE_BINARY_DIR}/test-out/bench_recovery)
+  set_tests_properties(RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost PROPERTIES
+    LABELS "integration;slow" TIMEOUT 900)
+endif()

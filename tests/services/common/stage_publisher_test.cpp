@@ -101,5 +101,34 @@ TEST(StagePublisherTest, WithoutReadersItWaitsOnceThenPublishesAnyway) {
   EXPECT_EQ(publisher.frames(), 2u);
 }
 
+// A reader whose service died and restarts is waited for: what is published meanwhile reaches
+// the new reader instead of nobody.
+TEST(StagePublisherTest, AReaderThatGoesAwayIsWaitedFor) {
+  transport::prepareTransport();
+  Fixture f;
+  auto results = std::make_unique<transport::Reader<transport::StageTiming>>(f.out_topic, f.qos);
+  ASSERT_TRUE(f.out.waitForReaders(1, std::chrono::seconds(10)));
+  StagePublisher<transport::StageTiming> publisher(f.out, f.timings, false, 1, 10.0);
+  publisher.publish(timingOf("result", 0), timingOf("stage", 0));
+  ASSERT_EQ(takeAll(*results, 1).size(), 1u);
+  results.reset();  // the reader's service dies
+  const auto gone = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (f.out.matchedReaders() > 0 && std::chrono::steady_clock::now() < gone)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(f.out.matchedReaders(), 0);
+  std::thread restart([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    results = std::make_unique<transport::Reader<transport::StageTiming>>(f.out_topic, f.qos);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  publisher.publish(timingOf("result", 1), timingOf("stage", 1));
+  const auto waited = std::chrono::steady_clock::now() - start;
+  restart.join();
+  EXPECT_GE(waited, std::chrono::milliseconds(250));
+  const auto got = takeAll(*results, 1);
+  ASSERT_EQ(got.size(), 1u);  // volatile here: it came because the write waited
+  EXPECT_EQ(got.front().header.frame, 1);
+}
+
 }  // namespace
 }  // namespace pls4d::service

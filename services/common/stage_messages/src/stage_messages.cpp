@@ -1,8 +1,10 @@
 #include "pls4d/service/stage_messages.hpp"
 
+#include <limits>
 #include <string>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/volume/volume_options.hpp"
 
 namespace pls4d::service {
 namespace {
@@ -13,17 +15,26 @@ void expectSize(std::size_t got, std::size_t want, const std::string& where) {
   }
 }
 
+// A point's offset t as an index into a window of `scans`. Checked as a float: converting NaN,
+// a negative or a too large float to an integer is undefined behaviour.
+std::size_t scanOffset(float t, std::size_t scans, const char* field) {
+  if (!(t >= 0.0f && t < static_cast<float>(scans)))
+    throw Error(ErrorCode::kMismatch, field,
+                "offset " + std::to_string(t) + " outside a window of " + std::to_string(scans) + " scans");
+  return static_cast<std::size_t>(t);
+}
+
 // frames[o] and scan_begin from the per-point offsets t (points are ordered by offset).
 void rebuildWindow(volume::Volume& v, FrameIndex current, std::uint32_t num_scans) {
+  // The count sizes the arrays below: a message must not make them gigabytes.
+  if (num_scans > static_cast<std::uint32_t>(volume::kMaxTau))
+    throw Error(ErrorCode::kMismatch, "Volume4D.num_scans",
+                std::to_string(num_scans) + " scans, a volume has at most " + std::to_string(volume::kMaxTau));
   const std::size_t scans = std::max<std::size_t>(num_scans, 1);
   v.frames.clear();
   v.scan_begin.assign(scans + 1, 0);
   std::vector<std::size_t> counts(scans, 0);
-  for (float t : v.t) {
-    const auto o = static_cast<std::size_t>(t);
-    if (o >= scans) throw Error(ErrorCode::kMismatch, "Volume4D.xyzt", "offset " + std::to_string(o) + " >= num_scans");
-    ++counts[o];
-  }
+  for (float t : v.t) ++counts[scanOffset(t, scans, "Volume4D.xyzt")];
   for (std::size_t o = 0; o < scans; ++o) {
     v.frames.push_back(current >= o ? current - static_cast<FrameIndex>(o) : 0);
     v.scan_begin[o + 1] = v.scan_begin[o] + counts[o];
@@ -142,7 +153,8 @@ volume::Volume toVolume(const transport::NetworkOutput& msg) {
   v.source_frame.assign(msg.source_frame.begin(), msg.source_frame.end());
   v.source_index = msg.source_index;
   std::uint32_t scans = 1;
-  for (float t : v.t) scans = std::max(scans, static_cast<std::uint32_t>(t) + 1);
+  for (float t : v.t)
+    scans = std::max(scans, static_cast<std::uint32_t>(scanOffset(t, volume::kMaxTau, "NetworkOutput.xyzt")) + 1);
   rebuildWindow(v, msg.header.frame, scans);
   v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "NetworkOutput.current_scan_size");
   return v;
@@ -154,6 +166,9 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   expectSize(msg.class_probability.size(), n, "NetworkOutput.class_probability");
   expectSize(msg.embedding.size(), n * msg.embedding_dim, "NetworkOutput.embedding");
   expectSize(msg.variance.size(), n * msg.variance_dim, "NetworkOutput.variance");
+  // With no points every size check passes; the dim must still fit the int it becomes.
+  if (msg.embedding_dim > static_cast<std::uint32_t>(std::numeric_limits<int>::max()))
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.embedding_dim", std::to_string(msg.embedding_dim) + " is too large");
   model::NetworkOutput out;
   out.embedding_dim = static_cast<int>(msg.embedding_dim);
   out.semantic = msg.semantic_class;

@@ -14,6 +14,9 @@ StageServiceOptions loadStageServiceOptions(const std::string& path) {
   yaml::YamlSection sampler = s.section("volume_sampler");
   o.feedback_timeout_ms = sampler.get<int>("feedback_timeout_ms");
   sampler.inRange("feedback_timeout_ms", o.feedback_timeout_ms, 0, 3'600'000);
+  // Optional (configs older than it keep working); below feedback_timeout_ms it acts as that.
+  o.feedback_stall_timeout_ms = sampler.get<int>("feedback_stall_timeout_ms", o.feedback_stall_timeout_ms);
+  sampler.inRange("feedback_stall_timeout_ms", o.feedback_stall_timeout_ms, 0, 3'600'000);
   sampler.rejectUnknown();
   yaml::YamlSection inference = s.section("inference");
   o.ground_truth_timeout_ms = inference.get<int>("ground_truth_timeout_ms");

@@ -28,6 +28,10 @@ class Aligner {
   bool hasOrigin() const { return origin_.has_value(); }
   // World position of the current origin; throws kInvalidArgument before the first scan.
   const Eigen::Vector3d& origin() const;
+  const SequenceId& originSequence() const { return origin_sequence_; }
+  // Continues a sequence whose origin an earlier Aligner fixed (a service restarted mid-sequence
+  // must keep the frame every scan it already published is in).
+  void restoreOrigin(const SequenceId& sequence, const Eigen::Vector3d& origin);
   void reset();
 
  private:

@@ -1,6 +1,7 @@
 #pragma once
 #include <chrono>
 #include <cstddef>
+#include <optional>
 #include <set>
 
 #include "pls4d/core/ids.hpp"
@@ -14,14 +15,24 @@ namespace pls4d::pipeline {
 // so tests drive it without sleeping.
 class FeedbackWait {
  public:
-  FeedbackWait(FrameIndex tau, std::chrono::milliseconds timeout);
+  // `stall_timeout` (>= timeout; default: timeout) replaces `timeout` while no prediction has
+  // arrived for longer than `timeout`: the stages after the sampler are stopped (a crashed
+  // service restarting), not merely slow, and holding costs only latency.
+  FeedbackWait(FrameIndex tau, std::chrono::milliseconds timeout,
+               std::optional<std::chrono::milliseconds> stall_timeout = std::nullopt);
 
-  // The predictions of (sequence, frame) arrived.
+  using Clock = std::chrono::steady_clock;
+  // The predictions of (sequence, frame) arrived (at `now`, for the stall rule).
   void predictionArrived(const SequenceId& sequence, FrameIndex frame);
+  void predictionArrived(const SequenceId& sequence, FrameIndex frame, Clock::time_point now);
   // The past scans of frame's window whose predictions are still awaited.
   std::size_t missing(const SequenceId& sequence, FrameIndex frame) const;
   // Hold the frame (it has waited `waited` so far)?
   bool holds(const SequenceId& sequence, FrameIndex frame, std::chrono::steady_clock::duration waited) const;
+  // As above, with the stall rule: `now` tells how long no prediction has arrived.
+  bool holds(const SequenceId& sequence, FrameIndex frame, Clock::duration waited, Clock::time_point now) const;
+  // Whether the last prediction is older than the timeout (at `now`).
+  bool stalled(Clock::time_point now) const;
   // The volume of (sequence, frame) was sent: its predictions are now awaited. A new sequence
   // forgets the old one's; frames that no later window reaches are forgotten.
   void volumeSent(const SequenceId& sequence, FrameIndex frame);
@@ -30,7 +41,8 @@ class FeedbackWait {
 
  private:
   FrameIndex tau_;
-  std::chrono::milliseconds timeout_;
+  std::chrono::milliseconds timeout_, stall_timeout_;
+  std::optional<Clock::time_point> last_prediction_;
   SequenceId sequence_;
   std::set<FrameIndex> awaiting_;
 };

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <string>
 
 #include "pls4d/clustering/clusterer.hpp"
 #include "pls4d/core/label_config.hpp"
@@ -25,6 +26,9 @@ class TrackStage {
 
   // Throws pls4d::Error (kMismatch) when outputs and volume differ in size.
   TrackOutput process(const volume::Volume& volume, const model::NetworkOutput& outputs, double stamp = 0.0);
+  // The tracker's state (the clustering keeps none), for a service that must survive a crash.
+  std::string saveState() const { return tracker_->saveState(); }
+  void restoreState(const std::string& state) { tracker_->restoreState(state); }
 
  private:
   clustering::Clusterer clusterer_;

@@ -23,8 +23,14 @@ class VolumeStage {
   // The volume of `current` (a new sequence, or a frame not following the last one, clears the
   // window); `current` is kept for later volumes. Labels, when given, go into Volume::labels.
   volume::Volume build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels = {});
-  // Feedback: what was predicted for `frame` (per raw point). Frames no longer kept are ignored.
+  // Keeps `scan` in the window as build() does, without building its volume: a restarted
+  // sampler gets back the scans it had already sent volumes for.
+  void remember(alignment::AlignedScan scan);
+  // Feedback: what was predicted for `frame` (per raw point). Predictions that arrive before
+  // their scan (a restarted sampler is sent both again, in any order) are kept until it comes,
+  // for the last tau frames; those of frames no longer kept are ignored.
   void setPredictions(const FrameId& frame, volume::ScanPredictions predictions);
+  bool hasPredictions(const FrameId& frame) const;
   const volume::VolumeOptions& options() const { return builder_.options(); }
 
  private:
@@ -34,7 +40,10 @@ class VolumeStage {
     std::optional<volume::ScanPredictions> predictions;
   };
   volume::VolumeBuilder builder_;
+  void push(alignment::AlignedScan scan, std::optional<std::vector<std::uint32_t>> labels);
+
   std::deque<Entry> window_;  // front = newest
+  std::deque<std::pair<FrameId, volume::ScanPredictions>> early_;  // predictions before their scan
 };
 
 }  // namespace pls4d::pipeline

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <string>
 
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/tracking/tracker_input.hpp"
@@ -16,6 +17,11 @@ class TrackerInterface {
   // Volumes of one sequence must come with increasing current_frame; a different sequence name
   // resets the state. Throws pls4d::Error(kInvalidArgument) naming the field on bad input.
   virtual TrackResult track(const TrackerInput& input) = 0;
+  // Everything track() has learnt (open tracks, the next id, the sequence), as bytes, and back:
+  // a tracker restored from saveState() continues exactly as the one that saved it. Throws
+  // pls4d::Error (kFormat, "tracker state") for bytes of another tracker kind or a broken state.
+  virtual std::string saveState() const = 0;
+  virtual void restoreState(const std::string& state) = 0;
 };
 
 // The tracker `options.tracker` names; `labels` maps learning classes back to raw ids for the

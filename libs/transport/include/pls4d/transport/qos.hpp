@@ -20,6 +20,9 @@ struct QosProfile {
   std::int32_t max_samples_per_instance = -1;
   std::int64_t max_blocking_time_ms = 100;       // how long a reliable write may block when full
   Durability durability = Durability::kVolatile;
+  // transient_local only: samples per instance the writer keeps for a reader that joins late
+  // (DDS durability_service history keep_last), e.g. a service restarted after a crash.
+  std::int32_t durable_depth = 1;
 };
 
 // A logical topic ("raw_scan") mapped to its DDS name and profile.

@@ -13,6 +13,9 @@ struct CommonOptions {
   std::uint32_t domain = 0;         // DDS domain id
   std::string log_level = "info";   // trace | debug | info | warn | error | off
   bool publish_timing = true;       // publish a StageTiming per processed frame
+  // Where the service keeps what it needs to resume after a crash (service::FrameLog); empty:
+  // nothing kept, a restarted service starts afresh.
+  std::string state_dir;
 };
 
 // Command-line overrides; empty/unset fields keep the YAML value.
@@ -21,16 +24,18 @@ struct CommonCli {
   std::string sensor_id;
   std::int64_t domain = -1;
   std::string log_level;
+  std::string state_dir;
 };
 
-// --config, --sensor, --domain, --log-level.
+// --config, --sensor, --domain, --log-level, --state-dir.
 void addCommonOptions(CLI::App& app, CommonCli& cli);
 
 // Reads section `common` of a services YAML file. Error(kIo) for a missing file, Error(kConfig)
 // naming "<file>: common.<field>" for unknown keys and bad values.
 CommonOptions loadCommonOptions(const std::string& path);
 CommonOptions parseCommonOptions(const std::string& yaml_text, const std::string& source);
-// YAML (cli.config_file or the default) with the command-line overrides applied.
+// YAML (cli.config_file or the default) with the command-line overrides applied (and
+// PLS4D_STATE_DIR, when set, for state_dir unless --state-dir is given).
 CommonOptions resolveCommonOptions(const CommonCli& cli);
 
 }  // namespace pls4d::service

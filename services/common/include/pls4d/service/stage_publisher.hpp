@@ -1,8 +1,10 @@
 #pragma once
-// StagePublisher: how a stage service publishes each result. The first write waits once for
-// the topic's expected readers (DDS discovery is asynchronous: a sample written before a
-// reader matched never reaches it), then every result goes out with its StageTiming (when
-// timing is published) and is counted for the service's closing log line.
+// StagePublisher: how a stage service publishes each result. A write waits for the topic's
+// expected readers while fewer are matched: at the start (DDS discovery is asynchronous) and
+// while a reader's service is down and restarting, so a crash downstream holds the stream
+// instead of dropping it (what is written meanwhile is also kept for the late reader by the
+// transient_local topics). Every result goes out with its StageTiming (when timing is
+// published) and is counted for the service's closing log line.
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -27,9 +29,17 @@ class StagePublisher {
   // Writes msg, then its timing; payload_bytes (0 where the caller does not count them) feed
   // bytesPerFrame().
   void publish(const Message& msg, const transport::StageTiming& timing, std::size_t payload_bytes = 0) {
-    if (first_ && !out_.waitForReaders(readers_, wait_)) {
-      spdlog::warn("fewer than {} reader(s) on {} after {} ms: publishing anyway", readers_, out_.topicName(),
-                   wait_.count());
+    // After a wait in vain, go on without waiting until the readers are all back (a reader that
+    // never comes must not slow every write down).
+    if (out_.matchedReaders() >= readers_) {
+      gave_up_ = false;
+    } else if (!gave_up_) {
+      if (!first_) spdlog::warn("{}: a reader is gone; waiting up to {} ms for it", out_.topicName(), wait_.count());
+      if (!out_.waitForReaders(readers_, wait_)) {
+        spdlog::warn("fewer than {} reader(s) on {} after {} ms: publishing anyway", readers_, out_.topicName(),
+                     wait_.count());
+        gave_up_ = true;
+      }
     }
     first_ = false;
     out_.write(msg);
@@ -48,6 +58,7 @@ class StagePublisher {
   int readers_;
   std::chrono::milliseconds wait_;
   bool first_ = true;
+  bool gave_up_ = false;
   std::size_t frames_ = 0, bytes_ = 0;
 };
 
