@@ -33,7 +33,7 @@ Stored readStored(const std::string& path) {
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path);
-  } catch (const c10::Error& e) {
+  } catch (const std::exception&) {  // c10::Error, and torch::jit::ErrorReport for unknown types
     throw Error(ErrorCode::kModel, path, "not a readable checkpoint archive");
   }
   c10::IValue tag, version, yaml, meta, tensors;
@@ -54,7 +54,11 @@ Stored readStored(const std::string& path) {
   Stored s;
   s.info.architecture = parseArchitecture(yaml.toStringRef(), path + " (stored architecture)");
   if (archive.try_read("metadata", meta) && meta.isString()) s.info.metadata = meta.toStringRef();
-  s.tensors = c10::impl::toTypedDict<std::string, at::Tensor>(tensors.toGenericDict());
+  try {
+    s.tensors = c10::impl::toTypedDict<std::string, at::Tensor>(tensors.toGenericDict());
+  } catch (const c10::Error&) {  // a dict of other types
+    throw Error(ErrorCode::kModel, path + ": parameters", "not a dict of tensors by name");
+  }
   return s;
 }
 

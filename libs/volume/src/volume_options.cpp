@@ -28,7 +28,7 @@ void validate(const VolumeOptions& o, const std::string& where) {
   auto fail = [&](const std::string& name, const std::string& what) {
     throw Error(ErrorCode::kConfig, where + "." + name, what);
   };
-  if (o.tau < 1 || o.tau > 8) fail("tau", "must be in 1..8");
+  if (o.tau < 1 || o.tau > kMaxTau) fail("tau", "must be in 1.." + std::to_string(kMaxTau));
   if (!(o.ratio > 0.0 && o.ratio <= 1.0)) fail("ratio", "must be in (0, 1]");
   if (!(o.offset > 0.0 && std::isfinite(o.offset))) fail("offset", "must be > 0 (weights must stay positive)");
   if (!(o.radius > 0.0)) fail("radius", "must be > 0");

@@ -17,10 +17,13 @@ enum class Mode {
   kTraining,   // ground truth drives it; per past scan as many points as its ground-truth things
 };
 
+// The most scans a volume can hold (tau's upper bound); the services reject messages with more.
+inline constexpr int kMaxTau = 8;
+
 // Options of VolumeBuilder; values live in config/volume.yaml, section `volume`.
 struct VolumeOptions {
   Strategy strategy = Strategy::kImportance;
-  int tau = 4;                // scans per volume, current included, 1..8
+  int tau = 4;                // scans per volume, current included, 1..kMaxTau
   double ratio = 0.1;         // importance: share of each past scan's points within radius
   double offset = 0.1;        // sampling weight = objectness + offset (stuff keeps a chance)
   double radius = 51.0;       // [m] past points farther from the current sensor are dropped
