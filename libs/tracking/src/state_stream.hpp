@@ -58,7 +58,7 @@ class StateReader {
     const auto n = get<std::uint64_t>();
     if (n > (in_.size() - pos_) / sizeof(T)) fail("truncated");
     std::vector<T> v(n);
-    std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));  // an empty v's data() may be null
     pos_ += n * sizeof(T);
     return v;
   }
