@@ -15,6 +15,26 @@ option(PLS4D_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(PLS4D_BUILD_TESTS "Build the tests" ON)
 option(PLS4D_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
+# Sanitizers and fuzzing, each in a build folder of its own. PLS4D_SANITIZE (scripts/test
+# --sanitize, build-sanitize): everything with AddressSanitizer and UndefinedBehaviorSanitizer.
+# PLS4D_FUZZ (scripts/fuzz, build-fuzz, clang only): the same plus libFuzzer's coverage
+# instrumentation; the targets in tests/fuzz then link libFuzzer's main instead of our driver.
+# Third-party libraries (LibTorch, OpenBLAS, Cyclone DDS) are not instrumented.
+option(PLS4D_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(PLS4D_FUZZ "Build tests/fuzz as libFuzzer targets, everything instrumented (clang)" OFF)
+if(PLS4D_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PLS4D_FUZZ needs clang's libFuzzer: configure with CC=clang CXX=clang++ (scripts/fuzz)")
+endif()
+if(PLS4D_SANITIZE OR PLS4D_FUZZ)
+  # -g1: line tables only, so reports name file:line without full debug info in the torch units.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PLS4D_FUZZ)
+  # A UB report must stop the run, so libFuzzer records it as a crash with its input.
+  add_compile_options(-fsanitize=fuzzer-no-link -fno-sanitize-recover=undefined)
+endif()
+
 # Warnings for our own targets only (third-party headers are included as SYSTEM).
 add_library(pls4d_warnings INTERFACE)
 target_compile_options(pls4d_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${PLS4D_WERROR}>:-Werror>)

@@ -1,0 +1,40 @@
+// pls4d/network_output sample -> transport::NetworkOutput -> volume::Volume and
+// model::NetworkOutput (toVolume, toNetworkOutput: the tracker's input).
+#include "idl_samples.hpp"
+#include "pls4d/service/stage_messages.hpp"
+
+using namespace pls4d::fuzz;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  ByteReader in(data, size);
+  SampleStorage storage;
+  pls4d_msg_NetworkOutput s{};
+  fillHeader(s, in, storage);
+  const std::size_t n = pointCount(in);
+  s.embedding_dim = dimension(in);
+  s.variance_dim = dimension(in);
+  const auto dim = [](std::uint32_t d) -> std::size_t { return d < 8 ? d : 1; };
+  storage.set(s.xyzt, xyztValues(in, in.lengthNear(n * 4)));
+  storage.fill<std::uint32_t>(s.source_frame, in, in.lengthNear(n));
+  storage.fill<std::uint32_t>(s.source_index, in, in.lengthNear(n));
+  storage.fill<std::uint8_t>(s.semantic_class, in, in.lengthNear(n));
+  storage.fill<float>(s.class_probability, in, in.lengthNear(n));
+  storage.fill<float>(s.objectness, in, in.lengthNear(n));
+  storage.fill<float>(s.embedding, in, in.lengthNear(n * dim(s.embedding_dim)));
+  storage.fill<float>(s.variance, in, in.lengthNear(n * dim(s.variance_dim)));
+  s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));
+  expectOnlyPls4dErrors([&] {
+    const auto m = fromSample<pls4d::transport::NetworkOutput>(s, "pls4d/network_output");
+    expectOnlyPls4dErrors([&] {
+      const auto v = pls4d::service::toVolume(m);
+      PLS4D_FUZZ_CHECK(v.xyz.size() == 3 * v.size() && v.source_index.size() == v.size());
+      PLS4D_FUZZ_CHECK(v.scan_begin.size() == v.frames.size() + 1 && v.scan_begin.back() == v.size());
+    });
+    expectOnlyPls4dErrors([&] {
+      const auto out = pls4d::service::toNetworkOutput(m);
+      PLS4D_FUZZ_CHECK(out.semantic.size() == out.objectness.size() && out.embedding_dim >= 0);
+      PLS4D_FUZZ_CHECK(out.embedding.size() == out.objectness.size() * static_cast<std::size_t>(out.embedding_dim));
+    });
+  });
+  return 0;
+}

@@ -1,0 +1,73 @@
+// Inputs the fuzz targets found, as unit tests of the code they broke. Each one failed before
+// its fix; seeds/<target>/regression-* replays the same bytes through the target.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "pls4d/core/error.hpp"
+#include "pls4d/service/stage_messages.hpp"
+#include "pls4d/volume/volume_options.hpp"
+
+namespace pls4d::service {
+namespace {
+
+transport::Volume4D volumeMessage(std::vector<float> xyzt, std::uint32_t num_scans) {
+  transport::Volume4D m;
+  const std::size_t n = xyzt.size() / 4;
+  m.num_scans = num_scans;
+  m.xyzt = std::move(xyzt);
+  m.source_frame.assign(n, 0);
+  m.source_index.assign(n, 0);
+  m.feature_dim = 1;
+  m.features.assign(n, 0.f);
+  return m;
+}
+
+transport::NetworkOutput outputMessage(float t) {
+  transport::NetworkOutput m;
+  m.xyzt = {1.f, 2.f, 3.f, t};
+  m.source_frame = {0};
+  m.source_index = {0};
+  return m;
+}
+
+// fuzz_msg_volume: num_scans sized two arrays, so one sample asked for gigabytes (libFuzzer:
+// out-of-memory, malloc(9395240960)); a window has at most volume::kMaxTau scans.
+TEST(FuzzRegressionTest, VolumeMessageWithMoreScansThanAWindowIsAnError) {
+  EXPECT_THROW(toVolume(volumeMessage({}, std::numeric_limits<std::uint32_t>::max())), Error);
+  EXPECT_THROW(toVolume(volumeMessage({0.f, 0.f, 0.f, 0.f}, volume::kMaxTau + 1)), Error);
+  EXPECT_EQ(toVolume(volumeMessage({0.f, 0.f, 0.f, 1.f}, volume::kMaxTau)).frames.size(),
+            static_cast<std::size_t>(volume::kMaxTau));
+}
+
+// fuzz_msg_network_output: the window was the largest t + 1, with t cast to an integer unchecked
+// (UBSan: -nan is outside the range of representable values of type 'unsigned int'); a large t
+// sized the window arrays too.
+TEST(FuzzRegressionTest, NetworkOutputWithAnOffsetOutsideAnyWindowIsAnError) {
+  for (float t : {std::nanf(""), -1.f, -0.5f, static_cast<float>(volume::kMaxTau), 3e9f,
+                  std::numeric_limits<float>::infinity()}) {
+    EXPECT_THROW(toVolume(outputMessage(t)), Error) << "t = " << t;
+  }
+  EXPECT_EQ(toVolume(outputMessage(volume::kMaxTau - 1)).frames.size(), static_cast<std::size_t>(volume::kMaxTau));
+}
+
+// fuzz_msg_network_output: an embedding_dim past INT_MAX (with no points, so every size check
+// passed) became a negative model::NetworkOutput::embedding_dim.
+TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
+  transport::NetworkOutput m;
+  m.embedding_dim = 0x80000000u;
+  EXPECT_THROW(toNetworkOutput(m), Error);
+  m.embedding_dim = 32;
+  EXPECT_EQ(toNetworkOutput(m).embedding_dim, 32);
+}
+
+// The same check on the volume message: an offset must lie in [0, num_scans).
+TEST(FuzzRegressionTest, VolumeMessageWithAnOffsetOutsideItsWindowIsAnError) {
+  for (float t : {std::nanf(""), -1.f, -0.5f, 2.f, std::numeric_limits<float>::infinity()}) {
+    EXPECT_THROW(toVolume(volumeMessage({0.f, 0.f, 0.f, t}, 2)), Error) << "t = " << t;
+  }
+}
+
+}  // namespace
+}  // namespace pls4d::service

@@ -1,0 +1,8 @@
+// loadAlignmentOptions on arbitrary YAML.
+#include "pls4d/alignment/alignment_options.hpp"
+#include "yaml_loader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pls4d::fuzz::fuzzYamlLoader("yaml_alignment", "volume.yaml", data, size,
+                                     [](const std::string& path) { pls4d::alignment::loadAlignmentOptions(path); });
+}

@@ -1,0 +1,8 @@
+// loadCommonOptions on arbitrary YAML.
+#include "pls4d/service/options.hpp"
+#include "yaml_loader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pls4d::fuzz::fuzzYamlLoader("yaml_common", "services.yaml", data, size,
+                                     [](const std::string& path) { pls4d::service::loadCommonOptions(path); });
+}

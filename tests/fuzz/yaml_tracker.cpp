@@ -1,0 +1,8 @@
+// loadTrackerOptions on arbitrary YAML.
+#include "pls4d/tracking/tracking_options.hpp"
+#include "yaml_loader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pls4d::fuzz::fuzzYamlLoader("yaml_tracker", "tracking.yaml", data, size,
+                                     [](const std::string& path) { pls4d::tracking::loadTrackerOptions(path); });
+}

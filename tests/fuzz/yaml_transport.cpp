@@ -1,0 +1,8 @@
+// loadTransportConfig on arbitrary YAML.
+#include "pls4d/transport/qos.hpp"
+#include "yaml_loader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pls4d::fuzz::fuzzYamlLoader("yaml_transport", "qos.yaml", data, size,
+                                     [](const std::string& path) { pls4d::transport::loadTransportConfig(path); });
+}
