@@ -164,7 +164,9 @@ TEST(AlignerTest, PointsOutsideTheValidityRangeAreDroppedAndCounted) {
   const std::vector<bool> expected = {true, false, false, false, false, true};
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.valid(i), expected[i]) << "point " << i;
-    if (!expected[i]) EXPECT_TRUE(std::isnan(a.sensor_z[i])) << i;
+    if (!expected[i]) {
+      EXPECT_TRUE(std::isnan(a.sensor_z[i])) << i;
+    }
   }
   const Eigen::Vector3d w = pose * Eigen::Vector3d(10.0, 0.0, -1.0) - aligner.origin();
   EXPECT_NEAR((a.world_points.xyz(0).cast<double>() - w).norm(), 0.0, 1e-4);
