@@ -10,6 +10,8 @@
 #   durability: volatile | transient_local
 #   durable_depth: transient_local only: samples per instance kept for a reader that joins late
 #     (at most a reader's max_samples_per_instance, or max_samples: a late reader gets no more)
+#   liveliness_lease_ms: automatic liveliness lease; a writer silent that long (its process
+#     killed or frozen) is declared not alive at its readers (0 = never, Cyclone's default)
 profiles:
   # The lossless pipeline: nothing dropped, a slow stage stalls its producer. Each writer keeps
   # its last 8 samples for a reader that joins late: a service restarted after a crash gets
@@ -48,6 +50,15 @@ profiles:
     depth: 20
     max_blocking_time_ms: 100
     durability: transient_local
+  # Health (pls4d status): the newest status of each worker, to a reader that joins at any time;
+  # a worker that stops showing signs of life for 3 s turns not-alive at once at every reader.
+  status:
+    reliability: reliable
+    history: keep_last
+    depth: 1
+    max_blocking_time_ms: 100
+    durability: transient_local
+    liveliness_lease_ms: 3000
 
 # Logical topic -> DDS topic name and profile. Keys: sensor_id in every pls4d message;
 # partitions: the sensor id, except where partitioned: false (the ROS 2-shaped outputs, named
@@ -61,5 +72,7 @@ topics:
   labelled_scan:  {name: pls4d/labelled_scan,  profile: lossless}
   metrics:        {name: pls4d/metrics,        profile: report}
   stage_timing:   {name: pls4d/stage_timing,   profile: report}
+  # Every sensor's workers in one place (the key names the sensor), so pls4d status sees all.
+  status:         {name: pls4d/status,         profile: status, partitioned: false}
   labelled_points: {name: rt/pls4d/labelled_points, profile: public, partitioned: false}
   instances:       {name: rt/pls4d/instances,       profile: public, partitioned: false}

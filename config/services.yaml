@@ -6,3 +6,7 @@ common:
   log_level: info        # trace | debug | info | warn | error | off
   publish_timing: true   # publish a StageTiming per processed frame on pls4d/stage_timing
   state_dir: ""          # progress kept here lets a restarted service resume ("" = none; launch: OUT/state)
+  status_period_ms: 1000 # each worker's status on pls4d/status (pls4d status), besides on changes (0 = changes only)
+  # Memory a service frees goes back to the system, so its RSS stays flat (service::HeapRelease):
+  mmap_threshold_kb: 128        # blocks this large are mapped on their own (0 = glibc's dynamic threshold)
+  heap_release_period_ms: 1000  # free heap pages returned this often (0 = never)

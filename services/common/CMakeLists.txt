@@ -8,7 +8,10 @@ add_library(pls4d_service_common STATIC
   src/shutdown.cpp
   src/stage_timer.cpp
   src/service_node.cpp
-  src/frame_log.cpp)
+  src/frame_log.cpp
+  src/status_reporter.cpp
+  src/heap_release.cpp
+  src/health.cpp)
 add_library(pls4d::service_common ALIAS pls4d_service_common)
 target_include_directories(pls4d_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pls4d_service_common

@@ -20,6 +20,7 @@
 #include "pls4d/service/service_node.hpp"
 #include "pls4d/service/stage_publisher.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/status_reporter.hpp"
 
 using namespace pls4d;
 
@@ -76,7 +77,8 @@ int main(int argc, char** argv) {
     auto& aligned = node.writer<transport::AlignedScan>("aligned_scan");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("ego_align");
-    service::SampleGuard guard("ego_align");
+    service::StatusReporter status(node, "ego_align");  // pls4d status
+    service::SampleGuard guard("ego_align", &status);
     // Discovery is asynchronous: a scan written before the sampler (and public_output) matched
     // would be lost.
     const int readers = 1 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
@@ -91,6 +93,7 @@ int main(int argc, char** argv) {
       spdlog::info("resumed from {}: sequence {} keeps its origin", state_file, seq);
     }
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
+    status.ready();
     return service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& scan : scans.take(4)) {
         if (service::alreadyDone(log, scan.header, scans.topicName())) continue;
@@ -109,6 +112,7 @@ int main(int argc, char** argv) {
           const auto timing = timer.finish(out.header);
           publisher.publish(out, timing);
           log.markDone(service::frameOf(out.header), encodeOrigin(aligner.originSequence(), aligner.origin()));
+          status.done(out.header);
         });
       }
       return true;

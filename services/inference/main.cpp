@@ -20,6 +20,7 @@
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/status_reporter.hpp"
 
 using namespace pls4d;
 using Clock = std::chrono::steady_clock;
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
     auto& outputs = node.writer<transport::NetworkOutput>("network_output");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("inference");
-    service::SampleGuard guard("inference");
+    service::StatusReporter status(node, "inference");  // pls4d status
+    service::SampleGuard guard("inference", &status);
     pipeline::GroundTruthBuffer gt;  // the oracle's labels of the current sequence's recent frames
     pipeline::HeadOfLineQueue<transport::Volume4D> pending;
     const auto gt_timeout = std::chrono::milliseconds(stage_options.ground_truth_timeout_ms);
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
                                                                 stage_options.wait_for_readers_s);
     service::FrameLog log(service::stateFile(common.state_dir, "inference", common.sensor_id));
     spdlog::info("ready: sensor {}, backend {}", common.sensor_id, pipeline::toString(options.backend));
+    status.ready();
 
     const int rc = service::runMainLoop(
         shutdown, node.waitset(),
@@ -86,11 +89,14 @@ int main(int argc, char** argv) {
                                 " ms");
               }
               timer.received();
+              status.busy();
               const model::NetworkOutput result = model->infer(volume);
               auto out = service::toOutputMessage(volume, result, msg.header);
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header));
+              status.idle();
+              status.done(out.header);
               // Past scans stay in later windows for tau - 1 frames; older ground truth is dropped.
               gt.forgetBefore(msg.header.frame, 16);
             } catch (const Error& e) {  // a bad volume is dropped; the service goes on

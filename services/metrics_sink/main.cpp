@@ -20,6 +20,7 @@
 #include "pls4d/service/service_node.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/status_reporter.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "frame_ledger.hpp"
 #include "scored_inputs.hpp"
@@ -88,8 +89,10 @@ int main(int argc, char** argv) {
           ++restored;
         });
     if (restored > 0) spdlog::info("resumed: {} frame(s) scored before the restart", restored);
-    service::SampleGuard guard("metrics_sink");
+    service::StatusReporter status(node, "metrics_sink");  // pls4d status
+    service::SampleGuard guard("metrics_sink", &status);
     spdlog::info("ready: sensor {}, predictions {}", common.sensor_id, out_root.empty() ? "not written" : out_root);
+    status.ready();
 
     int rc = service::runMainLoop(
         shutdown, node.waitset(),
@@ -127,6 +130,7 @@ int main(int argc, char** argv) {
               last_header = msg.header;
               kept.addPrediction(current, msg.header.frame, raw);
               if (sequences.scorer(current).addPrediction(msg.header.frame, std::move(raw))) publishMetrics(current);
+              status.done(msg.header);
             });
             if (!scored) ledger.unscored(sequence, frame);
           }

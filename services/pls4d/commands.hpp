@@ -12,7 +12,7 @@ struct Command {
   std::function<int()> run;
 };
 
-// One declaration per subcommand, in pipeline order. synth, eval and render are in `pls4d`;
+// One declaration per subcommand, in pipeline order. synth, eval, render and status are in `pls4d`;
 // train and run need the network and are in `pls4d-network`, which `pls4d train|run` becomes;
 // export needs PCL's I/O and is in `pls4d-pcl`, which `pls4d export` becomes.
 Command addSynthCommand(CLI::App& parent);
@@ -21,6 +21,7 @@ Command addRenderCommand(CLI::App& parent);
 Command addTrainCommand(CLI::App& parent);
 Command addRunCommand(CLI::App& parent);
 Command addExportCommand(CLI::App& parent);
+Command addStatusCommand(CLI::App& parent);
 
 // Parses argv into the first of `commands` that matches and runs it; pls4d::Error -> exit 2.
 int runCommands(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv);

@@ -1,4 +1,4 @@
-// pls4d: one command, one subcommand per job. synth, eval and render run in this process,
+// pls4d: one command, one subcommand per job. synth, eval, render and status run in this process,
 // which links neither LibTorch nor PCL's I/O (a few ms and MB to start); train and run need the
 // network and export needs PCL, so for them this process becomes pls4d-network or pls4d-pcl,
 // beside it in the same folder (execv, same arguments).
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
       pls4d::cli::addSynthCommand(app),
       pls4d::cli::addEvalCommand(app),
       pls4d::cli::addRenderCommand(app),
+      pls4d::cli::addStatusCommand(app),
   };
   // Listed for --help; `pls4d train|run|export ...` never reaches the parser (see above).
   app.add_subcommand("train", "Train the panoptic network (runs pls4d-network train; see pls4d train --help)");

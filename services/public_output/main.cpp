@@ -21,6 +21,7 @@
 #include "pls4d/service/options.hpp"
 #include "pls4d/service/sample_guard.hpp"
 #include "pls4d/service/service_node.hpp"
+#include "pls4d/service/status_reporter.hpp"
 #include "pls4d/service/stage_messages.hpp"
 
 using namespace pls4d;
@@ -57,7 +58,8 @@ int main(int argc, char** argv) {
     // The scan keeps its exact stamp (ns) beside it: AlignedScan's is a double.
     using Scan = std::pair<alignment::AlignedScan, std::int64_t>;
     public_output::FrameJoin<Scan, std::vector<std::uint32_t>> join(static_cast<std::size_t>(options.join_buffer_frames));
-    service::SampleGuard guard("public_output");
+    service::StatusReporter status(node, "public_output");  // pls4d status
+    service::SampleGuard guard("public_output", &status);
     // What a restarted public_output is sent again (transient_local) was published already;
     // the count of scans published survives it too (--frames).
     const std::string state_file = service::stateFile(common.state_dir, "public_output", common.sensor_id);
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     bool recording_failed = false;
     spdlog::info("ready: sensor {}, publishing {} and {}{}", common.sensor_id, points.topicName(),
                  instances.topicName(), record_file.empty() ? "" : ", recording to " + record_file);
+    status.ready();
 
     const auto publish = [&](const auto& pair) {
       const interop::PublicScan out = builder.build(pair.first.first, pair.second, pair.first.second);
@@ -80,6 +83,7 @@ int main(int argc, char** argv) {
       instances.write(out.instances);
       ++published;
       log.markDone({pair.key.first, pair.key.second, pair.first.second}, std::to_string(published));
+      status.done(pair.key.first, pair.key.second, pair.first.second);
       if (!recorder) return;
       try {
         recorder->record(out.points, out.instances, out.points.header.stamp.toNanoseconds());

@@ -18,6 +18,7 @@
 #include "pls4d/service/service_node.hpp"
 #include "pls4d/service/shutdown.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/status_reporter.hpp"
 
 using namespace pls4d;
 
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     auto& scans = node.writer<transport::RawScan>("raw_scan");
     auto& labels = node.writer<transport::GroundTruthLabels>("ground_truth");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
+    service::StatusReporter status(node, "scan_ingest");  // pls4d status; "starting" until readers match
     const auto wait = std::chrono::milliseconds(static_cast<long>(options.wait_for_readers_s * 1000));
     // Discovery is asynchronous: every consumer must have matched before the first frame, or
     // the frame is lost on these volatile topics (the oracle then fails on missing ground truth).
@@ -69,8 +71,9 @@ int main(int argc, char** argv) {
                    options.ground_truth_readers, labels.topicName());
     spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
+    status.ready();
     service::StageTimer timer("scan_ingest");
-    service::SampleGuard guard("scan_ingest");
+    service::SampleGuard guard("scan_ingest", &status);
     // Each frame is logged (with its stamp) before it is sent. A restarted scan_ingest sends
     // the last logged frame again with the same stamp (a reader that has it skips it, one that
     // missed it processes it) and goes on from there.
@@ -122,6 +125,7 @@ int main(int argc, char** argv) {
         const auto timing = timer.finish(scan.header);
         scans.write(scan);
         if (common.publish_timing) timings.write(timing);
+        status.done(scan.header);
       });
     }
     spdlog::info("done; {} of {} frames sent", sequence.size() - guard.dropped(), sequence.size());

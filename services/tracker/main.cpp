@@ -20,6 +20,7 @@
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/status_reporter.hpp"
 #include "pls4d/tracking/tracking_options.hpp"
 
 using namespace pls4d;
@@ -53,7 +54,8 @@ int main(int argc, char** argv) {
     auto& scans = node.writer<transport::LabelledScan>("labelled_scan");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("tracker");
-    service::SampleGuard guard("tracker");
+    service::StatusReporter status(node, "tracker");  // pls4d status
+    service::SampleGuard guard("tracker", &status);
     // Readers: the sampler (feedback), the metrics sink and, when enabled, public_output.
     const int readers = 2 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
     service::StagePublisher<transport::LabelledScan> publisher(scans, timings, common.publish_timing, readers,
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
                    log.last() ? log.last()->frame : 0);
     }
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
+    status.ready();
 
     const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& msg : inputs.take(4)) {
@@ -80,6 +83,7 @@ int main(int argc, char** argv) {
           const auto timing = timer.finish(out.header);
           publisher.publish(out, timing, service::payloadBytes(out));
           log.markDone(service::frameOf(out.header), stage.saveState());
+          status.done(out.header);
         });
       }
       return true;

@@ -23,6 +23,7 @@
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/service/stage_service_options.hpp"
 #include "pls4d/service/stage_timer.hpp"
+#include "pls4d/service/status_reporter.hpp"
 
 using namespace pls4d;
 using Clock = std::chrono::steady_clock;
@@ -54,7 +55,8 @@ int main(int argc, char** argv) {
     auto& volumes = node.writer<transport::Volume4D>("volume");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("volume_sampler");
-    service::SampleGuard guard("volume_sampler");
+    service::StatusReporter status(node, "volume_sampler");  // pls4d status
+    service::SampleGuard guard("volume_sampler", &status);
     pipeline::FeedbackWait wait(tau, timeout, std::chrono::milliseconds(stage_options.feedback_stall_timeout_ms));
     pipeline::HeadOfLineQueue<transport::AlignedScan> pending;
     service::StagePublisher<transport::Volume4D> publisher(volumes, timings, common.publish_timing, 1,
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
     // scans it had sent volumes for rebuild its window instead of being sent again.
     service::FrameLog log(service::stateFile(common.state_dir, "volume_sampler", common.sensor_id));
     spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms", common.sensor_id, tau, timeout.count());
+    status.ready();
 
     const int rc = service::runMainLoop(
         shutdown, node.waitset(),
@@ -86,8 +89,12 @@ int main(int argc, char** argv) {
             }
             try {
               const auto waited = pending.waited(Clock::now());
-              if (wait.holds(msg.header.sequence, msg.header.frame, waited, Clock::now())) break;
+              if (wait.holds(msg.header.sequence, msg.header.frame, waited, Clock::now())) {
+                status.waiting();  // for the predictions of past scans
+                break;
+              }
               timer.received();
+              status.busy();
               if (const std::size_t missing = wait.missing(msg.header.sequence, msg.header.frame); missing > 0) {
                 ++late;
                 spdlog::warn("frame {}: predictions of {} past scan(s) not in after {} ms: window cut",
@@ -104,6 +111,8 @@ int main(int argc, char** argv) {
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header));
+              status.idle();
+              status.done(out.header);
               volume_points += volume.size();
               spdlog::debug("frame {}: volume of {} scans, {} points", msg.header.frame, out.num_scans, volume.size());
             } catch (const Error& e) {  // a bad scan is dropped; the service goes on

@@ -78,14 +78,14 @@ pls4d_add_fuzz_target(yaml_train_config LIBS pls4d::model_config SEEDS ${_config
 # DDS samples -> pls4d types: libs/transport's fromIdl (its src/convert.hpp), then the stage
 # services' conversions (pls4d::stage_messages). No DDS participant.
 set(_idl_libs pls4d::transport pls4d::idl pls4d::labelled_points_idl)
-foreach(msg raw_scan ground_truth metrics_report stage_timing instance_array)
+foreach(msg raw_scan ground_truth metrics_report stage_timing service_status instance_array)
   pls4d_add_fuzz_target(msg_${msg} LIBS ${_idl_libs})
 endforeach()
 pls4d_add_fuzz_target(msg_point_cloud2 LIBS ${_idl_libs} pls4d::interop)
 foreach(msg aligned_scan volume network_output labelled_scan)
   pls4d_add_fuzz_target(msg_${msg} LIBS ${_idl_libs} pls4d::stage_messages)
 endforeach()
-foreach(msg raw_scan ground_truth metrics_report stage_timing instance_array point_cloud2 aligned_scan volume
+foreach(msg raw_scan ground_truth metrics_report stage_timing service_status instance_array point_cloud2 aligned_scan volume
     network_output labelled_scan)
   target_include_directories(fuzz_msg_${msg} PRIVATE ${PROJECT_SOURCE_DIR}/libs/transport/src)
 endforeach()

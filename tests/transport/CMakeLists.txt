@@ -7,7 +7,7 @@ pls4d_add_test(transport_unit_test LABEL unit
   LIBS pls4d::transport)
 
 add_executable(transport_dds_test round_trip_test.cpp backpressure_test.cpp partition_test.cpp
-  schema_test.cpp dds_error_test.cpp ros_output_test.cpp durability_test.cpp test_topics.cpp)
+  schema_test.cpp dds_error_test.cpp ros_output_test.cpp durability_test.cpp instance_state_test.cpp test_topics.cpp)
 # ros_output_test reads the wire bytes with Cyclone's own C API and the generated ROS types.
 target_link_libraries(transport_dds_test PRIVATE pls4d::transport pls4d::interop pls4d::labelled_points_idl
   CycloneDDS::ddsc pls4d::testing GTest::gtest_main pls4d_warnings)

@@ -54,7 +54,7 @@ TEST(QosConfigTest, ReadsEveryField) {
   const auto c = parseTransportConfig(
       "profiles:\n  p:\n    reliability: best_effort\n    history: keep_last\n    depth: 7\n"
       "    max_samples: 30\n    max_instances: 2\n    max_samples_per_instance: 15\n"
-      "    max_blocking_time_ms: 250\n    durability: transient_local\n"
+      "    max_blocking_time_ms: 250\n    durability: transient_local\n    liveliness_lease_ms: 1500\n"
       "topics:\n  t: {name: a/b, profile: p}\n",
       "test.yaml");
   const auto& p = c.topicProfile("t");
@@ -65,7 +65,21 @@ TEST(QosConfigTest, ReadsEveryField) {
   EXPECT_EQ(p.max_samples_per_instance, 15);
   EXPECT_EQ(p.max_blocking_time_ms, 250);
   EXPECT_EQ(p.durability, Durability::kTransientLocal);
+  EXPECT_EQ(p.liveliness_lease_ms, 1500);
   EXPECT_EQ(c.topic("t").name, "a/b");
+}
+
+TEST(QosConfigTest, StatusTopicHasALivelinessLeaseAndTheOtherTopicsNone) {
+  const auto config = loadDefaultTransportConfig();
+  EXPECT_GT(config.topicProfile("status").liveliness_lease_ms, 0);
+  EXPECT_FALSE(config.topic("status").partitioned);  // one place for every sensor's workers
+  EXPECT_EQ(config.topicProfile("raw_scan").liveliness_lease_ms, 0);
+}
+
+TEST(QosConfigTest, RejectsANegativeLivelinessLeaseNamingIt) {
+  const auto msg = messageOf(
+      "profiles:\n  p: {reliability: best_effort, history: keep_last, depth: 1, liveliness_lease_ms: -5}\n");
+  EXPECT_NE(msg.find("profiles.p.liveliness_lease_ms"), std::string::npos) << msg;
 }
 
 TEST(QosConfigTest, RejectsUnknownReliabilityNamingTheField) {

@@ -122,6 +122,23 @@ TEST_F(RoundTripTest, StageTimingArrivesExactly) {
   EXPECT_EQ(roundTrip(m, "timing"), m);
 }
 
+TEST_F(RoundTripTest, ServiceStatusArrivesExactly) {
+  ServiceStatus m;
+  m.header = seededHeader(rng_, "s", 41);
+  m.header.trace.clear();
+  m.service = "volume_sampler";
+  m.host = "edge-07";
+  m.pid = 4242;
+  m.state = "waiting";
+  m.frames_processed = 41;
+  m.frames_dropped = 2;
+  m.started_ns = 1'700'000'000'000'000'000;
+  m.stamp_ns = m.started_ns + 5'000'000'000;
+  m.busy_since_ns = m.stamp_ns - 1'000'000;
+  m.last_error = std::string(255, 'e');
+  EXPECT_EQ(roundTrip(m, "status"), m);
+}
+
 TEST_F(RoundTripTest, OverlongSensorIdIsRejectedBeforeSending) {
   Topic<StageTiming> topic(participant(), uniqueTopic("long_id"));
   Writer<StageTiming> writer(topic, lossless());

@@ -250,4 +250,32 @@ void fromIdl(const pls4d_msg_StageTiming& in, StageTiming& out, const std::strin
   out.latency_ms = in.latency_ms;
 }
 
+void toIdl(const ServiceStatus& m, pls4d_msg_ServiceStatus& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  copyString(out.service, m.service, "ServiceStatus.service");
+  copyString(out.host, m.host, "ServiceStatus.host");
+  out.pid = m.pid;
+  copyString(out.state, m.state, "ServiceStatus.state");
+  out.frames_processed = m.frames_processed;
+  out.frames_dropped = m.frames_dropped;
+  out.started_ns = m.started_ns;
+  out.stamp_ns = m.stamp_ns;
+  out.busy_since_ns = m.busy_since_ns;
+  copyString(out.last_error, m.last_error, "ServiceStatus.last_error");
+}
+
+void fromIdl(const pls4d_msg_ServiceStatus& in, ServiceStatus& out, const std::string&) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  out.service = readString(in.service);
+  out.host = readString(in.host);
+  out.pid = in.pid;
+  out.state = readString(in.state);
+  out.frames_processed = in.frames_processed;
+  out.frames_dropped = in.frames_dropped;
+  out.started_ns = in.started_ns;
+  out.stamp_ns = in.stamp_ns;
+  out.busy_since_ns = in.busy_since_ns;
+  out.last_error = readString(in.last_error);
+}
+
 }  // namespace pls4d::transport::detail

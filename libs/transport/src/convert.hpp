@@ -41,6 +41,7 @@ PLS4D_IDL_TRAITS(NetworkOutput)
 PLS4D_IDL_TRAITS(LabelledScan)
 PLS4D_IDL_TRAITS(MetricsReport)
 PLS4D_IDL_TRAITS(StageTiming)
+PLS4D_IDL_TRAITS(ServiceStatus)
 #undef PLS4D_IDL_TRAITS
 
 // The public, ROS 2-shaped outputs (idl/labelled_points.idl): ROS type names, no pls4d Header.

@@ -19,6 +19,9 @@ QosPtr makeEntityQos(const QosProfile& p) {
     dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, p.durable_depth, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
+  if (p.liveliness_lease_ms > 0) {
+    dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(p.liveliness_lease_ms));
+  }
   return q;
 }
 

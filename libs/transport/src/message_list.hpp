@@ -9,5 +9,6 @@
   X(LabelledScan)                           \
   X(MetricsReport)                          \
   X(StageTiming)                            \
+  X(ServiceStatus)                          \
   X(PointCloud2)                            \
   X(InstanceArray)

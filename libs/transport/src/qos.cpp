@@ -45,6 +45,8 @@ QosProfile parseProfile(yaml::YamlSection s) {
   else throw Error(ErrorCode::kConfig, s.where("durability"), "'" + d + "' is not volatile or transient_local");
   p.durable_depth = s.get<std::int32_t>("durable_depth", p.durable_depth);
   s.inRange<std::int32_t>("durable_depth", p.durable_depth, 1, 1000);
+  p.liveliness_lease_ms = s.get<std::int64_t>("liveliness_lease_ms", p.liveliness_lease_ms);
+  s.inRange<std::int64_t>("liveliness_lease_ms", p.liveliness_lease_ms, 0, 3'600'000);
   s.rejectUnknown();
   if (p.max_samples > 0 && p.max_samples_per_instance > p.max_samples)
     throw Error(ErrorCode::kConfig, s.where("max_samples_per_instance"), "larger than max_samples");

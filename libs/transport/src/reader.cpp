@@ -14,7 +14,7 @@
 namespace pls4d::transport {
 namespace {
 
-constexpr std::size_t kMaxBatch = 64;
+constexpr std::size_t kMaxBatch = 256;
 
 // Returns a loan on every exit path, conversion errors included.
 struct LoanGuard {
@@ -72,6 +72,28 @@ std::optional<M> Reader<M>::takeOne() {
   auto v = take(1);
   if (v.empty()) return std::nullopt;
   return std::move(v.front());
+}
+
+template <typename M>
+std::vector<InstanceSample<M>> Reader<M>::readInstances() {
+  using Idl = typename detail::IdlTraits<M>::Idl;
+  std::vector<void*> samples(kMaxBatch, nullptr);
+  std::vector<dds_sample_info_t> infos(kMaxBatch);
+  const auto n = checkDds(dds_read(reader_, samples.data(), infos.data(), kMaxBatch, kMaxBatch), topic_name_,
+                          "dds_read");
+  LoanGuard guard{reader_, samples.data(), n};
+  std::vector<InstanceSample<M>> out;
+  for (int32_t i = 0; i < n; ++i) {
+    const auto& info = infos[static_cast<std::size_t>(i)];
+    if (!info.valid_data) continue;
+    const auto& sample = *static_cast<const Idl*>(samples[static_cast<std::size_t>(i)]);
+    detail::checkSchemaVersion(sample, topic_name_);
+    InstanceSample<M> s;
+    detail::fromIdl(sample, s.message, topic_name_);
+    s.alive = info.instance_state == DDS_IST_ALIVE;
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 template <typename M>

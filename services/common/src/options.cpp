@@ -34,6 +34,15 @@ CommonOptions readCommonOptions(const YAML::Node& root, const std::string& sourc
   parseLogLevel(o.log_level, s.where("log_level"));
   o.publish_timing = s.get<bool>("publish_timing", defaults.publish_timing);
   o.state_dir = s.get<std::string>("state_dir", defaults.state_dir);
+  const auto period = s.get<std::int64_t>("status_period_ms", defaults.status_period_ms);
+  s.inRange<std::int64_t>("status_period_ms", period, 0, 3'600'000);
+  o.status_period_ms = static_cast<std::uint32_t>(period);
+  const auto threshold = s.get<std::int64_t>("mmap_threshold_kb", defaults.mmap_threshold_kb);
+  s.inRange<std::int64_t>("mmap_threshold_kb", threshold, 0, 1024 * 1024);
+  o.mmap_threshold_kb = static_cast<std::uint32_t>(threshold);
+  const auto release = s.get<std::int64_t>("heap_release_period_ms", defaults.heap_release_period_ms);
+  s.inRange<std::int64_t>("heap_release_period_ms", release, 0, 3'600'000);
+  o.heap_release_period_ms = static_cast<std::uint32_t>(release);
   s.rejectUnknown();
   return o;
 }

@@ -26,7 +26,12 @@ TEST(CommonOptionsTest, ShippedServicesYamlLoads) {
 
 TEST(CommonOptionsTest, ReadsEveryField) {
   const auto o = parseCommonOptions(
-      "common: {sensor_id: front, domain: 5, log_level: debug, publish_timing: false}\n", "s.yaml");
+      "common: {sensor_id: front, domain: 5, log_level: debug, publish_timing: false, status_period_ms: 250,\n"
+      "  mmap_threshold_kb: 64, heap_release_period_ms: 0}\n",
+      "s.yaml");
+  EXPECT_EQ(o.status_period_ms, 250u);
+  EXPECT_EQ(o.mmap_threshold_kb, 64u);
+  EXPECT_EQ(o.heap_release_period_ms, 0u);
   EXPECT_EQ(o.sensor_id, "front");
   EXPECT_EQ(o.domain, 5u);
   EXPECT_EQ(o.log_level, "debug");
@@ -55,6 +60,13 @@ TEST(CommonOptionsTest, RejectsMissingSection) { EXPECT_NE(errorOf("other: 1\n")
 
 TEST(CommonOptionsTest, RejectsOutOfRangeDomain) {
   EXPECT_NE(errorOf("common: {domain: 300}\n").find("common.domain"), std::string::npos);
+}
+
+TEST(CommonOptionsTest, RejectsNegativePeriodsAndThresholdsNamingThem) {
+  EXPECT_NE(errorOf("common: {status_period_ms: -1}\n").find("common.status_period_ms"), std::string::npos);
+  EXPECT_NE(errorOf("common: {mmap_threshold_kb: -8}\n").find("common.mmap_threshold_kb"), std::string::npos);
+  EXPECT_NE(errorOf("common: {heap_release_period_ms: 1e12}\n").find("common.heap_release_period_ms"),
+            std::string::npos);
 }
 
 TEST(CommonOptionsTest, RejectsNonNumericDomain) { EXPECT_FALSE(errorOf("common: {domain: zero}\n").empty()); }

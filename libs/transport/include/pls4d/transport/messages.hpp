@@ -136,6 +136,27 @@ struct StageTiming {
   }
 };
 
+// A worker's health (idl/pls4d.idl ServiceStatus); header is the last frame it finished.
+struct ServiceStatus {
+  Header header;
+  std::string service;  // at most 32 characters
+  std::string host;     // at most 64
+  std::uint32_t pid = 0;
+  std::string state;    // at most 16: starting | ready | busy | waiting | stopping
+  std::uint64_t frames_processed = 0;
+  std::uint64_t frames_dropped = 0;
+  std::int64_t started_ns = 0;
+  std::int64_t stamp_ns = 0;
+  std::int64_t busy_since_ns = 0;  // since when busy or waiting; 0 otherwise
+  std::string last_error;          // at most 256 (longer is cut)
+  bool operator==(const ServiceStatus& o) const {
+    return header == o.header && service == o.service && host == o.host && pid == o.pid && state == o.state &&
+           frames_processed == o.frames_processed && frames_dropped == o.frames_dropped &&
+           started_ns == o.started_ns && stamp_ns == o.stamp_ns && busy_since_ns == o.busy_since_ns &&
+           last_error == o.last_error;
+  }
+};
+
 // The public, ROS 2-shaped outputs (idl/labelled_points.idl, config/qos.yaml topics
 // labelled_points and instances): the plain values of pls4d::interop.
 using PointCloud2 = interop::PointCloud2;

@@ -23,6 +23,10 @@ struct QosProfile {
   // transient_local only: samples per instance the writer keeps for a reader that joins late
   // (DDS durability_service history keep_last), e.g. a service restarted after a crash.
   std::int32_t durable_depth = 1;
+  // Automatic liveliness lease: a writer whose process stops (killed, frozen) is declared not
+  // alive this long after its last sign of life, and its instances turn not-alive at every
+  // reader. 0: Cyclone's default (infinite; only the participant's lease applies).
+  std::int64_t liveliness_lease_ms = 0;
 };
 
 // A logical topic ("raw_scan") mapped to its DDS name and profile.

@@ -16,6 +16,13 @@ struct CommonOptions {
   // Where the service keeps what it needs to resume after a crash (service::FrameLog); empty:
   // nothing kept, a restarted service starts afresh.
   std::string state_dir;
+  // How often each worker publishes its status on pls4d/status (service::StatusReporter), besides
+  // on every change; 0: on changes only.
+  std::uint32_t status_period_ms = 1000;
+  // service::HeapRelease: blocks this large or larger are mapped on their own (0: glibc's
+  // dynamic threshold), and every heap_release_period_ms freed memory goes back (0: never).
+  std::uint32_t mmap_threshold_kb = 128;
+  std::uint32_t heap_release_period_ms = 1000;
 };
 
 // Command-line overrides; empty/unset fields keep the YAML value.

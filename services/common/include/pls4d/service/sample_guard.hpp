@@ -7,13 +7,17 @@
 
 namespace pls4d::service {
 
+class StatusReporter;
+
 // Bad input must not stop a service: SampleGuard runs the work for one received sample and,
 // when it throws pls4d::Error (a malformed sample, sizes that disagree, a schema mismatch), logs
 // the topic, sequence, frame and reason, counts the sample as dropped and lets the service go on
-// with the next one. Any other exception is a bug and propagates.
+// with the next one. Any other exception is a bug and propagates. With a StatusReporter, each
+// sample is reported busy while it runs, then done or dropped (with its reason).
 class SampleGuard {
  public:
-  explicit SampleGuard(std::string service) : service_(std::move(service)) {}
+  explicit SampleGuard(std::string service, StatusReporter* status = nullptr)
+      : service_(std::move(service)), status_(status) {}
 
   // Returns true when `work` completed, false when the sample was dropped. `sequence` is a copy:
   // the work may move the sample's header.
@@ -26,6 +30,7 @@ class SampleGuard {
 
  private:
   std::string service_;
+  StatusReporter* status_;
   std::size_t dropped_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "pls4d/service/heap_release.hpp"
 #include "pls4d/service/options.hpp"
 #include "pls4d/transport/participant.hpp"
 #include "pls4d/transport/qos.hpp"
@@ -37,6 +38,7 @@ class ServiceNode {
     return own<transport::Writer<M>>(topic<M>(topic_key), config_.topicProfile(topic_key), partition(topic_key));
   }
   transport::WaitSet& waitset() { return *waitset_; }
+  const CommonOptions& common() const { return common_; }
 
  private:
   struct Owned {
@@ -62,6 +64,8 @@ class ServiceNode {
     return own<transport::Topic<M>>(*participant_, config_.topic(key).name);
   }
 
+  CommonOptions common_;
+  HeapRelease heap_release_;
   std::string sensor_;
   std::unique_ptr<transport::Participant> participant_;
   transport::TransportConfig config_;

@@ -1,0 +1,43 @@
+#include "pls4d/service/heap_release.hpp"
+
+#include <malloc.h>
+#include <spdlog/spdlog.h>
+
+#include <climits>
+
+namespace pls4d::service {
+
+HeapRelease::HeapRelease(std::size_t mmap_threshold, std::chrono::milliseconds period) : period_(period) {
+  // A fixed threshold also turns glibc's dynamic adjustment off (mallopt(3)).
+  if (mmap_threshold > 0 && mmap_threshold <= static_cast<std::size_t>(INT_MAX) &&
+      mallopt(M_MMAP_THRESHOLD, static_cast<int>(mmap_threshold)) != 1) {
+    spdlog::warn("malloc's mmap threshold not set to {} bytes", mmap_threshold);
+  }
+  if (period_.count() > 0) thread_ = std::thread([this] { loop(); });
+}
+
+HeapRelease::~HeapRelease() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+std::size_t HeapRelease::releases() const {
+  std::lock_guard lock(mutex_);
+  return releases_;
+}
+
+void HeapRelease::loop() {
+  std::unique_lock lock(mutex_);
+  while (!wake_.wait_for(lock, period_, [this] { return stop_; })) {
+    lock.unlock();
+    malloc_trim(0);
+    lock.lock();
+    ++releases_;
+  }
+}
+
+}  // namespace pls4d::service
