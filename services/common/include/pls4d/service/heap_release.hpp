@@ -2,9 +2,9 @@
 // HeapRelease: gives the memory a service freed back to the system, so that its RSS stays flat
 // over a long run. Each scan moves buffers of a few MB through glibc's malloc; left alone, glibc
 // raises its mmap threshold to the largest block freed so far and then keeps such blocks in its
-// arenas, and it returns free pages inside an arena only when asked (malloc_trim). Measured over
-// 1000 frames (4 x 1000 soak, scripts/soak): RSS grew 3-10% without this, the heap in use
-// (heaptrack) stayed flat.
+// arenas, and it returns free pages inside an arena only when asked (malloc_trim). Measured in
+// scripts/soak (4 x 1000 frames): RSS grew 2-12% from frame 100 to 1000 without this while the
+// heap in use (heaptrack) stayed flat; with it, at most +2.3%.
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
