@@ -8,5 +8,8 @@ common:
   state_dir: ""          # progress kept here lets a restarted service resume ("" = none; launch: OUT/state)
   status_period_ms: 1000 # each worker's status on pls4d/status (pls4d status), besides on changes (0 = changes only)
   # Memory a service frees goes back to the system, so its RSS stays flat (service::HeapRelease):
-  mmap_threshold_kb: 128        # blocks this large are mapped on their own (0 = glibc's dynamic threshold)
   heap_release_period_ms: 1000  # free heap pages returned this often (0 = never)
+  # Blocks this large are mapped on their own (0 = glibc's dynamic threshold). 0: a fixed 128 kB
+  # made every scan buffer a mmap and munmap (measured on real scans: the sampler 1.8x and the
+  # tracker 2.3x slower, the network 1.3-2.5x).
+  mmap_threshold_kb: 0

@@ -1,6 +1,6 @@
 # The stage services of the streaming pipeline (services/volume_sampler, inference, tracker,
 # metrics_sink); read by pls4d::service::loadStageServiceOptions. Every key is required but
-# feedback_stall_timeout_ms.
+# feedback_stall_timeout_ms and release_heap.
 # Which stage configs they run comes from pipeline.yaml, as for `pls4d run`.
 stage_services:
   # Before its first write a stage waits this long for a reader of its output (the launch
@@ -20,6 +20,11 @@ stage_services:
   inference:
     # Oracle backend only: how long a volume waits for the ground truth of its frames.
     ground_truth_timeout_ms: 5000
+    # Whether inference follows services.yaml's heap release (fixed mmap threshold, malloc_trim)
+    # as the other services do. No: LibTorch frees and allocates tens of MB per volume, and with
+    # a fixed threshold each of those blocks is mapped and unmapped again (measured: the network
+    # 1.3-2.5x slower); its RSS stays flat without (scripts/soak).
+    release_heap: false
   metrics_sink:
     # A frame still missing this long after a later frame of its sequence arrived is reported
     # as lost (by number, in the log and the report, which then says it is incomplete); with

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint", checkpoint, "override the config's model checkpoint");
   CLI11_PARSE(app, argc, argv);
   try {
-    const auto common = service::resolveCommonOptions(cli);
+    auto common = service::resolveCommonOptions(cli);
     service::setupLogging("inference", common.log_level);
     auto options = pipeline::loadPipelineOptions(pipeline_file);
     if (!backend.empty()) options.backend = pipeline::parseBackend(backend, "--backend");
@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
     const auto model = pipeline::CreateInferenceBackend(options, labels);
     const bool oracle = options.backend == pipeline::BackendKind::kOracle;
 
+    if (!stage_options.inference_release_heap) {  // glibc's own policy (stage_services.yaml)
+      common.mmap_threshold_kb = 0;
+      common.heap_release_period_ms = 0;
+    }
     service::ServiceNode node(common);
     auto& volumes = node.reader<transport::Volume4D>("volume");
     transport::Reader<transport::GroundTruthLabels>* truth =

@@ -37,7 +37,9 @@ TEST(StageServiceOptionsTest, ReadsEveryField) {
   EXPECT_EQ(o.feedback_timeout_ms, 120);
   EXPECT_EQ(o.ground_truth_timeout_ms, 900);
   EXPECT_EQ(o.lost_frame_timeout_ms, 700);
+  EXPECT_FALSE(o.inference_release_heap);  // optional, off: LibTorch's allocations stay glibc's
 }
+
 
 void expectConfigError(const std::string& text, const std::string& field) {
   testing::TempDir dir;
@@ -61,6 +63,15 @@ TEST(StageServiceOptionsTest, RejectsBadFilesNamingTheField) {
   expectConfigError("stage_services: [1\n", "YAML");
   expectConfigError(text + "  wait_for_readers_s: 3\n", "wait_for_readers_s");  // duplicate key
   expectConfigError(std::string(kValid).replace(std::string(kValid).find("700"), 3, "0"), "lost_frame_timeout_ms");
+}
+
+TEST(StageServiceOptionsTest, InferenceMayFollowTheCommonHeapPolicy) {
+  testing::TempDir dir;
+  std::string text = kValid;
+  text.replace(text.find("ground_truth_timeout_ms: 900"), 28, "ground_truth_timeout_ms: 900, release_heap: true");
+  EXPECT_TRUE(loadStageServiceOptions(writeYaml(dir, text)).inference_release_heap);
+  text.replace(text.find("release_heap: true"), 18, "release_heap: maybe");
+  expectConfigError(text, "stage_services.inference.release_heap");
 }
 
 TEST(StageServiceOptionsTest, MissingFileIsAnIoError) {

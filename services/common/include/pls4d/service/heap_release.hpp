@@ -1,10 +1,11 @@
 #pragma once
 // HeapRelease: gives the memory a service freed back to the system, so that its RSS stays flat
-// over a long run. Each scan moves buffers of a few MB through glibc's malloc; left alone, glibc
-// raises its mmap threshold to the largest block freed so far and then keeps such blocks in its
-// arenas, and it returns free pages inside an arena only when asked (malloc_trim). Measured in
-// scripts/soak (4 x 1000 frames): RSS grew 2-12% from frame 100 to 1000 without this while the
-// heap in use (heaptrack) stayed flat; with it, at most +2.3%.
+// over a long run. Each scan moves buffers of a few MB through glibc's malloc, which keeps freed
+// blocks in its arenas and returns their pages only when asked (malloc_trim): measured in
+// scripts/soak (4 x 1000 frames), RSS grew 2-12% from frame 100 to 1000 while the heap in use
+// (heaptrack) stayed flat. Once a second costs nothing measurable. A fixed mmap threshold would
+// also stop glibc's own growth, but makes every scan buffer a mmap and munmap: on real scans the
+// sampler 1.8x and the tracker 2.3x slower, so it is off by default.
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>

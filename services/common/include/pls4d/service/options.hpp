@@ -21,7 +21,7 @@ struct CommonOptions {
   std::uint32_t status_period_ms = 1000;
   // service::HeapRelease: blocks this large or larger are mapped on their own (0: glibc's
   // dynamic threshold), and every heap_release_period_ms freed memory goes back (0: never).
-  std::uint32_t mmap_threshold_kb = 128;
+  std::uint32_t mmap_threshold_kb = 0;
   std::uint32_t heap_release_period_ms = 1000;
 };
 

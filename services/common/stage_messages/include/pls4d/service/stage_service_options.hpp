@@ -9,6 +9,10 @@ struct StageServiceOptions {
   int feedback_timeout_ms = 500;        // sampler: wait for past scans' predictions, then cut the window
   int feedback_stall_timeout_ms = 8000;  // sampler: the same wait while no prediction arrives at all
   int ground_truth_timeout_ms = 5000;   // inference (oracle): wait for the frames' ground truth
+  // inference: follow services.yaml's heap policy (common.mmap_threshold_kb, heap_release_period_ms).
+  // Off by default: LibTorch allocates and frees tens of MB per volume, and a fixed mmap threshold
+  // makes each of those blocks a mmap and munmap (measured: the network 1.3-2.5x slower).
+  bool inference_release_heap = false;
   int lost_frame_timeout_ms = 5000;     // metrics_sink: a frame missing this long is lost
 };
 
