@@ -44,9 +44,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static pls4d::fuzz::InputFile file("checkpoint", "model.pt");
   const auto& path = file.write(data, size);
+  // loadCheckpoint reads the archive as readCheckpointInfo does, then builds the network: one
+  // LibTorch parse per input instead of two (the parse is nearly all of an input's time).
   pls4d::fuzz::expectOnlyPls4dErrors([&] {
-    pls4d::model::readCheckpointInfo(path);
-    pls4d::model::loadCheckpoint(path);  // only once the cheap read passed
+    pls4d::model::loadCheckpoint(path);
+    pls4d::model::readCheckpointInfo(path);  // only for the rare input that loads
   });
   return 0;
 }
