@@ -10,3 +10,7 @@ if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracke
   set_tests_properties(SecurityTest.SecuredChainMatchesTheOpenOneAndKeepsStrangersOut PROPERTIES
     LABELS "integration;slow" TIMEOUT 900)
 endif()
+# scripts/security on bad input (no DDS): refusals exit 2 naming the problem, check names the file.
+add_test(NAME SecurityInitTest.BadArgumentsAndTamperedFilesAreRefusedByName
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/init_bad_input.sh)
+set_tests_properties(SecurityInitTest.BadArgumentsAndTamperedFilesAreRefusedByName PROPERTIES LABELS unit TIMEOUT 120)
