@@ -110,8 +110,9 @@ int main(int argc, char** argv) {
         });
       }
       for (const auto& [sequence, frame] : join.takeDropped())
-        spdlog::warn("frame {} of sequence {} dropped from the public output: its scan or its labels never came",
-                     frame, sequence);
+        spdlog::warn("frame {} of sequence {} dropped from the public output: its scan and its labels did not "
+                     "both come within join_buffer_frames ({}) frames of each other (a stalled stage, or one lost)",
+                     frame, sequence, options.join_buffer_frames);
       return expect_frames == 0 || published < expect_frames;
     });
     if (recorder) recorder->close();
