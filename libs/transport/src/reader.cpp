@@ -26,6 +26,32 @@ struct LoanGuard {
   }
 };
 
+// Takes or reads (`op`: dds_take or dds_read) up to `max` samples on loan and hands each one with
+// data, schema-checked and converted, to visit(M&&, info); the loan goes back on every path.
+// samples[0] == nullptr: Cyclone lends its buffers. It keeps one loan per reader and fills as
+// many pointers as that loan is long (measured: a take(1) after a take(16) wrote 16), so the
+// pointer array always has room for the largest batch.
+template <typename M, typename Op, typename Visit>
+void forEachLoaned(dds_entity_t reader, const std::string& topic, Op op, const char* what, std::size_t max,
+                   Visit visit) {
+  using Idl = typename detail::IdlTraits<M>::Idl;
+  if (max == 0) return;
+  std::vector<void*> samples(kMaxBatch, nullptr);
+  std::vector<dds_sample_info_t> infos(kMaxBatch);
+  const auto batch = static_cast<uint32_t>(std::min<std::size_t>(max, kMaxBatch));
+  const auto n = checkDds(op(reader, samples.data(), infos.data(), kMaxBatch, batch), topic, what);
+  LoanGuard guard{reader, samples.data(), n};
+  for (int32_t i = 0; i < n; ++i) {
+    const auto& info = infos[static_cast<std::size_t>(i)];
+    if (!info.valid_data) continue;  // dispose/unregister notices
+    const auto& sample = *static_cast<const Idl*>(samples[static_cast<std::size_t>(i)]);
+    detail::checkSchemaVersion(sample, topic);
+    M m;
+    detail::fromIdl(sample, m, topic);
+    visit(std::move(m), info);
+  }
+}
+
 }  // namespace
 
 template <typename M>
@@ -43,27 +69,9 @@ Reader<M>::Reader(const Topic<M>& topic, const QosProfile& qos, const std::strin
 
 template <typename M>
 std::vector<M> Reader<M>::take(std::size_t max) {
-  using Idl = typename detail::IdlTraits<M>::Idl;
   std::vector<M> out;
-  if (max == 0) return out;
-  // samples[0] == nullptr: Cyclone lends its buffers. It keeps one loan per reader and fills
-  // as many pointers as that loan is long (measured: a take(1) after a take(16) wrote 16), so
-  // the pointer array always has room for the largest batch.
-  std::vector<void*> samples(kMaxBatch, nullptr);
-  std::vector<dds_sample_info_t> infos(kMaxBatch);
-  const auto batch = static_cast<uint32_t>(std::min<std::size_t>(max, kMaxBatch));
-  const auto n = checkDds(dds_take(reader_, samples.data(), infos.data(), kMaxBatch, batch), topic_name_,
-                          "dds_take");
-  LoanGuard guard{reader_, samples.data(), n};
-  out.reserve(static_cast<std::size_t>(n));
-  for (int32_t i = 0; i < n; ++i) {
-    if (!infos[static_cast<std::size_t>(i)].valid_data) continue;  // dispose/unregister notices
-    const auto& sample = *static_cast<const Idl*>(samples[static_cast<std::size_t>(i)]);
-    detail::checkSchemaVersion(sample, topic_name_);
-    M m;
-    detail::fromIdl(sample, m, topic_name_);
-    out.push_back(std::move(m));
-  }
+  forEachLoaned<M>(reader_, topic_name_, dds_take, "dds_take", max,
+                   [&](M&& m, const dds_sample_info_t&) { out.push_back(std::move(m)); });
   return out;
 }
 
@@ -76,23 +84,10 @@ std::optional<M> Reader<M>::takeOne() {
 
 template <typename M>
 std::vector<InstanceSample<M>> Reader<M>::readInstances() {
-  using Idl = typename detail::IdlTraits<M>::Idl;
-  std::vector<void*> samples(kMaxBatch, nullptr);
-  std::vector<dds_sample_info_t> infos(kMaxBatch);
-  const auto n = checkDds(dds_read(reader_, samples.data(), infos.data(), kMaxBatch, kMaxBatch), topic_name_,
-                          "dds_read");
-  LoanGuard guard{reader_, samples.data(), n};
   std::vector<InstanceSample<M>> out;
-  for (int32_t i = 0; i < n; ++i) {
-    const auto& info = infos[static_cast<std::size_t>(i)];
-    if (!info.valid_data) continue;
-    const auto& sample = *static_cast<const Idl*>(samples[static_cast<std::size_t>(i)]);
-    detail::checkSchemaVersion(sample, topic_name_);
-    InstanceSample<M> s;
-    detail::fromIdl(sample, s.message, topic_name_);
-    s.alive = info.instance_state == DDS_IST_ALIVE;
-    out.push_back(std::move(s));
-  }
+  forEachLoaned<M>(reader_, topic_name_, dds_read, "dds_read", kMaxBatch, [&](M&& m, const dds_sample_info_t& info) {
+    out.push_back({std::move(m), info.instance_state == DDS_IST_ALIVE});
+  });
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <set>
 #include <tuple>
 
@@ -12,10 +13,10 @@ namespace {
 constexpr const char* kPipelineOrder[] = {"scan_ingest", "ego_align", "volume_sampler", "inference",
                                           "tracker",     "metrics_sink", "public_output"};
 
-int rank(const std::string& service) {
-  for (int i = 0; i < 7; ++i)
-    if (service == kPipelineOrder[i]) return i;
-  return 7;
+// Position in the pipeline; services not in it sort last.
+std::size_t rank(const std::string& service) {
+  const auto* it = std::find(std::begin(kPipelineOrder), std::end(kPipelineOrder), service);
+  return static_cast<std::size_t>(it - std::begin(kPipelineOrder));
 }
 
 std::string seconds(std::int64_t ns) {

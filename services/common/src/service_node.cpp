@@ -17,7 +17,6 @@ ServiceNode::ServiceNode(const CommonOptions& common)
     : common_(common),
       heap_release_(std::size_t{common.mmap_threshold_kb} * 1024,
                     std::chrono::milliseconds(common.heap_release_period_ms)),
-      sensor_(common.sensor_id),
       participant_(makeParticipant(common.domain)),
       config_(transport::loadDefaultTransportConfig()),
       waitset_(std::make_unique<transport::WaitSet>(*participant_)) {}

@@ -1,7 +1,6 @@
 # `pls4d run` vs the six services (scripts/launch) as separate processes on small synthetic
 # sequences: bit-identical predictions (oracle, Kalman swap, two sensors, network).
-if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
-   AND TARGET scan_ingest AND TARGET ego_align)
+if(PLS4D_ALL_SERVICES_BUILT)
   pls4d_add_test(chain_test LABEL integration TIMEOUT 600
     SOURCES chain_test.cpp
     LIBS pls4d::core)
@@ -9,8 +8,7 @@ if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracke
   add_dependencies(chain_test pls4d volume_sampler inference tracker metrics_sink scan_ingest ego_align public_output)
 endif()
 # Every service answers --help and exits with 0 on SIGTERM (processes, own DDS domain 65).
-if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
-   AND TARGET scan_ingest AND TARGET ego_align)
+if(PLS4D_ALL_SERVICES_BUILT)
   pls4d_add_test(service_lifecycle_test LABEL integration
     SOURCES service_lifecycle_test.cpp
     LIBS pls4d::core)
@@ -19,8 +17,7 @@ if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracke
 endif()
 # kill -9 of each of the six services mid-sequence (scripts/bench_recovery, oracle, 30 frames at
 # 10 Hz): launch restarts it, nothing is lost and LSTQ stays within 0.01 of an undisturbed run.
-if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
-   AND TARGET scan_ingest AND TARGET ego_align AND TARGET public_output)
+if(PLS4D_ALL_SERVICES_BUILT)
   add_test(NAME RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench_recovery --build ${CMAKE_BINARY_DIR}
             --out ${CMAKE_BINARY_DIR}/test-out/bench_recovery)

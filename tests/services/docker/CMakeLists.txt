@@ -1,6 +1,5 @@
 # docker/runtime-packages.txt against the built binaries (ldd + dpkg + apt-get -s; no Docker engine).
-if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
-   AND TARGET scan_ingest AND TARGET ego_align AND TARGET public_output)
+if(PLS4D_ALL_SERVICES_BUILT)
   pls4d_add_test(docker_runtime_test LABEL integration
     SOURCES docker_runtime_test.cpp
     LIBS pls4d::core)

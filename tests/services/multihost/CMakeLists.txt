@@ -1,7 +1,6 @@
 # The six services over three network namespaces (scripts/multihost): the same predictions as
 # one process. Needs root for the namespaces; skipped (77) without it.
-if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
-   AND TARGET scan_ingest AND TARGET ego_align AND TARGET public_output)
+if(PLS4D_ALL_SERVICES_BUILT)
   add_test(NAME MultiHostTest.ChainOverThreeNetworkNamespacesGivesTheOneProcessPredictions
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/multihost --build ${CMAKE_BINARY_DIR}
             --out ${CMAKE_BINARY_DIR}/test-out/multihost)

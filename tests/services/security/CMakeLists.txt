@@ -2,8 +2,7 @@
 # the open chain's predictions; (b) participants without a certificate or with another CA's get
 # nothing and inject nothing; (c) a tampered permissions or governance document stops a service
 # at start; (d) the public output is open or secured by the governance. About 2 min.
-if(TARGET pls4d AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink
-   AND TARGET scan_ingest AND TARGET ego_align AND TARGET public_output AND TARGET pls4d_listen)
+if(PLS4D_ALL_SERVICES_BUILT AND TARGET pls4d_listen)
   add_test(NAME SecurityTest.SecuredChainMatchesTheOpenOneAndKeepsStrangersOut
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench_security --backend oracle --build ${CMAKE_BINARY_DIR}
             --out ${CMAKE_BINARY_DIR}/test-out/bench_security)

@@ -58,7 +58,7 @@ class ServiceNode {
     return value;
   }
   // The sensor's partition, or the default one for topics outside it (qos.yaml partitioned: false).
-  std::string partition(const std::string& key) const { return config_.topic(key).partitioned ? sensor_ : ""; }
+  std::string partition(const std::string& key) const { return config_.topic(key).partitioned ? common_.sensor_id : ""; }
   template <typename M>
   const transport::Topic<M>& topic(const std::string& key) {
     return own<transport::Topic<M>>(*participant_, config_.topic(key).name);
@@ -66,7 +66,6 @@ class ServiceNode {
 
   CommonOptions common_;
   HeapRelease heap_release_;
-  std::string sensor_;
   std::unique_ptr<transport::Participant> participant_;
   transport::TransportConfig config_;
   std::unique_ptr<transport::WaitSet> waitset_;
