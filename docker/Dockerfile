@@ -1,16 +1,23 @@
-# pls4d services image. Build from the repository root:
-#   docker build -f docker/Dockerfile -t pls4d .
+# pls4d services image, multi-stage. Build from the repository root with scripts/container build
+# (podman; it makes the debian:bookworm base from Debian's packages when no registry is reachable),
+# or: docker build -f docker/Dockerfile -t pls4d .
 # The build stage installs scripts/packages.txt with scripts/setup (compilers, -dev packages); the
 # runtime stage installs only docker/runtime-packages.txt, the shared libraries the binaries load
 # (docker/README.md; checked against the binaries by docker/check-runtime-packages).
-FROM debian:12 AS build
+FROM debian:bookworm AS build
 ENV DEBIAN_FRONTEND=noninteractive
-RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-COPY scripts/ scripts/
-RUN scripts/setup && rm -rf /var/lib/apt/lists/*
+# Only the package list and its installer: this layer (3 GB of packages) is rebuilt only when
+# they change, not on every source change.
+COPY scripts/setup scripts/packages.txt scripts/
+# ccache: rebuilds after a source change compile only what changed (its cache is a build cache
+# mount, so it never enters an image). It serves the image build alone, hence not in packages.txt.
+RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates ccache > /dev/null \
+ && scripts/setup && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPLS4D_BUILD_TESTS=OFF -DPLS4D_BUILD_BENCHMARKS=OFF \
+RUN --mount=type=cache,target=/root/.ccache \
+    cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPLS4D_BUILD_TESTS=OFF -DPLS4D_BUILD_BENCHMARKS=OFF \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
  && cmake --build /build --target pls4d pls4d-network pls4d-pcl scan_ingest ego_align volume_sampler inference tracker \
       metrics_sink public_output \
  && mkdir -p /opt/pls4d/bin \
@@ -18,12 +25,12 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPLS4D_BUILD_TESTS
       cp /build/services/$s/$s /opt/pls4d/bin/; done \
  && cp /build/services/pls4d/pls4d /build/services/pls4d/pls4d-network /build/services/pls4d/pls4d-pcl /opt/pls4d/bin/
 
-FROM debian:12 AS runtime
+FROM debian:bookworm AS runtime
 ENV DEBIAN_FRONTEND=noninteractive
 COPY docker/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update -qq \
- && apt-get install -y -qq --no-install-recommends $(grep -vE '^\s*(#|$)' /tmp/runtime-packages.txt) \
- && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
+ && apt-get install -y -qq --no-install-recommends $(grep -vE '^\s*(#|$)' /tmp/runtime-packages.txt) > /dev/null \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /tmp/runtime-packages.txt
 COPY --from=build /opt/pls4d/bin/ /opt/pls4d/bin/
 # config/ includes the shipped model (config/model/cpu_small.pt, named by config/pipeline.yaml).
 COPY config/ /opt/pls4d/config/
