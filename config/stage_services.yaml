@@ -8,14 +8,14 @@ stage_services:
   wait_for_readers_s: 10.0
   volume_sampler:
     # How long the sampler holds a new scan for the predictions of the past scans of its window
-    # (from pls4d/labelled_scan). When they are late it builds the volume anyway, with the
-    # window cut at the newest scan still without predictions (pipeline::VolumeStage), logs it
+    # (from pls4d/labelled_scan). When they are late it builds the volume anyway, sampling those
+    # past scans by stand-ins (volume.yaml missing_predictions; pipeline::VolumeStage), logs it
     # and publishes a StageTiming "volume_sampler.feedback_late".
     feedback_timeout_ms: 500
     # While no prediction arrives at all (the chain after the sampler has stopped: a service
     # died and is being restarted, which takes the DDS lease of 2 s plus its start-up), a scan
-    # is held up to this long instead: cutting windows then would cost accuracy for good,
-    # waiting costs only latency. Below feedback_timeout_ms it acts as that.
+    # is held up to this long instead: stand-ins then would cost accuracy for good, waiting
+    # costs only latency. Below feedback_timeout_ms it acts as that.
     feedback_stall_timeout_ms: 8000
   inference:
     # Oracle backend only: how long a volume waits for the ground truth of its frames.

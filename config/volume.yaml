@@ -31,3 +31,7 @@ volume:
   mode: inference
   # Sigma of the ground-truth objectness Gaussian [m].
   objectness_sigma: 1.0
+  # A past scan whose predictions are late (the chain is behind) still joins the volume, sampled
+  # by: nearest (objectness and class of the nearest point of the nearest-in-time scan of the
+  # window that has predictions; uniform when none has) | uniform (every point alike).
+  missing_predictions: nearest

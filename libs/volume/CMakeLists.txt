@@ -3,6 +3,7 @@ pls4d_add_library(volume
     src/grid_subsample.cpp
     src/weighted_sampling.cpp
     src/label_transfer.cpp
+    src/fallback_predictions.cpp
     src/objectness_target.cpp
     src/volume_options.cpp
     src/volume.cpp

@@ -1,7 +1,7 @@
 // volume_sampler: AlignedScan -> Volume4D through pipeline::VolumeStage, fed back the tracker's
 // predictions (pls4d/labelled_scan). A scan is held until the predictions of the past scans of
-// its window are in, at most feedback_timeout_ms; then VolumeStage cuts the window (see
-// services/README.md, "The feedback loop").
+// its window are in, at most feedback_timeout_ms; then VolumeStage samples those past scans by
+// stand-in predictions and the window keeps its scans (see services/README.md, "The feedback loop").
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
               status.busy();
               if (const std::size_t missing = wait.missing(msg.header.sequence, msg.header.frame); missing > 0) {
                 ++late;
-                spdlog::warn("frame {}: predictions of {} past scan(s) not in after {} ms: window cut",
+                spdlog::warn("frame {}: predictions of {} past scan(s) not in after {} ms: sampled by stand-ins",
                              msg.header.frame, missing, timeout.count());
                 transport::StageTiming t;
                 t.header = msg.header;

@@ -40,7 +40,7 @@ TEST(FeedbackWaitTest, HoldsUntilTheTimeoutThenLetsTheFrameThrough) {
   EXPECT_TRUE(wait.holds("00", 1, milliseconds(0)));
   EXPECT_TRUE(wait.holds("00", 1, milliseconds(499)));
   EXPECT_FALSE(wait.holds("00", 1, milliseconds(500)));
-  EXPECT_EQ(wait.missing("00", 1), 1u);  // still missing: the volume's window is cut
+  EXPECT_EQ(wait.missing("00", 1), 1u);  // still missing: the volume samples it by stand-ins
 }
 
 TEST(FeedbackWaitTest, ANewSequenceForgetsTheOldOnesPredictions) {

@@ -1,5 +1,7 @@
 #include "pls4d/pipeline/volume_stage.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 namespace pls4d::pipeline {
@@ -48,19 +50,77 @@ TEST(VolumeStageTest, PastScansJoinOnceTheirPredictionsArrive) {
   EXPECT_EQ(v3.frames, (std::vector<FrameIndex>{3, 2, 1}));
 }
 
-TEST(VolumeStageTest, LatePredictionCutsTheWindowInsteadOfStalling) {
+TEST(VolumeStageTest, ALatePredictionKeepsTheWindowWithStandIns) {
   VolumeStage stage(options(4));
   stage.build(scan(0, 50));
   stage.setPredictions({"00", 0}, predictions(50, 0.5f));
   stage.build(scan(1, 50));
-  // Frame 1's predictions are late: frame 2's volume holds only the current scan, and frame 0
-  // (behind the late one) is not used either.
+  EXPECT_EQ(stage.lastStandIns(), 0u);
+  // Frame 1's predictions are late: frame 2's volume still holds frames 1 and 0, frame 1
+  // sampled by stand-ins (frame 0's predictions at its nearest points).
   auto v2 = stage.build(scan(2, 50));
-  EXPECT_EQ(v2.frames, (std::vector<FrameIndex>{2}));
+  EXPECT_EQ(v2.frames, (std::vector<FrameIndex>{2, 1, 0}));
+  EXPECT_EQ(stage.lastStandIns(), 1u);
   stage.setPredictions({"00", 1}, predictions(50, 0.5f));
   stage.setPredictions({"00", 2}, predictions(50, 0.5f));
   auto v3 = stage.build(scan(3, 50));
   EXPECT_EQ(v3.frames, (std::vector<FrameIndex>{3, 2, 1, 0}));
+  EXPECT_EQ(stage.lastStandIns(), 0u);
+}
+
+// Nothing fed back at all: the window still fills (uniform stand-ins), never 0 past scans.
+TEST(VolumeStageTest, NoPastScanIsLeftOutWhileNoPredictionArrives) {
+  for (const auto fallback : {volume::MissingPredictions::kNearest, volume::MissingPredictions::kUniform}) {
+    auto o = options(4);
+    o.missing_predictions = fallback;
+    VolumeStage stage(o);
+    for (FrameIndex f = 0; f < 5; ++f) {
+      const auto v = stage.build(scan(f, 40));
+      EXPECT_EQ(v.frames.size(), std::min<std::size_t>(f + 1, 4)) << "frame " << f;
+      EXPECT_EQ(stage.lastStandIns(), std::min<std::size_t>(f, 3));
+      EXPECT_GT(v.size(), 40u * (f > 0)) << "frame " << f << ": no past point sampled";
+    }
+  }
+}
+
+// The nearest stand-in samples where the known scan saw objects: points near frame 0's high
+// objectness are drawn far more often into the volume than with uniform stand-ins.
+TEST(VolumeStageTest, NearestStandInsFollowTheKnownObjectness) {
+  constexpr std::size_t kPoints = 4000, kObject = 400;  // a 40 m x 25 m grid; the object: its first 5 rows
+  auto grid = [](FrameIndex frame) {
+    alignment::AlignedScan s;
+    s.id = {"00", frame};
+    for (std::size_t i = 0; i < kPoints; ++i)
+      s.world_points.push_back(static_cast<float>(i % 80) * 0.5f, static_cast<float>(i / 80) * 0.5f, 0.0f, 0.1f);
+    s.sensor_z.assign(kPoints, 0.0f);
+    return s;
+  };
+  auto drawnFromObject = [&](volume::MissingPredictions fallback) {
+    auto o = options(3);
+    o.ratio = 0.1;
+    o.missing_predictions = fallback;
+    VolumeStage stage(o);
+    stage.build(grid(0));
+    auto p = predictions(kPoints, 0.0f);
+    std::fill(p.objectness.begin(), p.objectness.begin() + kObject, 1.0f);
+    stage.setPredictions({"00", 0}, p);
+    stage.build(grid(1));  // frame 1's predictions never come
+    const auto v = stage.build(grid(2));
+    std::size_t drawn = 0, on_object = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (v.source_frame[i] != 1) continue;
+      ++drawn;
+      on_object += v.source_index[i] < kObject;
+    }
+    EXPECT_GT(drawn, 0u);
+    return drawn ? static_cast<double>(on_object) / static_cast<double>(drawn) : 0.0;
+  };
+  // Weights objectness + offset: 1.1 on the object, 0.1 elsewhere, so about 55% of the draws
+  // (nearest) against the object's 10% share of the scan (uniform).
+  const double nearest = drawnFromObject(volume::MissingPredictions::kNearest);
+  const double uniform = drawnFromObject(volume::MissingPredictions::kUniform);
+  EXPECT_GT(nearest, 0.4);
+  EXPECT_LT(uniform, 0.2);
 }
 
 TEST(VolumeStageTest, NewSequenceOrFrameGapClearsTheWindow) {

@@ -3,6 +3,7 @@ pls4d_add_test(volume_test LABEL unit
     grid_subsample_test.cpp
     weighted_sampling_test.cpp
     label_transfer_test.cpp
+    fallback_predictions_test.cpp
     objectness_target_test.cpp
     volume_options_test.cpp
     volume_builder_test.cpp

@@ -13,7 +13,7 @@ namespace {
 
 const char* const kValid =
     "volume:\n  strategy: decay\n  tau: 6\n  ratio: 0.2\n  offset: 0.1\n  radius: 40\n  thing_budget: 1000\n"
-    "  voxel_size: 0.1\n  seed: 7\n  mode: training\n  objectness_sigma: 1.0\n";
+    "  voxel_size: 0.1\n  seed: 7\n  mode: training\n  objectness_sigma: 1.0\n  missing_predictions: uniform\n";
 
 TEST(VolumeOptionsTest, LoadsTheShippedConfig) {
   const VolumeOptions o = loadVolumeOptions(configPath("volume.yaml"));
@@ -37,6 +37,7 @@ TEST(VolumeOptionsTest, ShippedConfigMatchesTheDocumentedDefaults) {
   EXPECT_EQ(o.seed, d.seed);
   EXPECT_EQ(o.mode, d.mode);
   EXPECT_FLOAT_EQ(o.objectness_sigma, d.objectness_sigma);
+  EXPECT_EQ(o.missing_predictions, d.missing_predictions);
 }
 
 TEST(VolumeOptionsTest, ReadsEveryField) {
@@ -52,6 +53,7 @@ TEST(VolumeOptionsTest, ReadsEveryField) {
   EXPECT_FLOAT_EQ(o.voxel_size, 0.1f);
   EXPECT_EQ(o.seed, 7u);
   EXPECT_EQ(o.mode, Mode::kTraining);
+  EXPECT_EQ(o.missing_predictions, MissingPredictions::kUniform);
 }
 
 TEST(VolumeOptionsTest, RejectsBadValuesNamingTheField) {
@@ -74,6 +76,8 @@ TEST(VolumeOptionsTest, RejectsBadValuesNamingTheField) {
   expectField("tau: 6", "tau: six", "tau");
   expectField("strategy: decay", "strategy: random", "strategy");
   expectField("mode: training", "mode: test", "mode");
+  expectField("missing_predictions: uniform", "missing_predictions: cut", "missing_predictions");
+  expectField("  missing_predictions: uniform\n", "", "missing_predictions");
   expectField("ratio: 0.2", "ratio: 1.5", "ratio");
   expectField("offset: 0.1", "offset: 0", "offset");
   expectField("radius: 40", "radius: -1", "radius");

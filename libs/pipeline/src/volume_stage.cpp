@@ -2,6 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <string>
+
+#include "pls4d/volume/fallback_predictions.hpp"
+
 namespace pls4d::pipeline {
 
 VolumeStage::VolumeStage(const volume::VolumeOptions& options) : builder_(options) {}
@@ -39,18 +43,43 @@ bool VolumeStage::hasPredictions(const FrameId& frame) const {
 volume::Volume VolumeStage::build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
   push(std::move(current), std::move(labels));
 
+  // Reserved: the window borrows pointers into it.
+  std::vector<volume::ScanPredictions> stand_ins;
+  stand_ins.reserve(window_.size());
+  std::string late;
   std::vector<volume::WindowScan> scans;
   scans.push_back({&window_.front().scan, nullptr, window_.front().labels ? &*window_.front().labels : nullptr});
   for (std::size_t o = 1; o < window_.size(); ++o) {
     const Entry& e = window_[o];
-    if (!e.predictions) {
-      spdlog::warn("volume: frame {} has no predictions yet; volume of frame {} uses {} past scan(s)", e.scan.id.frame,
-                   window_.front().scan.id.frame, o - 1);
-      break;
+    const volume::ScanPredictions* p = e.predictions ? &*e.predictions : nullptr;
+    if (p == nullptr) {
+      stand_ins.push_back(standIn(o));
+      p = &stand_ins.back();
+      late += (late.empty() ? "" : ", ") + std::to_string(e.scan.id.frame);
     }
-    scans.push_back({&e.scan, &*e.predictions, e.labels ? &*e.labels : nullptr});
+    scans.push_back({&e.scan, p, e.labels ? &*e.labels : nullptr});
+  }
+  last_stand_ins_ = stand_ins.size();
+  if (!stand_ins.empty()) {
+    spdlog::warn("volume of frame {}: past frame(s) {} have no predictions yet; sampled by the {} fallback",
+                 window_.front().scan.id.frame, late, volume::toString(builder_.options().missing_predictions));
   }
   return builder_.build(scans);
+}
+
+volume::ScanPredictions VolumeStage::standIn(std::size_t offset) const {
+  const Entry& e = window_[offset];
+  if (builder_.options().missing_predictions == volume::MissingPredictions::kNearest) {
+    // The scan nearest in time that has predictions; of two as near, the newer.
+    for (std::size_t d = 1; d < window_.size(); ++d) {
+      for (const std::size_t c : {offset - d, offset + d}) {  // offset - d wraps below 0: out of range
+        if (c < window_.size() && window_[c].predictions) {
+          return volume::nearestPredictions(e.scan, window_[c].scan, *window_[c].predictions);
+        }
+      }
+    }
+  }
+  return volume::uniformPredictions(e.scan.size());
 }
 
 void VolumeStage::setPredictions(const FrameId& frame, volume::ScanPredictions predictions) {

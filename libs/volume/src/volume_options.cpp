@@ -24,6 +24,21 @@ Strategy parseStrategy(const std::string& name, const std::string& where) {
   throw Error(ErrorCode::kConfig, where, "unknown strategy '" + name + "' (thing, importance, decay, stride)");
 }
 
+const char* toString(MissingPredictions fallback) {
+  switch (fallback) {
+    case MissingPredictions::kNearest: return "nearest";
+    case MissingPredictions::kUniform: return "uniform";
+  }
+  return "unknown";
+}
+
+MissingPredictions parseMissingPredictions(const std::string& name, const std::string& where) {
+  for (MissingPredictions m : {MissingPredictions::kNearest, MissingPredictions::kUniform}) {
+    if (name == toString(m)) return m;
+  }
+  throw Error(ErrorCode::kConfig, where, "unknown fallback '" + name + "' (nearest, uniform)");
+}
+
 void validate(const VolumeOptions& o, const std::string& where) {
   auto fail = [&](const std::string& name, const std::string& what) {
     throw Error(ErrorCode::kConfig, where + "." + name, what);
@@ -60,6 +75,8 @@ VolumeOptions loadVolumeOptions(const std::string& path) {
     throw Error(ErrorCode::kConfig, s.where("mode"), "unknown mode '" + mode + "' (inference, training)");
   }
   o.objectness_sigma = s.get<float>("objectness_sigma");
+  o.missing_predictions =
+      parseMissingPredictions(s.get<std::string>("missing_predictions"), s.where("missing_predictions"));
   s.rejectUnknown();
   validate(o, s.where());
   return o;

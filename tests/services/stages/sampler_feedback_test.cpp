@@ -1,6 +1,6 @@
 // The feedback loop's timeout with a real volume_sampler process: feedback withheld, the sampler
-// still publishes after feedback_timeout_ms with a shorter window (and says so on
-// pls4d/stage_timing); feedback given, the window is whole again.
+// still publishes after feedback_timeout_ms, with the late past scan sampled by stand-ins, so the
+// window keeps its scans (and says so on pls4d/stage_timing); feedback given, it is used.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -80,7 +80,7 @@ transport::LabelledScan feedbackFor(const transport::AlignedScan& scan) {
   return fb;
 }
 
-TEST(SamplerFeedbackTest, PublishesAShorterWindowAfterTheTimeoutAndTheWholeWindowWithFeedback) {
+TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout) {
   transport::prepareTransport();
   const std::string sensor = "sampler_feedback_test_" + std::to_string(getpid());
   transport::Participant participant(kTestDomain);
@@ -121,14 +121,16 @@ TEST(SamplerFeedbackTest, PublishesAShorterWindowAfterTheTimeoutAndTheWholeWindo
   ASSERT_TRUE(v0);
   EXPECT_EQ(v0->num_scans, 1u);
 
-  // Frame 0's predictions withheld: frame 1 waits for them, then goes out alone.
+  // Frame 0's predictions withheld: frame 1 waits for them, then goes out with frame 0 sampled
+  // by stand-ins (uniform: no scan of the window has predictions), not alone.
   const auto t1 = Clock::now();
   scans.write(sent[1]);
   const auto v1 = next();
   ASSERT_TRUE(v1);
   const auto waited_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   EXPECT_EQ(v1->header.frame, 1u);
-  EXPECT_EQ(v1->num_scans, 1u) << "window not cut";
+  EXPECT_EQ(v1->num_scans, 2u) << "the late past scan left the window";
+  EXPECT_GT(v1->source_frame.size(), sent[1].cloud.size()) << "no past points sampled";
   EXPECT_GE(waited_ms, kTimeoutMs * 0.9) << "published before the feedback timeout";
   bool late_reported = false;
   for (int i = 0; i < 40 && !late_reported; ++i) {

@@ -11,7 +11,7 @@ namespace pls4d::pipeline {
 // The sampler service's wait for feedback: the volume of frame f samples its past scans
 // f-1 .. f-tau+1 by the predictions made for them, which arrive from the tracker later. A
 // frame is held until those predictions are in, or until it has waited `timeout`; then
-// VolumeStage cuts the window at the newest past scan still without them. Time is passed in,
+// VolumeStage samples the past scans still without them by stand-ins. Time is passed in,
 // so tests drive it without sleeping.
 class FeedbackWait {
  public:

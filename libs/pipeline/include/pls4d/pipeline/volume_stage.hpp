@@ -13,9 +13,10 @@ namespace pls4d::pipeline {
 
 // The sampler stage: keeps the last tau - 1 aligned scans of the sequence and, fed back by the
 // tracker stage, the predictions made for them; builds the 4D volume of each new scan.
-// A past scan joins a volume only once its predictions are in (the sampler needs them); the
-// window is cut at the newest past scan still without them, so a late prediction shrinks the
-// window to the scans before it instead of stalling the stream.
+// Every past scan of the window joins the volume. One whose predictions are not in yet (the
+// chain is behind the sensor) is sampled by stand-ins (VolumeOptions::missing_predictions:
+// those of the nearest scan in time that has predictions, or uniform), so a late prediction
+// neither stalls the stream nor cuts the window: the volume keeps its tau scans.
 class VolumeStage {
  public:
   explicit VolumeStage(const volume::VolumeOptions& options);
@@ -31,6 +32,8 @@ class VolumeStage {
   // for the last tau frames; those of frames no longer kept are ignored.
   void setPredictions(const FrameId& frame, volume::ScanPredictions predictions);
   bool hasPredictions(const FrameId& frame) const;
+  // Past scans of the last build() that were sampled by stand-ins (their predictions were late).
+  std::size_t lastStandIns() const { return last_stand_ins_; }
   const volume::VolumeOptions& options() const { return builder_.options(); }
 
  private:
@@ -41,9 +44,11 @@ class VolumeStage {
   };
   volume::VolumeBuilder builder_;
   void push(alignment::AlignedScan scan, std::optional<std::vector<std::uint32_t>> labels);
+  volume::ScanPredictions standIn(std::size_t offset) const;
 
   std::deque<Entry> window_;  // front = newest
   std::deque<std::pair<FrameId, volume::ScanPredictions>> early_;  // predictions before their scan
+  std::size_t last_stand_ins_ = 0;
 };
 
 }  // namespace pls4d::pipeline

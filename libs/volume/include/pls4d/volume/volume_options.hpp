@@ -17,6 +17,14 @@ enum class Mode {
   kTraining,   // ground truth drives it; per past scan as many points as its ground-truth things
 };
 
+// What samples a past scan whose predictions have not arrived yet (the chain is late): the
+// scan still joins the volume, so a late prediction never shortens the window.
+enum class MissingPredictions {
+  kNearest,  // objectness and class of the nearest point of the window's nearest-in-time scan
+             // that has predictions (objects move little in 0.1 s); uniform when none has
+  kUniform,  // every point alike: objectness 0, class unlabeled (sampling weight = offset)
+};
+
 // The most scans a volume can hold (tau's upper bound); the services reject messages with more.
 inline constexpr int kMaxTau = 8;
 
@@ -32,11 +40,16 @@ struct VolumeOptions {
   std::uint64_t seed = 42;
   Mode mode = Mode::kInference;
   float objectness_sigma = 1.0f;  // [m] ground-truth objectness Gaussian
+  MissingPredictions missing_predictions = MissingPredictions::kNearest;
 };
 
 const char* toString(Strategy strategy);
 // "thing", "importance", "decay", "stride"; throws pls4d::Error (kConfig) naming `where`.
 Strategy parseStrategy(const std::string& name, const std::string& where);
+
+const char* toString(MissingPredictions fallback);
+// "nearest", "uniform"; throws pls4d::Error (kConfig) naming `where`.
+MissingPredictions parseMissingPredictions(const std::string& name, const std::string& where);
 
 // Reads section `volume` of a YAML file (config/volume.yaml); every field is required and
 // range-checked. Throws pls4d::Error (kIo, kConfig) naming the file and the field.

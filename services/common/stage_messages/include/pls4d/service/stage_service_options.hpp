@@ -6,7 +6,7 @@ namespace pls4d::service {
 // Options of the stage services; values in config/stage_services.yaml.
 struct StageServiceOptions {
   double wait_for_readers_s = 10.0;     // wait for a reader of the output before the first write
-  int feedback_timeout_ms = 500;        // sampler: wait for past scans' predictions, then cut the window
+  int feedback_timeout_ms = 500;        // sampler: wait for past scans' predictions, then use stand-ins
   int feedback_stall_timeout_ms = 8000;  // sampler: the same wait while no prediction arrives at all
   int ground_truth_timeout_ms = 5000;   // inference (oracle): wait for the frames' ground truth
   // inference: follow services.yaml's heap policy (common.mmap_threshold_kb, heap_release_period_ms).
