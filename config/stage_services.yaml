@@ -17,6 +17,12 @@ stage_services:
     # is held up to this long instead: stand-ins then would cost accuracy for good, waiting
     # costs only latency. Below feedback_timeout_ms it acts as that.
     feedback_stall_timeout_ms: 8000
+    # Live sensor: when more than this many scans wait behind the one in hand (the chain is behind
+    # the sensor), that one is skipped, so latency stays bounded instead of queueing. A skipped
+    # scan still joins later volumes as a past scan (stand-ins) and goes down the chain marked
+    # skipped (all points label 0, LabelledScan.skipped, counted in the sink's report). 0: never
+    # skip, every scan gets its volume (replays and evaluation, where accuracy beats latency).
+    max_backlog: 0
   inference:
     # Oracle backend only: how long a volume waits for the ground truth of its frames.
     ground_truth_timeout_ms: 5000

@@ -83,6 +83,18 @@ int main(int argc, char** argv) {
           }
           while (!pending.empty()) {
             const auto& msg = pending.front();
+            if (msg.skipped) {  // the sampler skipped this scan: passed on marked, no network pass
+              guard.run(volumes.topicName(), msg.header.sequence, msg.header.frame, [&] {
+                timer.received();
+                auto out = service::skippedOutputMessage(msg);
+                const auto timing = timer.finish(out.header);
+                publisher.publish(out, timing, 0);
+                log.markDone(service::frameOf(out.header));
+                status.done(out.header);
+              });
+              pending.pop(Clock::now());
+              continue;
+            }
             try {
               volume::Volume volume = service::toVolume(msg);
               if (oracle && !gt.fill(msg.header.sequence, volume)) {

@@ -123,7 +123,13 @@ int main(int argc, char** argv) {
               const auto now = service::nowNs();
               if (!current.empty() && msg.header.sequence != current) writeReport(current, 0);  // sequence ended
               current = msg.header.sequence;
-              sequences.latency(current).add(msg.header, now);
+              if (msg.skipped) {
+                sequences.latency(current).countSkipped(frame);
+                spdlog::warn("sequence {} frame {}: skipped by the sampler (chain behind the sensor), scored as label 0",
+                             current, frame);
+              } else {
+                sequences.latency(current).add(msg.header, now);
+              }
               sequences.countInvalid(current, msg.invalid_points);
               auto raw = service::toRawLabels(msg, labels);
               if (!out_root.empty()) kitti::writePrediction(out_root, current, msg.header.frame, raw);

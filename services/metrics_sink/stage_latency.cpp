@@ -40,6 +40,8 @@ nlohmann::json StageLatency::toJson() const {
           {"end_to_end_ms_p50", percentile(end_to_end_ms_, 50)},
           {"end_to_end_ms_p99", percentile(end_to_end_ms_, 99)},
           {"feedback_late", late_},
+          {"skipped", skipped_.size()},
+          {"skipped_frames", skipped_},
           // Scans per second between the first and the last arrival.
           {"throughput_scans_per_s",
            frames() > 1 ? static_cast<double>(frames() - 1) / (static_cast<double>(last_ns_ - first_ns_) * 1e-9) : 0.0}};
@@ -55,8 +57,9 @@ std::string StageLatency::formatTable() const {
                   percentile(p, 99), percentile(l, 50), percentile(l, 99));
     out += line;
   }
-  std::snprintf(line, sizeof line, "%-20s %19s %12.1f %8.1f\nframes %zu, feedback late %zu\n", "end to end (sink)", "",
-                percentile(end_to_end_ms_, 50), percentile(end_to_end_ms_, 99), frames(), late_);
+  std::snprintf(line, sizeof line, "%-20s %19s %12.1f %8.1f\nframes %zu, feedback late %zu, skipped %zu\n",
+                "end to end (sink)", "", percentile(end_to_end_ms_, 50), percentile(end_to_end_ms_, 99), frames(), late_,
+                skipped_.size());
   return out + line;
 }
 

@@ -16,6 +16,9 @@ class StageLatency {
  public:
   void add(const transport::Header& header, std::int64_t received_ns);
   void countLate() { ++late_; }
+  // A scan the sampler skipped (the chain was behind): scored (all label 0) and listed, but not in
+  // the latency and throughput figures, which describe the scans the chain processed.
+  void countSkipped(FrameIndex frame) { skipped_.push_back(frame); }
   std::size_t frames() const { return end_to_end_ms_.size(); }
   nlohmann::json toJson() const;
   std::string formatTable() const;
@@ -25,6 +28,7 @@ class StageLatency {
   std::map<std::string, std::vector<double>> processing_ms_, latency_ms_;
   std::vector<double> end_to_end_ms_;
   std::size_t late_ = 0;
+  std::vector<FrameIndex> skipped_;
   std::int64_t first_ns_ = 0, last_ns_ = 0;  // receipt of the first and last scan
 };
 

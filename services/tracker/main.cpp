@@ -76,10 +76,15 @@ int main(int argc, char** argv) {
         if (service::alreadyDone(log, msg.header, inputs.topicName())) continue;
         guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {
           timer.received();
-          const volume::Volume volume = service::toVolume(msg);
-          const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
-          const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
-          auto out = service::toLabelledMessage(result, std::move(msg.header));
+          transport::LabelledScan out;
+          if (msg.skipped) {  // skipped by the sampler: every point label 0; the tracks wait for the next
+            out = service::skippedLabelledMessage(msg);
+          } else {
+            const volume::Volume volume = service::toVolume(msg);
+            const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
+            const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
+            out = service::toLabelledMessage(result, std::move(msg.header));
+          }
           const auto timing = timer.finish(out.header);
           publisher.publish(out, timing, service::payloadBytes(out));
           log.markDone(service::frameOf(out.header), stage.saveState());

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   app.add_option("--pipeline-config", pipeline_file, "pipeline YAML naming the stage configs")->capture_default_str();
   app.add_option("--stage-config", stage_file, "stage services YAML")->capture_default_str();
   app.add_option("--feedback-timeout-ms", timeout_override, "override volume_sampler.feedback_timeout_ms");
+  int backlog_override = -1;
+  app.add_option("--max-backlog", backlog_override, "override volume_sampler.max_backlog (0 = never skip a scan)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
@@ -45,6 +47,8 @@ int main(int argc, char** argv) {
     const auto options = pipeline::loadPipelineOptions(pipeline_file);
     auto stage_options = service::loadStageServiceOptions(stage_file);
     if (timeout_override >= 0) stage_options.feedback_timeout_ms = timeout_override;
+    if (backlog_override >= 0) stage_options.max_backlog = backlog_override;
+    const auto max_backlog = static_cast<std::size_t>(stage_options.max_backlog);
     const auto timeout = std::chrono::milliseconds(stage_options.feedback_timeout_ms);
     pipeline::VolumeStage stage(options.volume);
     const auto tau = static_cast<FrameIndex>(options.volume.tau);
@@ -61,11 +65,12 @@ int main(int argc, char** argv) {
     pipeline::HeadOfLineQueue<transport::AlignedScan> pending;
     service::StagePublisher<transport::Volume4D> publisher(volumes, timings, common.publish_timing, 1,
                                                            stage_options.wait_for_readers_s);
-    std::size_t late = 0, volume_points = 0;
+    std::size_t late = 0, skipped = 0, volume_points = 0;
     // A restarted sampler is sent the last scans and predictions again (transient_local): the
     // scans it had sent volumes for rebuild its window instead of being sent again.
     service::FrameLog log(service::stateFile(common.state_dir, "volume_sampler", common.sensor_id));
-    spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms", common.sensor_id, tau, timeout.count());
+    spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms, max backlog {}", common.sensor_id, tau,
+                 timeout.count(), max_backlog == 0 ? std::string("none (never skips)") : std::to_string(max_backlog));
     status.ready();
 
     const int rc = service::runMainLoop(
@@ -73,7 +78,8 @@ int main(int argc, char** argv) {
         [&] {
           for (auto& fb : feedback.take(16)) {
             wait.predictionArrived(fb.header.sequence, fb.header.frame, Clock::now());
-            stage.setPredictions({fb.header.sequence, fb.header.frame}, service::toPredictions(fb));
+            // A skipped scan's labels are no predictions: it keeps its stand-ins.
+            if (!fb.skipped) stage.setPredictions({fb.header.sequence, fb.header.frame}, service::toPredictions(fb));
           }
           for (auto& s : scans.take(8)) pending.push(std::move(s), Clock::now());
           while (!pending.empty()) {
@@ -84,6 +90,28 @@ int main(int argc, char** argv) {
               wait.volumeSent(id.sequence, id.frame);
               if (stage.hasPredictions(id)) wait.predictionArrived(id.sequence, id.frame);
               spdlog::info("frame {}: sent before the restart, back in the window", id.frame);
+              pending.pop(Clock::now());
+              continue;
+            }
+            // Behind the sensor: more than max_backlog newer scans wait, so this one is skipped
+            // (it joins later windows as a past scan) and goes down the chain marked as such.
+            if (max_backlog > 0 && pending.size() > max_backlog + 1) {
+              guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
+                timer.received();
+                stage.remember(service::toAlignedScan(msg));
+                auto out = service::skippedVolumeMessage(msg.header, static_cast<std::uint32_t>(msg.cloud.size()));
+                const auto timing = timer.finish(out.header);
+                publisher.publish(out, timing, 0);
+                log.markDone(service::frameOf(out.header));
+                ++skipped;
+                spdlog::warn("frame {}: skipped, {} newer scan(s) waiting (max_backlog {})", msg.header.frame,
+                             pending.size() - 1, max_backlog);
+                transport::StageTiming t;
+                t.header = out.header;
+                t.stage = "volume_sampler.skipped";
+                timings.write(t);
+                status.done(out.header);
+              });
               pending.pop(Clock::now());
               continue;
             }
@@ -123,8 +151,9 @@ int main(int argc, char** argv) {
           return true;
         },
         std::chrono::milliseconds(std::clamp<long>(stage_options.feedback_timeout_ms / 4, 1, 50)));
-    spdlog::info("processed {} frames ({} with late feedback); mean volume {} points, {} bytes published per frame",
-                 publisher.frames(), late, publisher.frames() ? volume_points / publisher.frames() : 0,
+    spdlog::info("processed {} frames ({} with late feedback, {} skipped); mean volume {} points, {} bytes published per frame",
+                 publisher.frames(), late, skipped,
+                 publisher.frames() > skipped ? volume_points / (publisher.frames() - skipped) : 0,
                  publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {

@@ -23,6 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.fill<float>(s.objectness, in, in.lengthNear(n));
   storage.fill<float>(s.confidence, in, in.lengthNear(n));
   s.invalid_points = in.u32();
+  s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::LabelledScan>(s, "pls4d/labelled_scan");
     expectOnlyPls4dErrors([&] {

@@ -23,6 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.fill<float>(s.embedding, in, in.lengthNear(n * dim(s.embedding_dim)));
   storage.fill<float>(s.variance, in, in.lengthNear(n * dim(s.variance_dim)));
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));
+  s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::NetworkOutput>(s, "pls4d/network_output");
     expectOnlyPls4dErrors([&] {

@@ -20,6 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.fill<std::uint32_t>(s.source_index, in, in.lengthNear(n));
   storage.fill<float>(s.features, in, in.lengthNear(n * (s.feature_dim < 4 ? s.feature_dim : 1)));
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));
+  s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::Volume4D>(s, "pls4d/volume");
     const auto v = pls4d::service::toVolume(m);

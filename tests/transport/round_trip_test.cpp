@@ -104,6 +104,30 @@ TEST_F(RoundTripTest, LabelledScanArrivesBitExact) {
   EXPECT_EQ(roundTrip(m, "labelled"), m);
 }
 
+// The skip mark crosses DDS on the three messages that carry it (and an unmarked one stays so).
+TEST_F(RoundTripTest, TheSkippedMarkArrives) {
+  Volume4D v;
+  v.header = seededHeader(rng_, "s", 8);
+  v.current_scan_size = 123;
+  v.skipped = true;
+  EXPECT_EQ(roundTrip(v, "volume_skip"), v);
+  NetworkOutput o;
+  o.header = v.header;
+  o.current_scan_size = 123;
+  o.skipped = true;
+  EXPECT_EQ(roundTrip(o, "netout_skip"), o);
+  LabelledScan l;
+  l.header = v.header;
+  l.semantic_class.assign(3, 0);
+  l.instance_id.assign(3, 0);
+  l.objectness.assign(3, 0.0f);
+  l.confidence.assign(3, 0.0f);
+  l.skipped = true;
+  EXPECT_TRUE(roundTrip(l, "labelled_skip").skipped);
+  l.skipped = false;
+  EXPECT_FALSE(roundTrip(l, "labelled_noskip").skipped);
+}
+
 TEST_F(RoundTripTest, MetricsReportArrivesExactly) {
   MetricsReport m;
   m.header = seededHeader(rng_, "s", 8);

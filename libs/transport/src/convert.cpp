@@ -130,6 +130,7 @@ void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
   out.feature_dim = m.feature_dim;
   borrow(out.features, m.features, "features");
   out.current_scan_size = m.current_scan_size;
+  out.skipped = m.skipped;
 }
 
 void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& where) {
@@ -146,6 +147,7 @@ void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& whe
   out.feature_dim = in.feature_dim;
   out.features = copyOut<float>(in.features);
   out.current_scan_size = in.current_scan_size;
+  out.skipped = in.skipped;
 }
 
 void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratch) {
@@ -161,6 +163,7 @@ void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratc
   out.variance_dim = m.variance_dim;
   borrow(out.variance, m.variance, "variance");
   out.current_scan_size = m.current_scan_size;
+  out.skipped = m.skipped;
 }
 
 void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::string& where) {
@@ -185,6 +188,7 @@ void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::s
   out.variance_dim = in.variance_dim;
   out.variance = copyOut<float>(in.variance);
   out.current_scan_size = in.current_scan_size;
+  out.skipped = in.skipped;
 }
 
 void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch) {
@@ -194,6 +198,7 @@ void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch)
   borrow(out.objectness, m.objectness, "objectness");
   borrow(out.confidence, m.confidence, "confidence");
   out.invalid_points = m.invalid_points;
+  out.skipped = m.skipped;
 }
 
 void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::string& where) {
@@ -207,6 +212,7 @@ void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::str
   out.objectness = copyOut<float>(in.objectness);
   out.confidence = copyOut<float>(in.confidence);
   out.invalid_points = in.invalid_points;
+  out.skipped = in.skipped;
 }
 
 void toIdl(const MetricsReport& m, pls4d_msg_MetricsReport& out, Scratch& scratch) {

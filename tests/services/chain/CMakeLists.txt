@@ -24,3 +24,12 @@ if(PLS4D_ALL_SERVICES_BUILT)
   set_tests_properties(RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost PROPERTIES
     LABELS "integration;slow" TIMEOUT 900)
 endif()
+# volume_sampler.max_backlog 1 with a replay as fast as possible: scans are skipped, and each
+# reaches the sink marked (report, label-0 prediction file); nothing is lost (domain 49).
+if(PLS4D_ALL_SERVICES_BUILT)
+  add_test(NAME SkipWhenBehindTest.SkippedScansReachTheSinkMarkedAndNothingIsLost
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/skip_when_behind.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+            ${CMAKE_BINARY_DIR}/test-out/skip_when_behind)
+  set_tests_properties(SkipWhenBehindTest.SkippedScansReachTheSinkMarkedAndNothingIsLost PROPERTIES
+    LABELS integration TIMEOUT 300)
+endif()

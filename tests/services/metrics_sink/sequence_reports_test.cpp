@@ -49,6 +49,24 @@ TEST(SequenceReportsTest, CountsPointsOutsideTheValidityRange) {
   EXPECT_EQ(j["invalid_points"]["scans"], 2);
 }
 
+TEST(SequenceReportsTest, ListsTheSkippedScansApartFromTheProcessedOnes) {
+  testing::TempDir dir;
+  SequenceReports reports(LabelConfig::loadDefault(), metrics::MetricsOptions{}, "lidar", (dir.path() / "r").string());
+  transport::Header h;
+  h.sequence = "07";
+  h.sensor_stamp_ns = 1'000'000'000;
+  reports.latency("07").add(h, 1'100'000'000);
+  reports.latency("07").countSkipped(1);
+  reports.latency("07").countSkipped(2);
+  const std::string text = reports.write("07");
+  EXPECT_NE(text.find("skipped 2"), std::string::npos) << text;
+  std::ifstream in(dir.path() / "r" / "sequence_07.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["timing"]["frames"], 1);  // latency and throughput: the processed scans only
+  EXPECT_EQ(j["timing"]["skipped"], 2);
+  EXPECT_EQ(j["timing"]["skipped_frames"], (std::vector<FrameIndex>{1, 2}));
+}
+
 TEST(SequenceReportsTest, AReportFolderThatCannotBeMadeIsAnErrorNotACrash) {
   testing::TempDir dir;
   std::ofstream(dir.path() / "file") << "x";

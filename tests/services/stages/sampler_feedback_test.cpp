@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <random>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -149,6 +150,70 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
   ASSERT_TRUE(v2);
   EXPECT_EQ(v2->num_scans, 3u);
   EXPECT_GT(v2->source_frame.size(), sent[2].cloud.size()) << "no past points sampled";
+}
+
+// Behind the sensor (max_backlog 1): scans queue while the one in hand waits for feedback; the
+// sampler skips to the newest ones, and each skipped scan goes out marked (an empty volume,
+// skipped = true, a "volume_sampler.skipped" timing) and still joins the next volume's window.
+TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkippedOnes) {
+  transport::prepareTransport();
+  const std::string sensor = "sampler_skip_test_" + std::to_string(getpid());
+  transport::Participant participant(kTestDomain);
+  const auto config = transport::loadDefaultTransportConfig();
+  transport::Topic<transport::AlignedScan> in_topic(participant, config.topic("aligned_scan").name);
+  transport::Topic<transport::LabelledScan> fb_topic(participant, config.topic("labelled_scan").name);
+  transport::Topic<transport::Volume4D> out_topic(participant, config.topic("volume").name);
+  transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
+  transport::Writer<transport::AlignedScan> scans(in_topic, config.topicProfile("aligned_scan"), sensor);
+  transport::Writer<transport::LabelledScan> feedback(fb_topic, config.topicProfile("labelled_scan"), sensor);
+  transport::Reader<transport::Volume4D> volumes(out_topic, config.topicProfile("volume"), sensor);
+  transport::Reader<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"), sensor);
+
+  const auto bin = testing::binaryDir() / "services" / "volume_sampler" / "volume_sampler";
+  Child sampler({bin.string(), "--domain", std::to_string(kTestDomain), "--sensor", sensor, "--log-level", "warn",
+                 "--feedback-timeout-ms", "1500", "--max-backlog", "1"});
+  ASSERT_TRUE(sampler.started());
+  ASSERT_TRUE(scans.waitForReaders(1, std::chrono::seconds(30)));
+  ASSERT_TRUE(feedback.waitForReaders(1, std::chrono::seconds(30)));
+  ASSERT_TRUE(volumes.waitForWriters(1, std::chrono::seconds(30)));
+
+  alignment::Aligner aligner;
+  std::vector<transport::AlignedScan> sent;
+  for (FrameIndex f = 0; f < 6; ++f) sent.push_back(alignedScan(aligner, f, sensor));
+  std::vector<transport::Volume4D> got;
+  auto collect = [&](std::size_t n) {
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (got.size() < n && Clock::now() < deadline) {
+      for (auto& v : volumes.take(8)) got.push_back(std::move(v));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  scans.write(sent[0]);
+  collect(1);
+  ASSERT_EQ(got.size(), 1u);
+  // Frame 0's predictions withheld: frame 1 waits (1.5 s) while frames 2-5 arrive behind it.
+  for (FrameIndex f = 1; f < 6; ++f) scans.write(sent[f]);
+  collect(6);
+  ASSERT_EQ(got.size(), 6u);
+  for (FrameIndex f = 0; f < 6; ++f) EXPECT_EQ(got[f].header.frame, f);
+  for (FrameIndex f = 1; f <= 3; ++f) {  // 4, 3, 2 newer scans waiting > max_backlog 1
+    EXPECT_TRUE(got[f].skipped) << "frame " << f;
+    EXPECT_EQ(got[f].num_scans, 0u) << "frame " << f;
+    EXPECT_TRUE(got[f].xyzt.empty()) << "frame " << f;
+    EXPECT_EQ(got[f].current_scan_size, sent[f].cloud.size()) << "frame " << f;
+  }
+  for (FrameIndex f = 4; f <= 5; ++f) {
+    EXPECT_FALSE(got[f].skipped) << "frame " << f;
+    EXPECT_EQ(got[f].num_scans, 4u) << "frame " << f << ": the skipped scans are past scans of its window";
+    EXPECT_GT(got[f].source_frame.size(), sent[f].cloud.size()) << "frame " << f << ": no past points sampled";
+  }
+  std::set<FrameIndex> marked;
+  for (int i = 0; i < 40 && marked.size() < 3; ++i) {
+    for (const auto& t : timings.take(64))
+      if (t.stage == "volume_sampler.skipped") marked.insert(t.header.frame);
+    if (marked.size() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(marked, (std::set<FrameIndex>{1, 2, 3}));
 }
 
 }  // namespace

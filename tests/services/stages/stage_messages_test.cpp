@@ -181,5 +181,29 @@ TEST(StageMessagesTest, AlignedScanMessageRestoresThePoseInTheOrigin) {
   EXPECT_THROW(toAlignedScan(msg), Error);
 }
 
+// A skipped scan goes down the chain marked: an empty volume, an empty network output, and a
+// labelled scan of every raw point at label 0 that the sampler does not take as predictions.
+TEST(StageMessagesTest, ASkippedScanStaysMarkedAndKeepsItsSizeDownTheChain) {
+  transport::Header h;
+  h.sequence = "07";
+  h.frame = 5;
+  const auto v = skippedVolumeMessage(h, 7);
+  EXPECT_TRUE(v.skipped);
+  EXPECT_EQ(v.num_scans, 0u);
+  EXPECT_TRUE(v.xyzt.empty());
+  EXPECT_EQ(v.current_scan_size, 7u);
+  const auto o = skippedOutputMessage(v);
+  EXPECT_TRUE(o.skipped);
+  EXPECT_TRUE(o.xyzt.empty());
+  EXPECT_EQ(o.header.frame, 5u);
+  EXPECT_EQ(o.current_scan_size, 7u);
+  const auto l = skippedLabelledMessage(o);
+  EXPECT_TRUE(l.skipped);
+  EXPECT_EQ(l.header.frame, 5u);
+  EXPECT_EQ(l.semantic_class, std::vector<std::uint8_t>(7, 0));
+  EXPECT_EQ(l.instance_id, std::vector<std::uint32_t>(7, 0));
+  EXPECT_EQ(toRawLabels(l, LabelConfig::loadDefault()), std::vector<std::uint32_t>(7, 0));
+}
+
 }  // namespace
 }  // namespace pls4d::service

@@ -74,6 +74,17 @@ TEST(StageServiceOptionsTest, InferenceMayFollowTheCommonHeapPolicy) {
   expectConfigError(text, "stage_services.inference.release_heap");
 }
 
+TEST(StageServiceOptionsTest, TheSamplerSkipsOnlyWhenAskedTo) {
+  testing::TempDir dir;
+  EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, kValid)).max_backlog, 0);  // optional: never skip
+  EXPECT_EQ(loadStageServiceOptions(configPath("stage_services.yaml")).max_backlog, 0);  // shipped: replays
+  std::string text = kValid;
+  text.replace(text.find("feedback_timeout_ms: 120"), 24, "feedback_timeout_ms: 120, max_backlog: 2");
+  EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, text)).max_backlog, 2);
+  text.replace(text.find("max_backlog: 2"), 14, "max_backlog: -1");
+  expectConfigError(text, "stage_services.volume_sampler.max_backlog");
+}
+
 TEST(StageServiceOptionsTest, MissingFileIsAnIoError) {
   try {
     loadStageServiceOptions("/nonexistent/stage.yaml");

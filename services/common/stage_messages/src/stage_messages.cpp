@@ -222,6 +222,34 @@ std::size_t payloadBytes(const transport::LabelledScan& m) {
   return bytes(m.semantic_class) + bytes(m.instance_id) + bytes(m.objectness) + bytes(m.confidence);
 }
 
+transport::Volume4D skippedVolumeMessage(transport::Header header, std::uint32_t scan_size) {
+  transport::Volume4D m;
+  m.header = std::move(header);
+  m.current_scan_size = scan_size;
+  m.skipped = true;
+  return m;
+}
+
+transport::NetworkOutput skippedOutputMessage(const transport::Volume4D& skipped) {
+  transport::NetworkOutput m;
+  m.header = skipped.header;
+  m.current_scan_size = skipped.current_scan_size;
+  m.skipped = true;
+  return m;
+}
+
+transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& skipped) {
+  const std::size_t n = skipped.current_scan_size;
+  transport::LabelledScan m;
+  m.header = skipped.header;
+  m.semantic_class.assign(n, 0);
+  m.instance_id.assign(n, 0);
+  m.objectness.assign(n, 0.0f);
+  m.confidence.assign(n, 0.0f);
+  m.skipped = true;
+  return m;
+}
+
 transport::MetricsReport toMetricsMessage(const metrics::EvalSummary& summary, const transport::Header& header) {
   transport::MetricsReport r;
   r.header = header;

@@ -17,6 +17,8 @@ StageServiceOptions loadStageServiceOptions(const std::string& path) {
   // Optional (configs older than it keep working); below feedback_timeout_ms it acts as that.
   o.feedback_stall_timeout_ms = sampler.get<int>("feedback_stall_timeout_ms", o.feedback_stall_timeout_ms);
   sampler.inRange("feedback_stall_timeout_ms", o.feedback_stall_timeout_ms, 0, 3'600'000);
+  o.max_backlog = sampler.get<int>("max_backlog", o.max_backlog);  // optional, like the one above
+  sampler.inRange("max_backlog", o.max_backlog, 0, 1000);
   sampler.rejectUnknown();
   yaml::YamlSection inference = s.section("inference");
   o.ground_truth_timeout_ms = inference.get<int>("ground_truth_timeout_ms");

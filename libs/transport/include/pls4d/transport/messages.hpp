@@ -13,7 +13,7 @@
 namespace pls4d::transport {
 
 // Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
-inline constexpr std::uint32_t kSchemaVersion = 2;
+inline constexpr std::uint32_t kSchemaVersion = 3;
 
 // One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
 struct StageStamp {
@@ -73,10 +73,11 @@ struct Volume4D {
   std::uint32_t feature_dim = 0;
   std::vector<float> features;  // feature_dim per point
   std::uint32_t current_scan_size = 0;  // raw points of the current scan, invalid ones included
+  bool skipped = false;  // the sampler skipped the scan (the chain was behind): no points, no window
   bool operator==(const Volume4D& o) const {
     return header == o.header && num_scans == o.num_scans && xyzt == o.xyzt && source_frame == o.source_frame &&
            source_index == o.source_index && feature_dim == o.feature_dim && features == o.features &&
-           current_scan_size == o.current_scan_size;
+           current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };
 
@@ -93,12 +94,13 @@ struct NetworkOutput {
   std::uint32_t variance_dim = 0;
   std::vector<float> variance;
   std::uint32_t current_scan_size = 0;
+  bool skipped = false;  // as Volume4D: no network pass, no points
   bool operator==(const NetworkOutput& o) const {
     return header == o.header && xyzt == o.xyzt && source_frame == o.source_frame &&
            source_index == o.source_index && semantic_class == o.semantic_class &&
            class_probability == o.class_probability && objectness == o.objectness &&
            embedding_dim == o.embedding_dim && embedding == o.embedding && variance_dim == o.variance_dim &&
-           variance == o.variance && current_scan_size == o.current_scan_size;
+           variance == o.variance && current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };
 
@@ -109,9 +111,11 @@ struct LabelledScan {
   std::vector<float> objectness;
   std::vector<float> confidence;
   std::uint32_t invalid_points = 0;  // points outside the validity range, labelled 0
+  bool skipped = false;  // skipped by the sampler (the chain was behind): every point labelled 0
   bool operator==(const LabelledScan& o) const {
     return header == o.header && semantic_class == o.semantic_class && instance_id == o.instance_id &&
-           objectness == o.objectness && confidence == o.confidence && invalid_points == o.invalid_points;
+           objectness == o.objectness && confidence == o.confidence && invalid_points == o.invalid_points &&
+           skipped == o.skipped;
   }
 };
 

@@ -44,6 +44,14 @@ volume::ScanPredictions toPredictions(const transport::LabelledScan& msg);
 // Throws pls4d::Error (kMismatch) when the arrays differ in size.
 std::vector<std::uint32_t> toRawLabels(const transport::LabelledScan& msg, const LabelConfig& labels);
 
+// A scan the sampler skipped because the chain was behind the sensor (stage_services.yaml
+// volume_sampler.max_backlog) still goes down the chain, marked, so that nothing downstream loses
+// it silently: an empty Volume4D -> an empty NetworkOutput (no network pass) -> a LabelledScan of
+// `scan_size` points, all label 0, no instance, objectness 0. Each carries skipped = true.
+transport::Volume4D skippedVolumeMessage(transport::Header header, std::uint32_t scan_size);
+transport::NetworkOutput skippedOutputMessage(const transport::Volume4D& skipped);
+transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& skipped);
+
 // The running metrics as the sink publishes them (pls4d/metrics): frames scored and named values
 // (LSTQ, S_assoc, S_cls, IoU_things, IoU_stuff, PQ, mIoU, those the summary has).
 transport::MetricsReport toMetricsMessage(const metrics::EvalSummary& summary, const transport::Header& header);

@@ -8,6 +8,9 @@ struct StageServiceOptions {
   double wait_for_readers_s = 10.0;     // wait for a reader of the output before the first write
   int feedback_timeout_ms = 500;        // sampler: wait for past scans' predictions, then use stand-ins
   int feedback_stall_timeout_ms = 8000;  // sampler: the same wait while no prediction arrives at all
+  // sampler, live sensors: when more than this many scans wait behind the one in hand, that one is
+  // skipped (marked down the chain), so latency stays bounded. 0: never skip (replays, evaluation).
+  int max_backlog = 0;
   int ground_truth_timeout_ms = 5000;   // inference (oracle): wait for the frames' ground truth
   // inference: follow services.yaml's heap policy (common.mmap_threshold_kb, heap_release_period_ms).
   // Off by default: LibTorch allocates and frees tens of MB per volume, and a fixed mmap threshold
