@@ -20,8 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.fill<std::uint8_t>(s.semantic_class, in, in.lengthNear(n));
   storage.fill<float>(s.class_probability, in, in.lengthNear(n));
   storage.fill<float>(s.objectness, in, in.lengthNear(n));
-  storage.fill<float>(s.embedding, in, in.lengthNear(n * dim(s.embedding_dim)));
-  storage.fill<float>(s.variance, in, in.lengthNear(n * dim(s.variance_dim)));
+  // Embedding and variance rows come for the thing points only (classes 1..8).
+  std::size_t things = 0;
+  for (std::uint32_t i = 0; i < s.semantic_class._length; ++i)
+    things += s.semantic_class._buffer[i] >= 1 && s.semantic_class._buffer[i] <= 8;
+  storage.fill<float>(s.embedding, in, in.lengthNear(things * dim(s.embedding_dim)));
+  storage.fill<float>(s.variance, in, in.lengthNear(things * dim(s.variance_dim)));
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {

@@ -86,10 +86,13 @@ TEST_F(RoundTripTest, NetworkOutputArrivesBitExact) {
   m.semantic_class = seededBytes(rng_, n);
   m.class_probability = seededFloats(rng_, n);
   m.objectness = seededFloats(rng_, n);
+  // Embedding and variance rows come for the thing points (classes 1..8) only.
+  std::size_t things = 0;
+  for (const auto c : m.semantic_class) things += c >= 1 && c <= 8;
   m.embedding_dim = 8;
-  m.embedding = seededFloats(rng_, n * 8);
+  m.embedding = seededFloats(rng_, things * 8);
   m.variance_dim = 8;
-  m.variance = seededFloats(rng_, n * 8);
+  m.variance = seededFloats(rng_, things * 8);
   EXPECT_EQ(roundTrip(m, "netout"), m);
 }
 

@@ -5,6 +5,7 @@
 
 #include "idl_sequence.hpp"
 #include "pls4d/core/error.hpp"
+#include "pls4d/core/label_config.hpp"
 
 namespace pls4d::transport::detail {
 
@@ -175,8 +176,14 @@ void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::s
   checkSize(in.semantic_class._length, n, where, "semantic_class");
   checkSize(in.class_probability._length, n, where, "class_probability");
   checkSize(in.objectness._length, n, where, "objectness");
-  checkSize(in.embedding._length, n * in.embedding_dim, where, "embedding");
-  checkSize(in.variance._length, n * in.variance_dim, where, "variance");
+  // Embedding and variance rows come for the thing points only (idl/pls4d.idl).
+  std::size_t things = 0;
+  for (std::uint32_t i = 0; i < in.semantic_class._length; ++i) {
+    const int c = in.semantic_class._buffer[i];
+    things += c >= LabelConfig::kFirstThing && c <= LabelConfig::kLastThing;
+  }
+  checkSize(in.embedding._length, things * in.embedding_dim, where, "embedding");
+  checkSize(in.variance._length, things * in.variance_dim, where, "variance");
   out.xyzt = copyOut<float>(in.xyzt);
   out.source_frame = copyOut<std::uint32_t>(in.source_frame);
   out.source_index = copyOut<std::uint32_t>(in.source_index);

@@ -68,12 +68,27 @@ TEST(StageMessagesTest, NetworkOutputCarriesTheVolumeGeometryAndEveryOutput) {
   }
   const auto msg = toOutputMessage(v, out, header());
   EXPECT_EQ(msg.variance_dim, 7u);
+  // Embedding and variance rows travel for the thing points (classes 1..8) only, which the
+  // clustering reads; the receiver gets them back in place and 0 elsewhere.
+  std::size_t things = 0;
+  for (const auto c : out.semantic) things += c >= 1 && c <= 8;
+  ASSERT_GT(things, 0u);
+  ASSERT_LT(things, v.size());
+  EXPECT_EQ(msg.embedding.size(), things * 3);
+  EXPECT_EQ(msg.variance.size(), things * 7);
   const auto back = toNetworkOutput(msg);
   EXPECT_EQ(back.semantic, out.semantic);
   EXPECT_EQ(back.semantic_probability, out.semantic_probability);
   EXPECT_EQ(back.objectness, out.objectness);
-  EXPECT_EQ(back.embedding, out.embedding);
-  EXPECT_EQ(back.variance, out.variance);
+  ASSERT_EQ(back.embedding.size(), out.embedding.size());
+  ASSERT_EQ(back.variance.size(), out.variance.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const bool thing = out.semantic[i] >= 1 && out.semantic[i] <= 8;
+    for (std::size_t k = 0; k < 3; ++k)
+      EXPECT_EQ(back.embedding[i * 3 + k], thing ? out.embedding[i * 3 + k] : 0.f) << i;
+    for (std::size_t k = 0; k < 7; ++k)
+      EXPECT_EQ(back.variance[i * 7 + k], thing ? out.variance[i * 7 + k] : 0.f) << i;
+  }
   const auto geometry = toVolume(msg);
   EXPECT_EQ(geometry.xyz, v.xyz);
   EXPECT_EQ(geometry.frames, v.frames);
@@ -158,6 +173,20 @@ TEST(StageMessagesTest, RejectsOutputAndLabelMessagesWithMismatchedArrays) {
   EXPECT_THROW(toNetworkOutput(msg), Error);
   out.objectness.pop_back();
   EXPECT_THROW(toOutputMessage(v, out, header()), Error);
+  // Embedding rows for every point where only the thing points' may come: refused, named.
+  out.objectness.push_back(0.5f);
+  out.semantic[0] = 9;  // road: no row
+  out.embedding_dim = 2;
+  out.embedding.assign(v.size() * 2, 0.1f);
+  auto dense = toOutputMessage(v, out, header());
+  ASSERT_EQ(dense.embedding.size(), (v.size() - 1) * 2);
+  dense.embedding.assign(v.size() * 2, 0.1f);
+  try {
+    toNetworkOutput(dense);
+    ADD_FAILURE() << "a row for every point accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("NetworkOutput.embedding"), std::string::npos) << e.what();
+  }
   transport::LabelledScan scan;
   scan.semantic_class = {1, 2};
   scan.instance_id = {0};

@@ -1,5 +1,6 @@
 #include "pls4d/service/stage_messages.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -25,6 +26,39 @@ std::size_t scanOffset(float t, std::size_t scans, const char* field) {
 }
 
 // frames[o] and scan_begin from the per-point offsets t (points are ordered by offset).
+bool isThingClass(std::uint8_t learning) {
+  return learning >= LabelConfig::kFirstThing && learning <= LabelConfig::kLastThing;
+}
+
+std::size_t thingCount(const std::vector<std::uint8_t>& semantic) {
+  return static_cast<std::size_t>(std::count_if(semantic.begin(), semantic.end(), isThingClass));
+}
+
+// The embedding and variance rows of the thing points only, in point order: the clustering reads
+// no other (it clusters predicted things), and they are most of NetworkOutput's bytes.
+std::vector<float> thingRows(const std::vector<float>& dense, const std::vector<std::uint8_t>& semantic,
+                             std::size_t dim) {
+  std::vector<float> rows;
+  rows.reserve(thingCount(semantic) * dim);
+  for (std::size_t i = 0; i < semantic.size(); ++i) {
+    if (isThingClass(semantic[i])) rows.insert(rows.end(), dense.begin() + i * dim, dense.begin() + (i + 1) * dim);
+  }
+  return rows;
+}
+
+// Back to one row per point; the other points' rows are 0 (never read).
+std::vector<float> denseRows(const std::vector<float>& rows, const std::vector<std::uint8_t>& semantic,
+                             std::size_t dim) {
+  std::vector<float> dense(semantic.size() * dim, 0.0f);
+  std::size_t r = 0;
+  for (std::size_t i = 0; i < semantic.size(); ++i) {
+    if (!isThingClass(semantic[i])) continue;
+    std::copy_n(rows.begin() + r * dim, dim, dense.begin() + i * dim);
+    ++r;
+  }
+  return dense;
+}
+
 void rebuildWindow(volume::Volume& v, FrameIndex current, std::uint32_t num_scans) {
   // The count sizes the arrays below: a message must not make them gigabytes.
   if (num_scans > static_cast<std::uint32_t>(volume::kMaxTau))
@@ -136,9 +170,12 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
   m.class_probability = out.semantic_probability;
   m.objectness = out.objectness;
   m.embedding_dim = static_cast<std::uint32_t>(out.embedding_dim);
-  m.embedding = out.embedding;
+  expectSize(out.embedding.size(), n * m.embedding_dim, "NetworkOutput.embedding");
+  if (n > 0 && out.variance.size() % n != 0)
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.variance", "not a whole number of rows per point");
+  m.embedding = thingRows(out.embedding, out.semantic, m.embedding_dim);
   m.variance_dim = n > 0 ? static_cast<std::uint32_t>(out.variance.size() / n) : 0;
-  m.variance = out.variance;
+  m.variance = thingRows(out.variance, out.semantic, m.variance_dim);
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
 }
@@ -164,8 +201,9 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   const std::size_t n = msg.objectness.size();
   expectSize(msg.semantic_class.size(), n, "NetworkOutput.semantic_class");
   expectSize(msg.class_probability.size(), n, "NetworkOutput.class_probability");
-  expectSize(msg.embedding.size(), n * msg.embedding_dim, "NetworkOutput.embedding");
-  expectSize(msg.variance.size(), n * msg.variance_dim, "NetworkOutput.variance");
+  const std::size_t things = thingCount(msg.semantic_class);
+  expectSize(msg.embedding.size(), things * msg.embedding_dim, "NetworkOutput.embedding");
+  expectSize(msg.variance.size(), things * msg.variance_dim, "NetworkOutput.variance");
   // With no points every size check passes; the dim must still fit the int it becomes.
   if (msg.embedding_dim > static_cast<std::uint32_t>(std::numeric_limits<int>::max()))
     throw Error(ErrorCode::kMismatch, "NetworkOutput.embedding_dim", std::to_string(msg.embedding_dim) + " is too large");
@@ -174,8 +212,8 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   out.semantic = msg.semantic_class;
   out.semantic_probability = msg.class_probability;
   out.objectness = msg.objectness;
-  out.embedding = msg.embedding;
-  out.variance = msg.variance;
+  out.embedding = denseRows(msg.embedding, msg.semantic_class, msg.embedding_dim);
+  out.variance = denseRows(msg.variance, msg.semantic_class, msg.variance_dim);
   return out;
 }
 
