@@ -81,29 +81,58 @@ transport::LabelledScan feedbackFor(const transport::AlignedScan& scan) {
   return fb;
 }
 
+// A volume_sampler process with the topics a test drives it through, on its own sensor key.
+struct SamplerUnderTest {
+  explicit SamplerUnderTest(const std::string& name, const std::vector<std::string>& flags)
+      : sensor(name + "_" + std::to_string(getpid())),
+        participant((transport::prepareTransport(), kTestDomain)),
+        config(transport::loadDefaultTransportConfig()),
+        in_topic(participant, config.topic("aligned_scan").name),
+        fb_topic(participant, config.topic("labelled_scan").name),
+        out_topic(participant, config.topic("volume").name),
+        timing_topic(participant, config.topic("stage_timing").name),
+        scans(in_topic, config.topicProfile("aligned_scan"), sensor),
+        feedback(fb_topic, config.topicProfile("labelled_scan"), sensor),
+        volumes(out_topic, config.topicProfile("volume"), sensor),
+        timings(timing_topic, config.topicProfile("stage_timing"), sensor),
+        sampler(args(sensor, flags)) {}
+  static std::vector<std::string> args(const std::string& sensor, const std::vector<std::string>& flags) {
+    const auto bin = testing::binaryDir() / "services" / "volume_sampler" / "volume_sampler";
+    std::vector<std::string> a{bin.string(), "--domain", std::to_string(kTestDomain), "--sensor", sensor,
+                               "--log-level", "warn"};
+    a.insert(a.end(), flags.begin(), flags.end());
+    return a;
+  }
+  // The sampler started and matched every topic.
+  bool connected() {
+    return sampler.started() && scans.waitForReaders(1, std::chrono::seconds(30)) &&
+           feedback.waitForReaders(1, std::chrono::seconds(30)) && volumes.waitForWriters(1, std::chrono::seconds(30));
+  }
+
+  std::string sensor;
+  transport::Participant participant;
+  transport::TransportConfig config;
+  transport::Topic<transport::AlignedScan> in_topic;
+  transport::Topic<transport::LabelledScan> fb_topic;
+  transport::Topic<transport::Volume4D> out_topic;
+  transport::Topic<transport::StageTiming> timing_topic;
+  transport::Writer<transport::AlignedScan> scans;
+  transport::Writer<transport::LabelledScan> feedback;
+  transport::Reader<transport::Volume4D> volumes;
+  transport::Reader<transport::StageTiming> timings;
+  Child sampler;
+};
+
 TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout) {
-  transport::prepareTransport();
-  const std::string sensor = "sampler_feedback_test_" + std::to_string(getpid());
-  transport::Participant participant(kTestDomain);
-  const auto config = transport::loadDefaultTransportConfig();
-  transport::Topic<transport::AlignedScan> in_topic(participant, config.topic("aligned_scan").name);
-  transport::Topic<transport::LabelledScan> fb_topic(participant, config.topic("labelled_scan").name);
-  transport::Topic<transport::Volume4D> out_topic(participant, config.topic("volume").name);
-  transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
-  transport::Writer<transport::AlignedScan> scans(in_topic, config.topicProfile("aligned_scan"), sensor);
-  transport::Writer<transport::LabelledScan> feedback(fb_topic, config.topicProfile("labelled_scan"), sensor);
-  transport::Reader<transport::Volume4D> volumes(out_topic, config.topicProfile("volume"), sensor);
-  transport::Reader<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"), sensor);
+  SamplerUnderTest t("sampler_feedback_test", {"--feedback-timeout-ms", std::to_string(kTimeoutMs)});
+  ASSERT_TRUE(t.connected());
+  const std::string& sensor = t.sensor;
+  auto& scans = t.scans;
+  auto& feedback = t.feedback;
+  auto& volumes = t.volumes;
+  auto& timings = t.timings;
 
-  const auto bin = testing::binaryDir() / "services" / "volume_sampler" / "volume_sampler";
-  Child sampler({bin.string(), "--domain", std::to_string(kTestDomain), "--sensor", sensor, "--log-level", "warn",
-                 "--feedback-timeout-ms", std::to_string(kTimeoutMs)});
-  ASSERT_TRUE(sampler.started());
-  ASSERT_TRUE(scans.waitForReaders(1, std::chrono::seconds(30)));
-  ASSERT_TRUE(feedback.waitForReaders(1, std::chrono::seconds(30)));
-  ASSERT_TRUE(volumes.waitForWriters(1, std::chrono::seconds(30)));
-
-  transport::WaitSet ws(participant);
+  transport::WaitSet ws(t.participant);
   ws.attach(volumes);
   auto next = [&]() -> std::optional<transport::Volume4D> {
     const auto deadline = Clock::now() + std::chrono::seconds(20);
@@ -156,26 +185,12 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
 // sampler skips to the newest ones, and each skipped scan goes out marked (an empty volume,
 // skipped = true, a "volume_sampler.skipped" timing) and still joins the next volume's window.
 TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkippedOnes) {
-  transport::prepareTransport();
-  const std::string sensor = "sampler_skip_test_" + std::to_string(getpid());
-  transport::Participant participant(kTestDomain);
-  const auto config = transport::loadDefaultTransportConfig();
-  transport::Topic<transport::AlignedScan> in_topic(participant, config.topic("aligned_scan").name);
-  transport::Topic<transport::LabelledScan> fb_topic(participant, config.topic("labelled_scan").name);
-  transport::Topic<transport::Volume4D> out_topic(participant, config.topic("volume").name);
-  transport::Topic<transport::StageTiming> timing_topic(participant, config.topic("stage_timing").name);
-  transport::Writer<transport::AlignedScan> scans(in_topic, config.topicProfile("aligned_scan"), sensor);
-  transport::Writer<transport::LabelledScan> feedback(fb_topic, config.topicProfile("labelled_scan"), sensor);
-  transport::Reader<transport::Volume4D> volumes(out_topic, config.topicProfile("volume"), sensor);
-  transport::Reader<transport::StageTiming> timings(timing_topic, config.topicProfile("stage_timing"), sensor);
-
-  const auto bin = testing::binaryDir() / "services" / "volume_sampler" / "volume_sampler";
-  Child sampler({bin.string(), "--domain", std::to_string(kTestDomain), "--sensor", sensor, "--log-level", "warn",
-                 "--feedback-timeout-ms", "1500", "--max-backlog", "1"});
-  ASSERT_TRUE(sampler.started());
-  ASSERT_TRUE(scans.waitForReaders(1, std::chrono::seconds(30)));
-  ASSERT_TRUE(feedback.waitForReaders(1, std::chrono::seconds(30)));
-  ASSERT_TRUE(volumes.waitForWriters(1, std::chrono::seconds(30)));
+  SamplerUnderTest t("sampler_skip_test", {"--feedback-timeout-ms", "1500", "--max-backlog", "1"});
+  ASSERT_TRUE(t.connected());
+  const std::string& sensor = t.sensor;
+  auto& scans = t.scans;
+  auto& volumes = t.volumes;
+  auto& timings = t.timings;
 
   alignment::Aligner aligner;
   std::vector<transport::AlignedScan> sent;
