@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--pipeline-config", pipeline_file, "pipeline YAML (backend, checkpoint, threads)")
       ->capture_default_str();
   app.add_option("--stage-config", stage_file, "stage services YAML")->capture_default_str();
-  app.add_option("--backend", backend, "override the config's backend: network | oracle");
+  app.add_option("--backend", backend, "override the config's backend: network | oracle | oracle:semantic | oracle:objectness | oracle:embedding");
   app.add_option("--checkpoint", checkpoint, "override the config's model checkpoint");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     const auto stage_options = service::loadStageServiceOptions(stage_file);
     const LabelConfig labels = LabelConfig::load(options.label_config);
     const auto model = pipeline::CreateInferenceBackend(options, labels);
-    const bool oracle = options.backend == pipeline::BackendKind::kOracle;
+    const bool oracle = pipeline::needsGroundTruth(options.backend);  // reads pls4d/ground_truth
 
     if (!stage_options.inference_release_heap) {  // glibc's own policy (stage_services.yaml)
       common.mmap_threshold_kb = 0;

@@ -141,7 +141,7 @@ Command addRunCommand(CLI::App& parent) {
   app->add_option("--sequences", args->sequences, "comma-separated sequence names (default: all)");
   app->add_option("--config", args->config, "pipeline configuration")->capture_default_str();
   app->add_option("--out", args->out, "output root: OUT/sequences/NN/predictions/NNNNNN.label")->capture_default_str();
-  app->add_option("--backend", args->backend, "override the config's backend: network | oracle");
+  app->add_option("--backend", args->backend, "override the config's backend: network | oracle | oracle:semantic | oracle:objectness | oracle:embedding");
   app->add_option("--checkpoint", args->checkpoint, "override the config's model checkpoint");
   app->add_option("--metrics-config", args->metrics_config, "metrics configuration")->capture_default_str();
   app->add_option("--max-frames", args->max_frames, "at most this many frames per sequence (0 = all)")

@@ -24,6 +24,40 @@ class NetworkBackend : public InferenceBackend {
   model::PanopticNetwork network_;
 };
 
+// The network, then one head's outputs replaced by the oracle's (BackendKind::kOracle*).
+class OracleHeadBackend : public InferenceBackend {
+ public:
+  OracleHeadBackend(const PipelineOptions& options, const LabelConfig& labels)
+      : head_(options.backend), network_(options), oracle_(CreateOracleBackend(labels)) {}
+
+  model::NetworkOutput infer(const volume::Volume& volume) override {
+    model::NetworkOutput out = network_.infer(volume);
+    model::NetworkOutput truth = oracle_->infer(volume);
+    switch (head_) {
+      case BackendKind::kOracleSemantic:
+        out.semantic = std::move(truth.semantic);
+        out.semantic_probability = std::move(truth.semantic_probability);
+        break;
+      case BackendKind::kOracleObjectness:
+        out.objectness = std::move(truth.objectness);
+        break;
+      case BackendKind::kOracleEmbedding:
+        out.embedding_dim = truth.embedding_dim;
+        out.embedding = std::move(truth.embedding);
+        out.variance = std::move(truth.variance);
+        break;
+      default:
+        break;
+    }
+    return out;
+  }
+
+ private:
+  BackendKind head_;
+  NetworkBackend network_;
+  std::unique_ptr<InferenceBackend> oracle_;
+};
+
 }  // namespace
 
 std::unique_ptr<InferenceBackend> CreateNetworkBackend(const PipelineOptions& options) {
@@ -32,7 +66,8 @@ std::unique_ptr<InferenceBackend> CreateNetworkBackend(const PipelineOptions& op
 
 std::unique_ptr<InferenceBackend> CreateInferenceBackend(const PipelineOptions& options, const LabelConfig& labels) {
   if (options.backend == BackendKind::kOracle) return CreateOracleBackend(labels);
-  return CreateNetworkBackend(options);
+  if (options.backend == BackendKind::kNetwork) return CreateNetworkBackend(options);
+  return std::make_unique<OracleHeadBackend>(options, labels);
 }
 
 }  // namespace pls4d::pipeline

@@ -17,7 +17,7 @@ Pipeline::Pipeline(const PipelineOptions& options, LabelConfig labels, std::uniq
       volumes_(options.volume),
       backend_(std::move(backend)),
       tracks_(options.clustering, options.tracking, labels_),
-      needs_labels_(options.backend == BackendKind::kOracle) {}
+      needs_labels_(needsGroundTruth(options.backend)) {}
 
 LabelledScan Pipeline::process(const kitti::Frame& frame, alignment::AlignedScan* aligned_copy) {
   StageTimings timings;

@@ -1,5 +1,7 @@
 #include "pls4d/pipeline/pipeline_options.hpp"
 
+#include <utility>
+
 #include <filesystem>
 
 #include "pls4d/core/error.hpp"
@@ -17,13 +19,32 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
 
 }  // namespace
 
+namespace {
+constexpr std::pair<BackendKind, const char*> kBackendNames[] = {
+    {BackendKind::kNetwork, "network"},
+    {BackendKind::kOracle, "oracle"},
+    {BackendKind::kOracleSemantic, "oracle:semantic"},
+    {BackendKind::kOracleObjectness, "oracle:objectness"},
+    {BackendKind::kOracleEmbedding, "oracle:embedding"},
+};
+}  // namespace
+
 BackendKind parseBackend(const std::string& name, const std::string& where) {
-  if (name == "network") return BackendKind::kNetwork;
-  if (name == "oracle") return BackendKind::kOracle;
-  throw Error(ErrorCode::kConfig, where, "backend '" + name + "' is not one of network, oracle");
+  for (const auto& [kind, text] : kBackendNames) {
+    if (name == text) return kind;
+  }
+  throw Error(ErrorCode::kConfig, where,
+              "backend '" + name + "' is not one of network, oracle, oracle:semantic, oracle:objectness, oracle:embedding");
 }
 
-const char* toString(BackendKind kind) { return kind == BackendKind::kNetwork ? "network" : "oracle"; }
+const char* toString(BackendKind kind) {
+  for (const auto& [k, text] : kBackendNames) {
+    if (k == kind) return text;
+  }
+  return "unknown";
+}
+
+bool needsGroundTruth(BackendKind kind) { return kind != BackendKind::kNetwork; }
 
 PipelineOptions loadPipelineOptions(const std::string& path) {
   yaml::YamlSection top = yaml::YamlSection::topLevel(yaml::loadYamlFile(path, "pipeline configuration"), path);

@@ -12,7 +12,15 @@ namespace pls4d::pipeline {
 enum class BackendKind {
   kNetwork,  // the trained KPConv network (checkpoint)
   kOracle,   // outputs constructed from ground truth: an upper bound of everything but the network
+  // The network with one head's outputs replaced by the oracle's ("oracle:semantic" etc.): how
+  // much of the gap to the oracle that head accounts for.
+  kOracleSemantic,    // semantic class (and its probability, 1)
+  kOracleObjectness,  // objectness
+  kOracleEmbedding,   // embedding and variance
 };
+
+// Whether the backend reads ground truth (the oracle and the per-head oracles).
+bool needsGroundTruth(BackendKind kind);
 
 // Everything the chain needs; config/pipeline.yaml names the per-stage files (the single source
 // of their values, so no field has a default here), paths relative to the folder of
