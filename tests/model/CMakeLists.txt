@@ -12,3 +12,8 @@ pls4d_add_test(network_overfit_test LABEL unit SOURCES network_overfit_test.cpp 
 target_precompile_headers(network_overfit_test REUSE_FROM kpconv_op_test)
 pls4d_add_test(network_trainer_test LABEL realdata SOURCES network_trainer_test.cpp LIBS pls4d::model_train nlohmann_json::nlohmann_json)
 pls4d_torch_target(kpconv_op_test blas_kernels_test network_model_test network_overfit_test network_trainer_test)
+# The per-head oracles (oracle:semantic, ...) run the shipped network through pls4d::network_backend.
+if(TARGET pls4d_network_backend)
+  pls4d_add_test(oracle_head_backend_test LABEL unit SOURCES oracle_head_backend_test.cpp LIBS pls4d::network_backend)
+  pls4d_torch_target(oracle_head_backend_test)
+endif()
