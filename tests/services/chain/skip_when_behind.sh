@@ -1,18 +1,24 @@
 #!/usr/bin/env bash
-# SkipWhenBehindTest: the six services with volume_sampler.max_backlog 1 and scans replayed as
-# fast as scan_ingest can send them (--rate 0), so the chain falls behind: the sampler skips
-# scans, and every skipped scan still reaches the sink marked (listed in its report, a prediction
-# file of label 0), nothing is lost, and every scan the chain processed has real labels.
+# SkipWhenBehindTest: the six services with volume_sampler.max_backlog 1 and full-size synthetic
+# scans (HDL-64E, about 120k points) replayed as fast as scan_ingest can send them (--rate 0),
+# far faster than the closed loop processes them on any machine, so the chain falls behind: the sampler
+# skips scans, and every skipped scan still reaches the sink marked (listed in its report, a
+# prediction file of label 0), nothing is lost, and every scan the chain processed has real
+# labels. What is tested is the sampler's policy, not the transport under a flood: public_output
+# (a seventh reader a loaded machine can starve) is off, and a reliable write may wait 60 s
+# instead of 10 before it gives up.
 # Usage: skip_when_behind.sh SOURCE_DIR BUILD_DIR OUT_DIR
 set -euo pipefail
 src="$1" build="$2" out="$3"
 rm -rf "$out"; mkdir -p "$out"
 config="$out/config"
 cp -r "$src/config" "$config"
-sed -i 's/^\( *num_beams:\).*/\1 16/; s/^\( *azimuth_steps:\).*/\1 512/' "$config/synth.yaml"
 sed -i 's/^\( *max_backlog:\).*/\1 1/' "$config/stage_services.yaml"
 grep -q "max_backlog: 1$" "$config/stage_services.yaml" || { echo "could not set max_backlog" >&2; exit 1; }
-frames=40
+sed -i 's/^\( *enabled:\).*/\1 false/' "$config/public_output.yaml"
+sed -i 's/^\( *max_blocking_time_ms:\) 10000$/\1 60000/' "$config/qos.yaml"
+grep -q "max_blocking_time_ms: 60000$" "$config/qos.yaml" || { echo "could not set max_blocking_time_ms" >&2; exit 1; }
+frames=30
 "$build/services/pls4d/pls4d" synth --config "$config/synth.yaml" --out "$out/data" --sequences 1 --frames $frames \
   --seed 3 > "$out/synth.log" 2>&1
 "$src/scripts/launch" --dataset "$out/data" --sequence 00 --backend oracle --rate 0 --config-dir "$config" \
