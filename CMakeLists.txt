@@ -25,10 +25,17 @@ option(PLS4D_FUZZ "Build tests/fuzz as libFuzzer targets, everything instrumente
 if(PLS4D_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "PLS4D_FUZZ needs clang's libFuzzer: configure with CC=clang CXX=clang++ (scripts/fuzz)")
 endif()
-if(PLS4D_SANITIZE OR PLS4D_FUZZ)
+# PLS4D_FUZZ_ASAN=OFF (scripts/fuzz --no-asan, build-fuzz-ubsan) keeps only UBSan: for targets whose
+# time is all in uninstrumented LibTorch (the checkpoint loader), ASan there checks little and
+# costs most of the speed.
+option(PLS4D_FUZZ_ASAN "With PLS4D_FUZZ: AddressSanitizer too (else UBSan only)" ON)
+if(PLS4D_SANITIZE OR (PLS4D_FUZZ AND PLS4D_FUZZ_ASAN))
   # -g1: line tables only, so reports name file:line without full debug info in the torch units.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
+elseif(PLS4D_FUZZ)
+  add_compile_options(-fsanitize=undefined -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=undefined)
 endif()
 if(PLS4D_FUZZ)
   # A UB report must stop the run, so libFuzzer records it as a crash with its input.

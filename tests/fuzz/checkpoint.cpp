@@ -3,7 +3,10 @@
 //
 // The seed, a checkpoint of a very small network, is written at build time by this binary:
 // PLS4D_FUZZ_WRITE_SEED=FILE makes LLVMFuzzerInitialize save it there and exit.
+#include <c10/util/Logging.h>
+
 #include <cstdlib>
+#include <string>
 
 #include "fuzz_support.hpp"
 #include "pls4d/model/checkpoint.hpp"
@@ -33,6 +36,9 @@ const char* const kSeedArchitecture = R"(architecture:
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // Every c10::Error symbolises a backtrace (dladdr per frame): without this that is most of a
+  // failed parse's time. The loader reports what_without_backtrace(), so nothing tested is lost.
+  c10::SetStackTraceFetcher([] { return std::string(); });
   if (const char* seed = std::getenv("PLS4D_FUZZ_WRITE_SEED")) {
     pls4d::model::PanopticNet net(pls4d::model::parseArchitecture(kSeedArchitecture, "fuzz seed"));
     pls4d::model::saveCheckpoint(seed, net, "{\"seed\": true}");
