@@ -26,7 +26,7 @@ using namespace pls4d;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  pls4d::model::useFastBlasKernels(argv);  // before anything else: it may re-execute the process
+  pls4d::model::useFastTensorRuntime(argv);  // before anything else: it may re-execute the process
   service::ShutdownWatcher shutdown;  // before any thread
   CLI::App app{"inference: per-point network outputs of pls4d/volume, on pls4d/network_output"};
   service::CommonCli cli;

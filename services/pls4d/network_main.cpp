@@ -11,7 +11,7 @@
 int main(int argc, char** argv) {
   // Before anything else: it may re-execute the process (about 0.8 s, the cost of loading
   // libtorch again) with faster OpenBLAS kernels.
-  pls4d::model::useFastBlasKernels(argv);
+  pls4d::model::useFastTensorRuntime(argv);
   CLI::App app{"pls4d train | run: the network's subcommands of pls4d"};
   app.name("pls4d");  // users call it as pls4d train / pls4d run
   app.require_subcommand(1);

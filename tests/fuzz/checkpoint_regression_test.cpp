@@ -5,6 +5,10 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <torch/serialize.h>
+
+#include <filesystem>
+#include <vector>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/model/checkpoint.hpp"
@@ -18,19 +22,63 @@ std::string readBytes(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-// fuzz_checkpoint: a record naming an unknown TorchScript type makes torch::jit::load throw
-// torch::jit::ErrorReport, which is no c10::Error (terminate called after throwing an instance
-// of 'torch::jit::ErrorReport': Unknown type name '__torch__.Modulf').
+// A checkpoint of format 2 made of the given records (what saveCheckpoint writes, and whatever a
+// test wants instead).
+void writeRecords(const std::filesystem::path& path, const c10::impl::GenericDict& records) {
+  const auto bytes = torch::pickle_save(c10::IValue(records));
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+c10::impl::GenericDict recordsOf(PanopticNet& net) {
+  c10::impl::GenericDict records(c10::StringType::get(), c10::AnyType::get());
+  records.insert(std::string("tag"), std::string("pls4d-checkpoint"));
+  records.insert(std::string("format_version"), static_cast<std::int64_t>(kCheckpointFormatVersion));
+  records.insert(std::string("architecture_yaml"), net->architecture().yaml_text);
+  return records;
+}
+
+// fuzz_checkpoint: format 1 was a TorchScript archive, and this input (mutated from one) made
+// LibTorch 1.13's TorchScript importer dereference a wild pointer (SEGV in
+// ScriptTypeParser::parseClassConstant, under torch::jit::load). Format 2 is read with
+// pickle_load, which imports no code.
+TEST(CheckpointRegressionTest, ATorchScriptArchiveThatCrashedTheImporterIsAnError) {
+  const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-torchscript-importer-segv";
+  ASSERT_TRUE(std::filesystem::exists(input)) << input;
+  EXPECT_THROW(readCheckpointInfo(input.string()), Error);
+  EXPECT_THROW(loadCheckpoint(input.string()), Error);
+}
+
+// A format-1 checkpoint (the shipped model before format 2) is named as such, not as garbage.
+TEST(CheckpointRegressionTest, AFormatOneCheckpointIsNamedAsSuch) {
+  testing::TempDir dir;
+  PanopticNet net(loadShippedArchitecture("tiny_test"));
+  torch::serialize::OutputArchive archive;
+  archive.write("tag", c10::IValue(std::string("pls4d-checkpoint")));
+  archive.write("format_version", c10::IValue(static_cast<std::int64_t>(1)));
+  const auto path = (dir.path() / "old.pt").string();
+  archive.save_to(path);
+  try {
+    readCheckpointInfo(path);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_NE(std::string(e.what()).find("format 1"), std::string::npos) << e.what();
+  }
+}
+
+// fuzz_checkpoint: a record naming an unknown type made LibTorch throw torch::jit::ErrorReport,
+// which is no c10::Error (format 1: "Unknown type name '__torch__.Modulf'"). In format 2 the
+// tensors name torch._utils._rebuild_tensor_v2; an unknown global there must be an Error too.
 TEST(CheckpointRegressionTest, UnknownTypeInTheArchiveIsAnError) {
   testing::TempDir dir;
   PanopticNet net(loadShippedArchitecture("tiny_test"));
   const auto good = dir.path() / "good.pt";
   saveCheckpoint(good.string(), net);
   std::string bytes = readBytes(good);
-  const std::string type = "__torch__\nModule";
+  const std::string type = "_rebuild_tensor_v2";
   const auto at = bytes.find(type);
   ASSERT_NE(at, std::string::npos);
-  bytes[at + type.size() - 1] = 'f';
+  bytes[at + type.size() - 1] = '7';
   const auto bad = dir.path() / "bad.pt";
   std::ofstream(bad, std::ios::binary) << bytes;
   EXPECT_THROW(readCheckpointInfo(bad.string()), Error);
@@ -44,19 +92,36 @@ TEST(CheckpointRegressionTest, ParametersThatAreNotTensorsAreAnError) {
   PanopticNet net(loadShippedArchitecture("tiny_test"));
   c10::Dict<std::string, std::int64_t> numbers;
   numbers.insert("encoder.0.weight", 1);
-  torch::serialize::OutputArchive archive;
-  archive.write("tag", c10::IValue(std::string("pls4d-checkpoint")));
-  archive.write("format_version", c10::IValue(static_cast<std::int64_t>(kCheckpointFormatVersion)));
-  archive.write("architecture_yaml", c10::IValue(net->architecture().yaml_text));
-  archive.write("parameters", c10::IValue(numbers));
-  const auto path = (dir.path() / "numbers.pt").string();
-  archive.save_to(path);
+  auto records = recordsOf(net);
+  records.insert(std::string("parameters"), c10::IValue(numbers));
+  const auto path = dir.path() / "numbers.pt";
+  writeRecords(path, records);
   try {
-    readCheckpointInfo(path);
+    readCheckpointInfo(path.string());
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kModel);
     EXPECT_NE(e.where().find("parameters"), std::string::npos) << e.what();
+  }
+}
+
+// Records of the wrong kind, or none at all, are named errors too.
+TEST(CheckpointRegressionTest, ANonDictOrMisTypedRecordsAreErrors) {
+  testing::TempDir dir;
+  const auto list = dir.path() / "list.pt";
+  const auto bytes = torch::pickle_save(c10::IValue(std::vector<std::int64_t>{1, 2}));
+  std::ofstream(list, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  EXPECT_THROW(readCheckpointInfo(list.string()), Error);
+  PanopticNet net(loadShippedArchitecture("tiny_test"));
+  auto records = recordsOf(net);
+  records.insert_or_assign(std::string("format_version"), std::string("2"));
+  const auto wrong = dir.path() / "wrong.pt";
+  writeRecords(wrong, records);
+  try {
+    readCheckpointInfo(wrong.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.where().find("format_version"), std::string::npos) << e.what();
   }
 }
 

@@ -2,10 +2,12 @@
 // its fix; seeds/<target>/regression-* replays the same bytes through the target.
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/core/label_config.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/volume/volume_options.hpp"
 
@@ -66,6 +68,20 @@ TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
 TEST(FuzzRegressionTest, VolumeMessageWithAnOffsetOutsideItsWindowIsAnError) {
   for (float t : {std::nanf(""), -1.f, -0.5f, 2.f, std::numeric_limits<float>::infinity()}) {
     EXPECT_THROW(toVolume(volumeMessage({0.f, 0.f, 0.f, t}, 2)), Error) << "t = " << t;
+  }
+}
+
+// fuzz_yaml_label_config: a null key ("? : outlier") or a complex one made the duplicate-key
+// check's as<string>() throw yaml-cpp's TypedBadConversion past every caller (std::terminate).
+TEST(FuzzRegressionTest, LabelConfigWithAKeyThatIsNotAnIdIsAnError) {
+  for (const std::string key : {"?", "? [1, 2]", "[1, 2]", "{a: 1}"}) {
+    const std::string yaml = "labels:\n  0: unlabeled\n  " + key + " : outlier\n";
+    try {
+      LabelConfig::parse(yaml, "labels.yaml");
+      ADD_FAILURE() << key << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("labels.yaml: labels"), std::string::npos) << e.what();
+    }
   }
 }
 

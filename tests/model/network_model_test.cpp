@@ -231,12 +231,13 @@ TEST_F(CheckpointTest, WrongShapeNamesTheParameter) {
   c10::Dict<std::string, at::Tensor> tensors;
   for (const auto& p : wide->named_parameters()) tensors.insert(p.key(), p.value().detach());
   for (const auto& b : wide->named_buffers()) tensors.insert(b.key(), b.value());
-  torch::serialize::OutputArchive archive;
-  archive.write("tag", c10::IValue(std::string("pls4d-checkpoint")));
-  archive.write("format_version", c10::IValue(static_cast<int64_t>(kCheckpointFormatVersion)));
-  archive.write("architecture_yaml", c10::IValue(a.yaml_text));
-  archive.write("parameters", c10::IValue(tensors));
-  archive.save_to(path("bad.pt"));
+  c10::impl::GenericDict records(c10::StringType::get(), c10::AnyType::get());
+  records.insert(std::string("tag"), std::string("pls4d-checkpoint"));
+  records.insert(std::string("format_version"), static_cast<int64_t>(kCheckpointFormatVersion));
+  records.insert(std::string("architecture_yaml"), a.yaml_text);
+  records.insert(std::string("parameters"), c10::IValue(tensors));
+  const auto bytes = torch::pickle_save(c10::IValue(records));
+  std::ofstream(path("bad.pt"), std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   try {
     loadCheckpoint(path("bad.pt"));
     FAIL();

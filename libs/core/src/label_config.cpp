@@ -21,7 +21,10 @@ YAML::Node section(const YAML::Node& root, const std::string& name, const std::s
   if (!node.IsMap()) throw Error(ErrorCode::kConfig, source + ": " + name, "section must be a mapping");
   std::set<std::string> seen;
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    // A null or complex key ("? : x", "[1, 2]: x") would make as<string>() throw yaml-cpp's
+    // exception past every caller (fuzz_yaml_label_config).
+    if (!kv.first.IsScalar()) throw Error(ErrorCode::kConfig, source + ": " + name, "a key that is not a single id");
+    const std::string key = kv.first.Scalar();
     if (!seen.insert(key).second) {
       throw Error(ErrorCode::kConfig, source + ": " + name, "duplicate key " + key);
     }

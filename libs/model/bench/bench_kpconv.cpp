@@ -95,7 +95,7 @@ std::vector<Eigen::Vector3f> readScans(const std::vector<std::string>& files) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pls4d::model::useFastBlasKernels(argv);
+  pls4d::model::useFastTensorRuntime(argv);
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

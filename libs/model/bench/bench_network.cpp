@@ -114,7 +114,7 @@ model::NetworkInput realVolume(const Args& args, std::size_t& current_points) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pls4d::model::useFastBlasKernels(argv);
+  pls4d::model::useFastTensorRuntime(argv);
   Args args;
   try {
     args = parse(argc, argv);

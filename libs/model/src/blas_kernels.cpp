@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <string>
+#include <vector>
 
 namespace pls4d::model {
 
@@ -42,18 +44,31 @@ std::string betterBlasCore(const std::string& loaded, const CpuVectorUnits& unit
   return "";
 }
 
-void useFastBlasKernels(char** argv) {
-  if (std::getenv("PLS4D_KEEP_BLAS_CORE")) return;
-  // Set by the re-executed process: never exec twice, whatever OpenBLAS then reports.
-  if (std::getenv("PLS4D_BLAS_REEXEC")) return;
-  const std::string loaded = loadedBlasCore();
-  const std::string better = std::getenv("OPENBLAS_CORETYPE") ? "" : betterBlasCore(loaded, detectCpuVectorUnits());
-  if (better.empty()) return;
-  setenv("OPENBLAS_CORETYPE", better.c_str(), 1);
-  setenv("PLS4D_BLAS_REEXEC", "1", 1);
-  // OpenMP reads its wait policy at the same moment: spinning waits made the network 3-7x slower
-  // on these shared cores (libs/model/README.md), so passive unless the user chose.
-  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+std::vector<EnvironmentVariable> tensorEnvironmentToSet(const RuntimeFacts& facts) {
+  std::vector<EnvironmentVariable> set;
+  if (!facts.keep_blas_core && !facts.has_blas_coretype) {
+    const std::string better = betterBlasCore(facts.loaded_blas_core, facts.units);
+    if (!better.empty()) set.push_back({"OPENBLAS_CORETYPE", better});
+  }
+  // libgomp's default spins in every barrier: when anything else wants a core (the other services,
+  // a build) the network became 5-13x slower (libs/model/README.md). A user's choice wins.
+  if (!facts.has_omp_wait_policy) set.push_back({"OMP_WAIT_POLICY", "PASSIVE"});
+  return set;
+}
+
+void useFastTensorRuntime(char** argv) {
+  // Set by the re-executed process: never exec twice, whatever the libraries then report.
+  if (std::getenv("PLS4D_RUNTIME_REEXEC")) return;
+  RuntimeFacts facts;
+  facts.keep_blas_core = std::getenv("PLS4D_KEEP_BLAS_CORE") != nullptr;
+  facts.has_blas_coretype = std::getenv("OPENBLAS_CORETYPE") != nullptr;
+  facts.has_omp_wait_policy = std::getenv("OMP_WAIT_POLICY") != nullptr;
+  facts.loaded_blas_core = loadedBlasCore();
+  facts.units = detectCpuVectorUnits();
+  const auto set = tensorEnvironmentToSet(facts);
+  if (set.empty()) return;
+  for (const auto& v : set) setenv(v.name.c_str(), v.value.c_str(), 1);
+  setenv("PLS4D_RUNTIME_REEXEC", "1", 1);
   // The binary's own path, not /proc/self/exe, so that ps and top show its name.
   char path[4096];
   const ssize_t len = readlink("/proc/self/exe", path, sizeof(path) - 1);
@@ -61,10 +76,10 @@ void useFastBlasKernels(char** argv) {
     path[len] = '\0';
     execv(path, argv);
   }
-  spdlog::warn(
-      "OpenBLAS runs its {} kernels on a CPU that supports {}; re-executing with OPENBLAS_CORETYPE={} "
-      "failed ({}): GEMMs will be about 4x slower. Set OPENBLAS_CORETYPE={} before starting.",
-      loaded, better, better, std::strerror(errno), better);
+  std::string what;
+  for (const auto& v : set) what += (what.empty() ? "" : " ") + v.name + "=" + v.value;
+  spdlog::warn("re-executing with {} failed ({}): the network may run several times slower. Set {} before starting.",
+               what, std::strerror(errno), what);
 }
 
 }  // namespace pls4d::model

@@ -1,6 +1,12 @@
 #include "pls4d/model/checkpoint.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string_view>
+#include <vector>
+
+#include <torch/serialize.h>
 
 #include "pls4d/core/error.hpp"
 
@@ -28,32 +34,59 @@ struct Stored {
   c10::Dict<std::string, at::Tensor> tensors;
 };
 
-Stored readStored(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw Error(ErrorCode::kIo, path, "checkpoint file not found");
-  torch::serialize::InputArchive archive;
+// The file's records, by name (format 2: one pickled str -> IValue dict, as torch.save writes).
+// Format 1 was a TorchScript module archive (torch::serialize::OutputArchive): reading one runs
+// LibTorch 1.13's TorchScript importer, and a crafted file crashed it (SEGV in
+// ScriptTypeParser::parseClassConstant, fuzz_checkpoint). pickle_load has no importer: a record
+// naming a type is an exception, never code.
+c10::impl::GenericDict readRecords(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(ErrorCode::kIo, path, "checkpoint file not found");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw Error(ErrorCode::kIo, path, "cannot read checkpoint");
+  c10::IValue root;
   try {
-    archive.load_from(path);
-  } catch (const std::exception&) {  // c10::Error, and torch::jit::ErrorReport for unknown types
+    root = torch::pickle_load(bytes);
+  } catch (const std::exception&) {  // c10::Error, and whatever else the unpickler throws
+    const std::string_view text(bytes.data(), bytes.size());
+    if (text.find(kTag) != std::string_view::npos && text.find("constants.pkl") != std::string_view::npos) {
+      throw Error(ErrorCode::kModel, path,
+                  "a pls4d checkpoint of format 1 (a TorchScript archive); this build reads format " +
+                      std::to_string(kCheckpointFormatVersion) + " only (libs/model/README.md, Checkpoints)");
+    }
     throw Error(ErrorCode::kModel, path, "not a readable checkpoint archive");
   }
-  c10::IValue tag, version, yaml, meta, tensors;
-  if (!archive.try_read("tag", tag) || !tag.isString() || tag.toStringRef() != kTag) {
+  if (!root.isGenericDict()) throw Error(ErrorCode::kModel, path, "not a pls4d checkpoint (not a dict of records)");
+  return root.toGenericDict();
+}
+
+c10::IValue record(const c10::impl::GenericDict& records, const std::string& name) {
+  for (const auto& kv : records) {
+    if (kv.key().isString() && kv.key().toStringRef() == name) return kv.value();
+  }
+  return c10::IValue();
+}
+
+Stored readStored(const std::string& path) {
+  const auto records = readRecords(path);
+  const auto tag = record(records, "tag");
+  if (!tag.isString() || tag.toStringRef() != kTag) {
     throw Error(ErrorCode::kModel, path, "not a pls4d checkpoint (no '" + std::string(kTag) + "' tag)");
   }
-  if (!archive.try_read("format_version", version) || !version.isInt() ||
-      version.toInt() != kCheckpointFormatVersion) {
+  const auto version = record(records, "format_version");
+  if (!version.isInt() || version.toInt() != kCheckpointFormatVersion) {
     throw Error(ErrorCode::kModel, path + ": format_version",
                 "unsupported checkpoint format (this build reads version " + std::to_string(kCheckpointFormatVersion) + ")");
   }
-  if (!archive.try_read("architecture_yaml", yaml) || !yaml.isString()) {
-    throw Error(ErrorCode::kModel, path + ": architecture_yaml", "missing");
-  }
-  if (!archive.try_read("parameters", tensors) || !tensors.isGenericDict()) {
-    throw Error(ErrorCode::kModel, path + ": parameters", "missing");
-  }
+  const auto yaml = record(records, "architecture_yaml");
+  if (!yaml.isString()) throw Error(ErrorCode::kModel, path + ": architecture_yaml", "missing");
+  const auto tensors = record(records, "parameters");
+  if (!tensors.isGenericDict()) throw Error(ErrorCode::kModel, path + ": parameters", "missing");
   Stored s;
   s.info.architecture = parseArchitecture(yaml.toStringRef(), path + " (stored architecture)");
-  if (archive.try_read("metadata", meta) && meta.isString()) s.info.metadata = meta.toStringRef();
+  const auto meta = record(records, "metadata");
+  if (meta.isString()) s.info.metadata = meta.toStringRef();
   try {
     s.tensors = c10::impl::toTypedDict<std::string, at::Tensor>(tensors.toGenericDict());
   } catch (const c10::Error&) {  // a dict of other types
@@ -92,18 +125,29 @@ void loadState(const std::string& path, const Stored& s, PanopticNet& net) {
 void saveCheckpoint(const std::string& path, PanopticNet& net, const std::string& metadata) {
   c10::Dict<std::string, at::Tensor> tensors;
   for (const auto& [name, tensor] : stateOf(*net)) tensors.insert(name, tensor.detach().cpu().clone());
-  torch::serialize::OutputArchive archive;
-  archive.write("tag", c10::IValue(std::string(kTag)));
-  archive.write("format_version", c10::IValue(static_cast<int64_t>(kCheckpointFormatVersion)));
-  archive.write("architecture_yaml", c10::IValue(net->architecture().yaml_text));
-  archive.write("metadata", c10::IValue(metadata));
-  archive.write("parameters", c10::IValue(tensors));
+  c10::impl::GenericDict records(c10::StringType::get(), c10::AnyType::get());
+  records.insert(std::string("tag"), std::string(kTag));
+  records.insert(std::string("format_version"), static_cast<int64_t>(kCheckpointFormatVersion));
+  records.insert(std::string("architecture_yaml"), net->architecture().yaml_text);
+  records.insert(std::string("metadata"), metadata);
+  records.insert(std::string("parameters"), c10::IValue(tensors));
+  std::vector<char> bytes;
+  try {
+    bytes = torch::pickle_save(c10::IValue(records));
+  } catch (const c10::Error&) {
+    throw Error(ErrorCode::kIo, path, "cannot serialise checkpoint");
+  }
   // Write then rename, so that a crash mid-save never leaves a truncated checkpoint behind.
   const std::string tmp = path + ".tmp";
-  try {
-    archive.save_to(tmp);
-  } catch (const c10::Error& e) {
-    throw Error(ErrorCode::kIo, path, "cannot write checkpoint");
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw Error(ErrorCode::kIo, path, "cannot write checkpoint");
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

@@ -95,7 +95,7 @@ TEST_P(ServiceLifecycleTest, ExitsCleanlyOnSigterm) {
 }
 
 // The binaries that run tensors (pls4d, inference) re-execute themselves when OpenBLAS chose weaker
-// kernels than the CPU runs (pls4d/model/blas_kernels.hpp). OPENBLAS_VERBOSE=2 makes OpenBLAS
+// kernels than the CPU runs, or OMP_WAIT_POLICY is unset (pls4d/model/blas_kernels.hpp). OPENBLAS_VERBOSE=2 makes OpenBLAS
 // print "Core: <name>" each time it loads, so the last such line names the kernels in use.
 // `pls4d` does it only for the subcommands that run tensors (train, run).
 std::vector<std::string> blasCores(const std::string& binary, const std::string& env, const fs::path& log) {
@@ -119,7 +119,7 @@ TEST(TensorProcessTest, RunsTheWidestBlasKernelsTheCpuSupports) {
                              (bin / "pls4d" / "pls4d").string() + " run --help",
                              (bin / "inference" / "inference").string() + " --help"}) {
     SCOPED_TRACE(binary);
-    const auto cores = blasCores(binary, "env -u OPENBLAS_CORETYPE -u PLS4D_BLAS_REEXEC", tmp.path() / "help.log");
+    const auto cores = blasCores(binary, "env -u OPENBLAS_CORETYPE -u PLS4D_RUNTIME_REEXEC", tmp.path() / "help.log");
     if (cores.empty()) GTEST_SKIP() << "the system BLAS is not OpenBLAS (no Core: line)";
     const std::string used = cores.back();
     if (avx512) {
@@ -130,10 +130,50 @@ TEST(TensorProcessTest, RunsTheWidestBlasKernelsTheCpuSupports) {
     }
     EXPECT_LE(cores.size(), 2u) << "re-executed more than once";
     // The user's choice wins, and PLS4D_KEEP_BLAS_CORE keeps OpenBLAS's own.
-    EXPECT_EQ(blasCores(binary, "OPENBLAS_CORETYPE=Prescott", tmp.path() / "forced.log"),
-              std::vector<std::string>{"Prescott"});
-    EXPECT_EQ(blasCores(binary, "env -u OPENBLAS_CORETYPE PLS4D_KEEP_BLAS_CORE=1", tmp.path() / "kept.log"),
-              std::vector<std::string>{cores.front()});
+    // (The process may still re-execute once for OMP_WAIT_POLICY, with the same core.)
+    for (const auto& core : blasCores(binary, "OPENBLAS_CORETYPE=Prescott", tmp.path() / "forced.log")) {
+      EXPECT_EQ(core, "Prescott");
+    }
+    for (const auto& core : blasCores(binary, "env -u OPENBLAS_CORETYPE PLS4D_KEEP_BLAS_CORE=1", tmp.path() / "kept.log")) {
+      EXPECT_EQ(core, cores.front());
+    }
+  }
+}
+
+// OMP_DISPLAY_ENV=verbose makes libgomp print its settings each time it loads. GOMP_SPINCOUNT is
+// what its threads do in a barrier: 0 is passive; 300000 spins first, which is libgomp's default
+// (it then prints OMP_WAIT_POLICY as 'PASSIVE' all the same, so that line cannot tell).
+std::vector<std::string> spinCounts(const std::string& binary, const std::string& env, const fs::path& log) {
+  EXPECT_EQ(run(env + " OMP_DISPLAY_ENV=verbose " + binary + " > " + log.string() + " 2>&1"), 0) << readFile(log);
+  std::vector<std::string> counts;
+  std::istringstream in(readFile(log));
+  const std::string key = "GOMP_SPINCOUNT = '";
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find(key);
+    if (at == std::string::npos) continue;
+    const auto begin = at + key.size();
+    counts.push_back(line.substr(begin, line.find('\'', begin) - begin));
+  }
+  return counts;
+}
+
+// Spinning waits made the network 5x slower as soon as anything else wanted a core, so the tensor
+// binaries wait passively unless the user chose a policy.
+TEST(TensorProcessTest, OpenMpThreadsWaitPassivelyUnlessTheUserChose) {
+  testing::TempDir tmp{"pls4d-omp"};
+  const auto bin = testing::binaryDir() / "services";
+  for (const auto& binary : {(bin / "pls4d" / "pls4d").string() + " run --help",
+                             (bin / "inference" / "inference").string() + " --help"}) {
+    SCOPED_TRACE(binary);
+    const auto unset = spinCounts(binary, "env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT -u PLS4D_RUNTIME_REEXEC",
+                                  tmp.path() / "default.log");
+    ASSERT_FALSE(unset.empty()) << "libgomp printed no GOMP_SPINCOUNT: " << readFile(tmp.path() / "default.log");
+    EXPECT_EQ(unset.back(), "0");
+    EXPECT_LE(unset.size(), 2u) << "re-executed more than once";
+    const auto active = spinCounts(binary, "env -u PLS4D_RUNTIME_REEXEC -u GOMP_SPINCOUNT OMP_WAIT_POLICY=ACTIVE",
+                                   tmp.path() / "active.log");
+    ASSERT_FALSE(active.empty());
+    for (const auto& count : active) EXPECT_NE(count, "0") << "the user's ACTIVE was overridden";
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Checkpoint files: one torch archive holding a format tag and version, the architecture's YAML
-// text and every parameter and buffer by name (a str -> Tensor dict). Loading rebuilds the
+// Checkpoint files (format 2): one pickled dict, as torch.save writes it, holding a format tag and
+// version, the architecture's YAML text, free metadata and every parameter and buffer by name (a
+// str -> Tensor dict). Loading rebuilds the
 // network from the stored YAML and checks every name and shape, so a wrong file never loads
 // half-way. Model code only: includes torch.
 #include <string>
@@ -9,7 +10,7 @@
 
 namespace pls4d::model {
 
-constexpr int kCheckpointFormatVersion = 1;
+constexpr int kCheckpointFormatVersion = 2;
 
 struct CheckpointInfo {
   Architecture architecture;
