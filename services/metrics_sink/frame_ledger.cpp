@@ -1,21 +1,21 @@
 #include "frame_ledger.hpp"
 
-#include <iterator>
 
 namespace pls4d::metrics_sink {
 
 void FrameLedger::received(const SequenceId& sequence, FrameIndex frame, Clock::time_point now) {
   Sequence& s = sequences_[sequence];
   last_arrival_ = now;
-  if (!s.seen.insert(frame).second) return;  // a duplicate counts once
+  if (!s.seen.insert(frame)) return;  // a duplicate counts once
   ++received_;
   s.missing.erase(frame);
   s.lost.erase(frame);
   // Every earlier frame not seen yet is now known to be missing (the first frame is 0).
-  const FrameIndex from = s.seen.size() == 1 ? 0 : *std::prev(s.seen.find(frame)) + 1;
-  if (frame == *s.seen.rbegin()) {
+  const auto before = s.seen.before(frame);
+  const FrameIndex from = before ? *before + 1 : 0;
+  if (frame == *s.seen.last()) {
     for (FrameIndex f = from; f < frame; ++f)
-      if (!s.seen.count(f) && !s.lost.count(f)) s.missing.emplace(f, now);
+      if (!s.seen.contains(f) && !s.lost.count(f)) s.missing.emplace(f, now);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <set>
 #include <vector>
 
+#include "frame_set.hpp"
 #include "pls4d/core/ids.hpp"
 
 namespace pls4d::metrics_sink {
@@ -40,7 +41,7 @@ class FrameLedger {
 
  private:
   struct Sequence {
-    std::set<FrameIndex> seen;
+    FrameSet seen;
     std::map<FrameIndex, Clock::time_point> missing;  // frame -> when a later frame showed it missing
     std::set<FrameIndex> lost;
     std::set<FrameIndex> unscored;

@@ -1,27 +1,18 @@
 #include "stage_latency.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 namespace pls4d::metrics_sink {
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
-}
-
 void StageLatency::add(const transport::Header& header, std::int64_t received_ns) {
   for (const auto& s : header.trace) {
     if (!processing_ms_.count(s.stage)) order_.push_back(s.stage);
-    processing_ms_[s.stage].push_back(static_cast<double>(s.published_ns - s.received_ns) * 1e-6);
-    latency_ms_[s.stage].push_back(static_cast<double>(s.published_ns - header.sensor_stamp_ns) * 1e-6);
+    processing_ms_[s.stage].add(static_cast<double>(s.published_ns - s.received_ns) * 1e-6);
+    latency_ms_[s.stage].add(static_cast<double>(s.published_ns - header.sensor_stamp_ns) * 1e-6);
   }
-  if (end_to_end_ms_.empty()) first_ns_ = received_ns;
+  if (end_to_end_ms_.count() == 0) first_ns_ = received_ns;
   last_ns_ = received_ns;
-  end_to_end_ms_.push_back(static_cast<double>(received_ns - header.sensor_stamp_ns) * 1e-6);
+  end_to_end_ms_.add(static_cast<double>(received_ns - header.sensor_stamp_ns) * 1e-6);
 }
 
 nlohmann::json StageLatency::toJson() const {
@@ -30,15 +21,15 @@ nlohmann::json StageLatency::toJson() const {
     const auto& p = processing_ms_.at(name);
     const auto& l = latency_ms_.at(name);
     stages.push_back({{"stage", name},
-                      {"processing_ms_p50", percentile(p, 50)},
-                      {"processing_ms_p99", percentile(p, 99)},
-                      {"latency_ms_p50", percentile(l, 50)},
-                      {"latency_ms_p99", percentile(l, 99)}});
+                      {"processing_ms_p50", p.percentile(50)},
+                      {"processing_ms_p99", p.percentile(99)},
+                      {"latency_ms_p50", l.percentile(50)},
+                      {"latency_ms_p99", l.percentile(99)}});
   }
   return {{"frames", frames()},
           {"stages", stages},
-          {"end_to_end_ms_p50", percentile(end_to_end_ms_, 50)},
-          {"end_to_end_ms_p99", percentile(end_to_end_ms_, 99)},
+          {"end_to_end_ms_p50", end_to_end_ms_.percentile(50)},
+          {"end_to_end_ms_p99", end_to_end_ms_.percentile(99)},
           {"feedback_late", late_},
           {"skipped", skipped_.size()},
           {"skipped_frames", skipped_},
@@ -53,12 +44,12 @@ std::string StageLatency::formatTable() const {
   for (const auto& name : order_) {
     const auto& p = processing_ms_.at(name);
     const auto& l = latency_ms_.at(name);
-    std::snprintf(line, sizeof line, "%-20s %10.1f %8.1f %12.1f %8.1f\n", name.c_str(), percentile(p, 50),
-                  percentile(p, 99), percentile(l, 50), percentile(l, 99));
+    std::snprintf(line, sizeof line, "%-20s %10.1f %8.1f %12.1f %8.1f\n", name.c_str(), p.percentile(50),
+                  p.percentile(99), l.percentile(50), l.percentile(99));
     out += line;
   }
   std::snprintf(line, sizeof line, "%-20s %19s %12.1f %8.1f\nframes %zu, feedback late %zu, skipped %zu\n",
-                "end to end (sink)", "", percentile(end_to_end_ms_, 50), percentile(end_to_end_ms_, 99), frames(), late_,
+                "end to end (sink)", "", end_to_end_ms_.percentile(50), end_to_end_ms_.percentile(99), frames(), late_,
                 skipped_.size());
   return out + line;
 }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "latency_histogram.hpp"
 #include "pls4d/transport/messages.hpp"
 
 namespace pls4d::metrics_sink {
@@ -19,20 +20,19 @@ class StageLatency {
   // A scan the sampler skipped (the chain was behind): scored (all label 0) and listed, but not in
   // the latency and throughput figures, which describe the scans the chain processed.
   void countSkipped(FrameIndex frame) { skipped_.push_back(frame); }
-  std::size_t frames() const { return end_to_end_ms_.size(); }
+  std::size_t frames() const { return static_cast<std::size_t>(end_to_end_ms_.count()); }
   nlohmann::json toJson() const;
   std::string formatTable() const;
 
  private:
   std::vector<std::string> order_;  // stages in pipeline order
-  std::map<std::string, std::vector<double>> processing_ms_, latency_ms_;
-  std::vector<double> end_to_end_ms_;
+  // Fixed memory per stage, not one value per frame: the sink runs for days.
+  std::map<std::string, LatencyHistogram> processing_ms_, latency_ms_;
+  LatencyHistogram end_to_end_ms_;
   std::size_t late_ = 0;
   std::vector<FrameIndex> skipped_;
   std::int64_t first_ns_ = 0, last_ns_ = 0;  // receipt of the first and last scan
 };
 
-// p-th percentile (0..100, nearest rank) of v; 0 for an empty v.
-double percentile(std::vector<double> v, double p);
 
 }  // namespace pls4d::metrics_sink
