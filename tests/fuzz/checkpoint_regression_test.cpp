@@ -48,6 +48,22 @@ TEST(CheckpointRegressionTest, ATorchScriptArchiveThatCrashedTheImporterIsAnErro
   EXPECT_THROW(loadCheckpoint(input.string()), Error);
 }
 
+// fuzz_checkpoint: a zip directory naming ranges past the end of the input made LibTorch 1.13's
+// in-memory reader (torch::pickle_load(bytes)) memcpy from outside its buffer (SEGV under
+// mz_zip_reader_init; whether it faults depends on what lies beyond). The loader reads the file
+// through LibTorch's file reader, which bounds every read.
+TEST(CheckpointRegressionTest, AZipDirectoryPastTheEndOfTheFileIsAnError) {
+  const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-zip-directory-past-the-buffer";
+  ASSERT_TRUE(std::filesystem::exists(input)) << input;
+  try {
+    readCheckpointInfo(input.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_NE(std::string(e.what()).find("not a readable checkpoint archive"), std::string::npos) << e.what();
+  }
+}
+
 // A format-1 checkpoint (the shipped model before format 2) is named as such, not as garbage.
 TEST(CheckpointRegressionTest, AFormatOneCheckpointIsNamedAsSuch) {
   testing::TempDir dir;

@@ -2,10 +2,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <string_view>
 #include <vector>
 
+#include <caffe2/serialize/inline_container.h>
+#include <torch/csrc/jit/serialization/import_read.h>
 #include <torch/serialize.h>
 
 #include "pls4d/core/error.hpp"
@@ -37,20 +37,30 @@ struct Stored {
 // The file's records, by name (format 2: one pickled str -> IValue dict, as torch.save writes).
 // Format 1 was a TorchScript module archive (torch::serialize::OutputArchive): reading one runs
 // LibTorch 1.13's TorchScript importer, and a crafted file crashed it (SEGV in
-// ScriptTypeParser::parseClassConstant, fuzz_checkpoint). pickle_load has no importer: a record
-// naming a type is an exception, never code.
+// ScriptTypeParser::parseClassConstant, fuzz_checkpoint). The unpickler alone imports no code: a
+// record naming a type is an exception. The archive is read from the file, not through
+// torch::pickle_load(bytes): 1.13's in-memory reader copies whatever range the zip directory
+// names without checking it against the buffer (SEGV in memcpy under mz_zip_reader_init,
+// fuzz_checkpoint), where the file reader returns a short read and miniz reports an error.
+// Whether a file that did not unpickle is a format-1 checkpoint: a TorchScript archive, whose
+// records are stored uncompressed, holding the tag and a constants.pkl entry.
+bool isFormatOne(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(1 << 20, '\0');  // the tag and the entry names sit in the first kilobytes
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find(kTag) != std::string::npos && head.find("constants.pkl") != std::string::npos;
+}
+
 c10::impl::GenericDict readRecords(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(ErrorCode::kIo, path, "checkpoint file not found");
-  std::ifstream in(path, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw Error(ErrorCode::kIo, path, "cannot read checkpoint");
   c10::IValue root;
   try {
-    root = torch::pickle_load(bytes);
+    caffe2::serialize::PyTorchStreamReader reader{path};
+    root = torch::jit::readArchiveAndTensors("data", "", "", c10::nullopt, c10::nullopt, c10::nullopt, reader);
   } catch (const std::exception&) {  // c10::Error, and whatever else the unpickler throws
-    const std::string_view text(bytes.data(), bytes.size());
-    if (text.find(kTag) != std::string_view::npos && text.find("constants.pkl") != std::string_view::npos) {
+    if (isFormatOne(path)) {
       throw Error(ErrorCode::kModel, path,
                   "a pls4d checkpoint of format 1 (a TorchScript archive); this build reads format " +
                       std::to_string(kCheckpointFormatVersion) + " only (libs/model/README.md, Checkpoints)");
