@@ -31,6 +31,11 @@ stage_services:
     # a fixed threshold each of those blocks is mapped and unmapped again (measured: the network
     # 1.3-2.5x slower); its RSS stays flat without (scripts/soak).
     release_heap: false
+    # The network's threads in this service; 0: pipeline.yaml's `threads` (what `pls4d run` uses).
+    # Only the network is multi-threaded: every other service is one worker thread (plus Cyclone's
+    # mostly idle ones), so on 2 cores the chain's layout is inference's threads + five workers
+    # (services/README.md, Performance: "Threads").
+    threads: 0
   metrics_sink:
     # A frame still missing this long after a later frame of its sequence arrived is reported
     # as lost (by number, in the log and the report, which then says it is incomplete); with

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     if (!backend.empty()) options.backend = pipeline::parseBackend(backend, "--backend");
     if (!checkpoint.empty()) options.checkpoint = checkpoint;
     const auto stage_options = service::loadStageServiceOptions(stage_file);
+    if (stage_options.inference_threads > 0) options.threads = stage_options.inference_threads;
     const LabelConfig labels = LabelConfig::load(options.label_config);
     const auto model = pipeline::CreateInferenceBackend(options, labels);
     const bool oracle = pipeline::needsGroundTruth(options.backend);  // reads pls4d/ground_truth

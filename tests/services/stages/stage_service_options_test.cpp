@@ -74,6 +74,16 @@ TEST(StageServiceOptionsTest, InferenceMayFollowTheCommonHeapPolicy) {
   expectConfigError(text, "stage_services.inference.release_heap");
 }
 
+TEST(StageServiceOptionsTest, TheNetworkThreadsOfTheServiceAreItsOwnOrThePipelines) {
+  testing::TempDir dir;
+  std::string text = kValid;
+  EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, text)).inference_threads, 0);  // optional: pipeline.yaml's
+  text.replace(text.find("ground_truth_timeout_ms: 900"), 28, "ground_truth_timeout_ms: 900, threads: 1");
+  EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, text)).inference_threads, 1);
+  text.replace(text.find("threads: 1"), 10, "threads: -2");
+  expectConfigError(text, "stage_services.inference.threads");
+}
+
 TEST(StageServiceOptionsTest, TheSamplerSkipsOnlyWhenAskedTo) {
   testing::TempDir dir;
   EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, kValid)).max_backlog, 0);  // optional: never skip

@@ -24,6 +24,8 @@ StageServiceOptions loadStageServiceOptions(const std::string& path) {
   o.ground_truth_timeout_ms = inference.get<int>("ground_truth_timeout_ms");
   inference.inRange("ground_truth_timeout_ms", o.ground_truth_timeout_ms, 0, 3'600'000);
   o.inference_release_heap = inference.get<bool>("release_heap", o.inference_release_heap);  // optional
+  o.inference_threads = inference.get<int>("threads", o.inference_threads);  // optional: pipeline.yaml's
+  inference.inRange("threads", o.inference_threads, 0, 256);
   inference.rejectUnknown();
   yaml::YamlSection sink = s.section("metrics_sink");
   o.lost_frame_timeout_ms = sink.get<int>("lost_frame_timeout_ms");

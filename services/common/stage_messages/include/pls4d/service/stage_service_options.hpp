@@ -16,6 +16,9 @@ struct StageServiceOptions {
   // Off by default: LibTorch allocates and frees tens of MB per volume, and a fixed mmap threshold
   // makes each of those blocks a mmap and munmap (measured: the network 1.3-2.5x slower).
   bool inference_release_heap = false;
+  // inference: the network's threads in the service (0: pipeline.yaml's `threads`, which the
+  // all-in-one runner uses). In the chain five other services share the cores.
+  int inference_threads = 0;
   int lost_frame_timeout_ms = 5000;     // metrics_sink: a frame missing this long is lost
 };
 
