@@ -156,5 +156,23 @@ TEST(VolumeStageTest, ARememberedWindowTakesPredictionsThatCameFirst) {
   EXPECT_EQ(v.frames, (std::vector<FrameIndex>{7, 6, 5, 4}));
 }
 
+// A restarted ego_align resends its last scans (transient local); the sampler, which was not
+// restarted, holds them already. Remembering them again used to clear the window, since a frame
+// before the front does not follow it, and with it predictions that are never sent again.
+TEST(VolumeStageTest, ScansSentAgainKeepTheWindowAndItsPredictions) {
+  VolumeStage stage(options(4));
+  for (FrameIndex f = 10; f <= 13; ++f) {
+    stage.build(scan(f, 30));
+    stage.setPredictions({"00", f}, predictions(30, 0.5f));
+  }
+  for (FrameIndex f = 9; f <= 13; ++f) stage.remember(scan(f, 30));  // resent, oldest first
+  for (FrameIndex f = 10; f <= 13; ++f) EXPECT_TRUE(stage.hasPredictions({"00", f})) << f;
+  const auto v = stage.build(scan(14, 30));
+  EXPECT_EQ(v.frames, (std::vector<FrameIndex>{14, 13, 12, 11}));
+  EXPECT_EQ(stage.lastStandIns(), 0u);
+  stage.remember(scan(0, 30, "01"));  // another sequence still starts a window of its own
+  EXPECT_FALSE(stage.hasPredictions({"00", 13}));
+}
+
 }  // namespace
 }  // namespace pls4d::pipeline

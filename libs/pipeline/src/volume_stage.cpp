@@ -28,7 +28,17 @@ void VolumeStage::push(alignment::AlignedScan current, std::optional<std::vector
   }
 }
 
-void VolumeStage::remember(alignment::AlignedScan scan) { push(std::move(scan), std::nullopt); }
+void VolumeStage::remember(alignment::AlignedScan scan) {
+  // A scan sent again that is not newer than the window's newest (an upstream service restarted
+  // and its durable topic resent its last samples) leaves the window as it is: pushed, it would
+  // not follow the front, so it would clear the window and the predictions it holds, which are
+  // not sent again (RecoveryTest's intermittent ego_align kill).
+  if (!window_.empty() && window_.front().scan.id.sequence == scan.id.sequence &&
+      scan.id.frame <= window_.front().scan.id.frame) {
+    return;
+  }
+  push(std::move(scan), std::nullopt);
+}
 
 bool VolumeStage::hasPredictions(const FrameId& frame) const {
   for (const Entry& e : window_) {

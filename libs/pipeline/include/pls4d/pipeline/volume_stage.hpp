@@ -25,7 +25,8 @@ class VolumeStage {
   // window); `current` is kept for later volumes. Labels, when given, go into Volume::labels.
   volume::Volume build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels = {});
   // Keeps `scan` in the window as build() does, without building its volume: a restarted
-  // sampler gets back the scans it had already sent volumes for.
+  // sampler gets back the scans it had already sent volumes for. A scan no newer than the
+  // window's newest of its sequence (sent again after an upstream restart) changes nothing.
   void remember(alignment::AlignedScan scan);
   // Feedback: what was predicted for `frame` (per raw point). Predictions that arrive before
   // their scan (a restarted sampler is sent both again, in any order) are kept until it comes,
