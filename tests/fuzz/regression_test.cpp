@@ -1,6 +1,8 @@
 // Inputs the fuzz targets found, as unit tests of the code they broke. Each one failed before
 // its fix; seeds/<target>/regression-* replays the same bytes through the target.
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -8,6 +10,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
+#include "pls4d/core/paths.hpp"
 #include "pls4d/service/stage_messages.hpp"
 #include "pls4d/volume/volume_options.hpp"
 
@@ -81,6 +84,25 @@ TEST(FuzzRegressionTest, LabelConfigWithAKeyThatIsNotAnIdIsAnError) {
       ADD_FAILURE() << key << ": accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("labels.yaml: labels"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// fuzz_yaml_label_config: a split given as a map ("valid: {-256: }") was iterated as a list, and
+// reading the invalid nodes that gives threw YAML::InvalidNode, which also escaped the handler
+// meant to name the bad value (it asked the invalid node whether it was a scalar).
+TEST(FuzzRegressionTest, LabelConfigWithASplitThatIsNotAListIsAnError) {
+  std::ifstream in(configPath("semantic-kitti.yaml"));
+  const std::string shipped((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(shipped.find("split:"), std::string::npos);
+  EXPECT_NO_THROW(LabelConfig::parse(shipped, "labels.yaml"));
+  for (const std::string split : {"split:\n  valid:\n    -256 :\n", "split:\n  valid: 8\n", "split:\n  [1]: [8]\n"}) {
+    const std::string yaml = shipped.substr(0, shipped.find("split:")) + split;
+    try {
+      LabelConfig::parse(yaml, "labels.yaml");
+      ADD_FAILURE() << split << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("labels.yaml: split"), std::string::npos) << e.what();
     }
   }
 }

@@ -37,7 +37,9 @@ T scalar(const YAML::Node& node, const std::string& where) {
   try {
     return node.as<T>();
   } catch (const YAML::Exception&) {
-    throw Error(ErrorCode::kConfig, where, "not a valid value: '" + (node.IsScalar() ? node.Scalar() : "<non-scalar>") + "'");
+    // IsDefined first: on an invalid node (a map read as a sequence) IsScalar() throws again.
+    throw Error(ErrorCode::kConfig, where,
+                "not a valid value: '" + (node.IsDefined() && node.IsScalar() ? node.Scalar() : "<non-scalar>") + "'");
   }
 }
 
@@ -140,13 +142,18 @@ LabelConfig LabelConfig::parse(const std::string& yaml_text, const std::string& 
 
   if (const auto split = root["split"]; split && split.IsMap()) {
     for (const auto& kv : split) {
+      // A map here (fuzz_yaml_label_config: "valid: {-256: }") iterated as a list gave invalid
+      // nodes, whose exception escaped every caller.
+      if (!kv.first.IsScalar() || !kv.second.IsSequence()) {
+        throw Error(ErrorCode::kConfig, source + ": split", "each split must be a name and a list of sequence numbers");
+      }
       std::vector<std::string> seqs;
       for (const auto& s : kv.second) {
         std::string name = std::to_string(scalar<int>(s, source + ": split"));
         if (name.size() < 2) name = "0" + name;
         seqs.push_back(name);
       }
-      cfg.splits_[kv.first.as<std::string>()] = seqs;
+      cfg.splits_[kv.first.Scalar()] = seqs;
     }
   }
   return cfg;
