@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <torch/serialize.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <vector>
 
@@ -62,6 +64,31 @@ TEST(CheckpointRegressionTest, AZipDirectoryPastTheEndOfTheFileIsAnError) {
     EXPECT_EQ(e.code(), ErrorCode::kModel);
     EXPECT_NE(std::string(e.what()).find("not a readable checkpoint archive"), std::string::npos) << e.what();
   }
+}
+
+// fuzz_checkpoint: a 15 kB file whose pickle states a memo index of about 670 million made
+// LibTorch's unpickler size its memo table at 10.7 GB (malloc under Unpickler::setInput); the
+// process grew to 21 GB and was killed. The read now runs under an address-space cap.
+TEST(CheckpointRegressionTest, APickleAskingForGigabytesIsAnErrorNotAMemoryGrab) {
+  const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-memo-index-asks-10gb";
+  ASSERT_TRUE(std::filesystem::exists(input)) << input;
+  rlimit as_before{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &as_before), 0);
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  EXPECT_THROW(readCheckpointInfo(input.string()), Error);
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 1024 * 1024) << "kB of peak RSS added";  // < 1 GB
+  rlimit as{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &as), 0);
+  EXPECT_EQ(as.rlim_cur, as_before.rlim_cur) << "the cap outlived the read";
+  // A good checkpoint still loads under the cap.
+  testing::TempDir dir;
+  PanopticNet net(loadShippedArchitecture("tiny_test"));
+  const auto good = dir.path() / "good.pt";
+  saveCheckpoint(good.string(), net);
+  EXPECT_NO_THROW(loadCheckpoint(good.string()));
 }
 
 // A format-1 checkpoint (the shipped model before format 2) is named as such, not as garbage.

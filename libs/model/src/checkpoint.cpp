@@ -1,5 +1,7 @@
 #include "pls4d/model/checkpoint.hpp"
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -52,11 +54,47 @@ bool isFormatOne(const std::string& path) {
   return head.find(kTag) != std::string::npos && head.find("constants.pkl") != std::string::npos;
 }
 
+// While alive (the reading of one checkpoint), caps the process's address space at what it uses
+// now plus `headroom`: LibTorch 1.13's unpickler sizes its memo table by an index the file states
+// (10.7 GB asked for by a 15 kB file, fuzz_checkpoint), and such an allocation now fails as
+// std::bad_alloc inside the reader instead of taking the machine's memory. Process-wide, so it is
+// held only around the read, which every binary does before it starts other work.
+class AddressSpaceCap {
+ public:
+  explicit AddressSpaceCap(std::size_t headroom) {
+    if (getrlimit(RLIMIT_AS, &previous_) != 0) return;
+    std::ifstream status("/proc/self/status");
+    std::size_t vm_kb = 0;
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("VmSize:", 0) == 0) vm_kb = std::stoull(line.substr(7));
+    }
+    if (vm_kb == 0) return;
+    rlimit capped = previous_;
+    const rlim_t want = static_cast<rlim_t>(vm_kb) * 1024 + static_cast<rlim_t>(headroom);
+    if (previous_.rlim_cur != RLIM_INFINITY && previous_.rlim_cur <= want) return;  // already tighter
+    capped.rlim_cur = want;
+    active_ = setrlimit(RLIMIT_AS, &capped) == 0;
+  }
+  ~AddressSpaceCap() {
+    if (active_) setrlimit(RLIMIT_AS, &previous_);
+  }
+  AddressSpaceCap(const AddressSpaceCap&) = delete;
+  AddressSpaceCap& operator=(const AddressSpaceCap&) = delete;
+
+ private:
+  rlimit previous_{};
+  bool active_ = false;
+};
+
 c10::impl::GenericDict readRecords(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(ErrorCode::kIo, path, "checkpoint file not found");
+  const auto file_size = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(ErrorCode::kIo, path, "cannot read checkpoint: " + ec.message());
   c10::IValue root;
   try {
+    // Room for the records (stored uncompressed, so at most the file) and the tensors built.
+    const AddressSpaceCap cap((std::size_t{1} << 30) + 4 * static_cast<std::size_t>(file_size));
     caffe2::serialize::PyTorchStreamReader reader{path};
     root = torch::jit::readArchiveAndTensors("data", "", "", c10::nullopt, c10::nullopt, c10::nullopt, reader);
   } catch (const std::exception&) {  // c10::Error, and whatever else the unpickler throws
