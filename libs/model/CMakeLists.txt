@@ -11,7 +11,7 @@ target_include_directories(pls4d_model_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/
 pls4d_add_library(model_config
   SOURCES src/architecture.cpp src/train_config.cpp
   DEPS pls4d::core
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS pls4d::model_io yaml-cpp)
 
 # Kernel points and the point pyramid (subsampling, neighbourhoods, pools) of every layer.
 pls4d_add_library(model_geometry

@@ -100,7 +100,8 @@ add_custom_command(TARGET fuzz_checkpoint POST_BUILD
   COMMENT "Writing the checkpoint fuzz seed")
 
 # What the targets found, as unit tests (one per fixed bug).
-pls4d_add_test(fuzz_regression_test LABEL unit SOURCES regression_test.cpp LIBS pls4d::stage_messages)
+pls4d_add_test(fuzz_regression_test LABEL unit SOURCES regression_test.cpp LIBS pls4d::stage_messages pls4d::idl)
+target_include_directories(fuzz_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/libs/transport/src)  # convert.hpp
 pls4d_add_test(fuzz_checkpoint_regression_test LABEL unit SOURCES checkpoint_regression_test.cpp LIBS pls4d::model)
 pls4d_torch_target(fuzz_checkpoint_regression_test)
 target_compile_definitions(fuzz_checkpoint_regression_test PRIVATE PLS4D_FUZZ_SEED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/seeds")

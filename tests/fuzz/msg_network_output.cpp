@@ -39,6 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto out = pls4d::service::toNetworkOutput(m);
       PLS4D_FUZZ_CHECK(out.semantic.size() == out.objectness.size() && out.embedding_dim >= 0);
       PLS4D_FUZZ_CHECK(out.embedding.size() == out.objectness.size() * static_cast<std::size_t>(out.embedding_dim));
+      // What the tracker's clustering reads: variance rows of embedding_dim + 4.
+      PLS4D_FUZZ_CHECK(out.variance.size() == out.objectness.size() * (static_cast<std::size_t>(out.embedding_dim) + 4));
     });
   });
   return 0;

@@ -1,6 +1,7 @@
 // Inputs the fuzz targets found, as unit tests of the code they broke. Each one failed before
 // its fix; seeds/<target>/regression-* replays the same bytes through the target.
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "convert.hpp"  // libs/transport/src: fromIdl
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/core/paths.hpp"
@@ -65,6 +67,47 @@ TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
   EXPECT_THROW(toNetworkOutput(m), Error);
   m.embedding_dim = 32;
   EXPECT_EQ(toNetworkOutput(m).embedding_dim, 32);
+}
+
+// fuzz_msg_network_output: with no thing point the embedding and variance checks pass for any
+// dim, and the dense rows (points x dim) asked for 24 GB (ASan: out of memory). And a variance_dim
+// other than embedding_dim + 4 passed too, so the tracker's clustering read past the variance.
+TEST(FuzzRegressionTest, NetworkOutputDimsAreBoundedAndAgree) {
+  transport::NetworkOutput m = outputMessage(0.f);
+  m.semantic_class = {9};  // road: not a thing, so no embedding or variance row comes
+  m.class_probability = {1.f};
+  m.objectness = {0.f};
+  m.embedding_dim = model::kMaxEmbeddingDim + 1;
+  m.variance_dim = m.embedding_dim + 4;
+  EXPECT_THROW(toNetworkOutput(m), Error);
+  m.embedding_dim = 0x7fff0000u;
+  m.variance_dim = m.embedding_dim + 4;
+  EXPECT_THROW(toNetworkOutput(m), Error);
+  m.embedding_dim = 8;
+  m.variance_dim = 8;  // the clustering reads rows of embedding_dim + 4
+  EXPECT_THROW(toNetworkOutput(m), Error);
+  m.variance_dim = 12;
+  const model::NetworkOutput out = toNetworkOutput(m);
+  EXPECT_EQ(out.embedding.size(), 8u);
+  EXPECT_EQ(out.variance.size(), 12u);
+}
+
+// fuzz_msg_service_status: a bounded string (IDL string<32> is char[33]) filled to the last byte
+// with no terminator was read as 33 characters, past its bound.
+TEST(FuzzRegressionTest, BoundedStringsWithoutATerminatorKeepTheirBound) {
+  pls4d_msg_ServiceStatus s{};
+  std::memset(s.service, 'a', sizeof s.service);
+  std::memset(s.host, 'h', sizeof s.host);
+  std::memset(s.state, 's', sizeof s.state);
+  std::memset(s.last_error, 'e', sizeof s.last_error);
+  std::memset(s.sensor_id, 'l', sizeof s.sensor_id);
+  transport::ServiceStatus m;
+  transport::detail::fromIdl(s, m, "pls4d/status");
+  EXPECT_EQ(m.service, std::string(32, 'a'));
+  EXPECT_EQ(m.host, std::string(64, 'h'));
+  EXPECT_EQ(m.state, std::string(16, 's'));
+  EXPECT_EQ(m.last_error, std::string(256, 'e'));
+  EXPECT_EQ(m.header.sensor_id, std::string(64, 'l'));
 }
 
 // The same check on the volume message: an offset must lie in [0, num_scans).

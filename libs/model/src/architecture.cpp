@@ -8,6 +8,7 @@
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/core/yaml_section.hpp"
+#include "pls4d/model/network_io.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -76,7 +77,7 @@ Architecture parseArchitecture(const std::string& yaml_text, const std::string& 
   f.inRange("first_features", a.first_features, 4, 16384);
   f.inRange("feature_dim", a.feature_dim, 1, 16384);
   f.inRange("head_features", a.head_features, 1, 16384);
-  f.inRange("embedding_dim", a.embedding_dim, 1, 4096);
+  f.inRange("embedding_dim", a.embedding_dim, 1, kMaxEmbeddingDim);
   f.inRange("bn_momentum", a.bn_momentum, 0.0, 1.0);
   f.inRange("leaky_slope", a.leaky_slope, 0.0, 1.0);
   f.positive("variance_epsilon", a.variance_epsilon);

@@ -1,5 +1,7 @@
 #include "pls4d/pipeline/track_stage.hpp"
 
+#include <algorithm>
+
 #include "pls4d/core/error.hpp"
 
 namespace pls4d::pipeline {
@@ -13,6 +15,14 @@ TrackOutput TrackStage::process(const volume::Volume& volume, const model::Netwo
   if (outputs.size() != n || outputs.semantic.size() != n) {
     throw Error(ErrorCode::kMismatch, "track stage",
                 "network outputs for " + std::to_string(outputs.size()) + " points, volume has " + std::to_string(n));
+  }
+  // The clustering reads n rows of each (a message from another network worker may disagree).
+  const auto dim = static_cast<std::size_t>(std::max(outputs.embedding_dim, 0));
+  if (outputs.embedding.size() != n * dim || outputs.variance.size() != n * (dim + 4)) {
+    throw Error(ErrorCode::kMismatch, "track stage",
+                "embedding of " + std::to_string(outputs.embedding.size()) + " and variance of " +
+                    std::to_string(outputs.variance.size()) + " values for " + std::to_string(n) +
+                    " points of embedding_dim " + std::to_string(dim) + " (expected n x dim and n x (dim + 4))");
   }
   clustering::ClusterInput in;
   in.num_points = n;

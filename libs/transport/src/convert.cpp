@@ -25,7 +25,8 @@ void copyString(char (&dst)[N], const std::string& src, const char* field) {
 
 template <std::size_t N>
 std::string readString(const char (&src)[N]) {
-  return std::string(src, strnlen(src, N));
+  // string<B> is char[B + 1]: at most B characters even when no terminator comes.
+  return std::string(src, strnlen(src, N - 1));
 }
 
 void checkSize(std::size_t actual, std::size_t expected, const std::string& where, const char* field) {

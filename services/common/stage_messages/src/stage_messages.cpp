@@ -1,7 +1,6 @@
 #include "pls4d/service/stage_messages.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <string>
 
 #include "pls4d/core/error.hpp"
@@ -204,9 +203,16 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   const std::size_t things = thingCount(msg.semantic_class);
   expectSize(msg.embedding.size(), things * msg.embedding_dim, "NetworkOutput.embedding");
   expectSize(msg.variance.size(), things * msg.variance_dim, "NetworkOutput.variance");
-  // With no points every size check passes; the dim must still fit the int it becomes.
-  if (msg.embedding_dim > static_cast<std::uint32_t>(std::numeric_limits<int>::max()))
-    throw Error(ErrorCode::kMismatch, "NetworkOutput.embedding_dim", std::to_string(msg.embedding_dim) + " is too large");
+  // The dims size the dense arrays below (points x dim): with no thing points every size check
+  // passes, so they are bounded by themselves. The clustering reads variance rows of dim + 4.
+  if (msg.embedding_dim > static_cast<std::uint32_t>(model::kMaxEmbeddingDim))
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.embedding_dim",
+                std::to_string(msg.embedding_dim) + " is larger than any network's (" +
+                    std::to_string(model::kMaxEmbeddingDim) + ")");
+  if (n > 0 && msg.variance_dim != msg.embedding_dim + 4)
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.variance_dim",
+                std::to_string(msg.variance_dim) + ", where embedding_dim + 4 = " + std::to_string(msg.embedding_dim + 4) +
+                    " was expected");
   model::NetworkOutput out;
   out.embedding_dim = static_cast<int>(msg.embedding_dim);
   out.semantic = msg.semantic_class;

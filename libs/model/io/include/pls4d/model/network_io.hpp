@@ -17,6 +17,10 @@ struct NetworkInput {
   std::size_t size() const { return sensor_z.size(); }
 };
 
+// The largest embedding an architecture may have (model::Architecture checks it): messages that
+// carry embeddings are held to it too, since the dim sizes their arrays.
+inline constexpr int kMaxEmbeddingDim = 4096;
+
 // Per input point (same order as NetworkInput).
 struct NetworkOutput {
   int embedding_dim = 0;                      // D
