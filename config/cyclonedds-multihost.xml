@@ -27,6 +27,10 @@
       </Peers>
       <LeaseDuration>2s</LeaseDuration>
     </Discovery>
+    <Sizing>
+      <!-- Receive buffers in 256 KiB blocks: see cyclonedds.xml. -->
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
     <Internal>
       <SocketReceiveBufferSize max="4MB"/>
       <SocketSendBufferSize max="4MB"/>

@@ -26,6 +26,14 @@
            how long a crash downstream stalls the stream before the restarted service takes over. -->
       <LeaseDuration>2s</LeaseDuration>
     </Discovery>
+    <Sizing>
+      <!-- Each receive thread takes its buffers from Cyclone's pool in blocks of this size (default
+           1 MiB) and frees a block once every message in it is delivered: with 1 MiB blocks a
+           service's RSS moved in 1 MiB steps (heaptrack: nn_rmsg_new), 6-14% of a 13-18 MB
+           service over scripts/soak. A block must still hold one chunk (128 KiB, which holds one
+           64 kB fragment); a 2 MB scan simply spans more blocks. -->
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
     <Internal>
       <!-- 4 MB socket buffers for 2 MB scans, asked for with max, not min: a min above the
            kernel's cap (net.core.rmem_max / wmem_max, 208 KB on a stock kernel) makes

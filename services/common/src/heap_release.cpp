@@ -35,6 +35,12 @@ void HeapRelease::loop() {
   while (!wake_.wait_for(lock, period_, [this] { return stop_; })) {
     lock.unlock();
     malloc_trim(0);
+    // What the allocator holds, beside RSS: tells a leak (in use grows) from fragmentation.
+    if (spdlog::should_log(spdlog::level::debug)) {
+      const struct mallinfo2 m = mallinfo2();
+      spdlog::debug("heap: {} kB in use, {} kB free in the arenas, {} kB mapped blocks", m.uordblks / 1024,
+                    m.fordblks / 1024, m.hblkhd / 1024);
+    }
     lock.lock();
     ++releases_;
   }
