@@ -148,6 +148,35 @@ TEST(CheckpointRegressionTest, ParametersThatAreNotTensorsAreAnError) {
   }
 }
 
+// fuzz_checkpoint: a parameters dict declared Dict[str, Tensor] holding a None passed the typed
+// view (it checks the declared types only), and the first access threw c10::Error past the
+// loader (std::terminate). Every value is checked to be a tensor first.
+TEST(CheckpointRegressionTest, ANoneWhereATensorIsDeclaredIsAnError) {
+  const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-none-where-a-tensor-is-declared";
+  ASSERT_TRUE(std::filesystem::exists(input)) << input;
+  EXPECT_THROW(loadCheckpoint(input.string()), Error);
+  testing::TempDir dir;
+  PanopticNet net(loadShippedArchitecture("tiny_test"));
+  c10::impl::GenericDict params(c10::StringType::get(), c10::TensorType::get());
+  bool first = true;
+  for (const auto& p : net->named_parameters()) {
+    params.insert(p.key(), first ? c10::IValue() : c10::IValue(p.value().detach().clone()));
+    first = false;
+  }
+  for (const auto& b : net->named_buffers()) params.insert(b.key(), c10::IValue(b.value().detach().clone()));
+  auto records = recordsOf(net);
+  records.insert(std::string("parameters"), c10::IValue(params));
+  const auto path = dir.path() / "none.pt";
+  writeRecords(path, records);
+  try {
+    loadCheckpoint(path.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_NE(e.where().find(net->named_parameters().begin()->key()), std::string::npos) << e.what();
+  }
+}
+
 // Records of the wrong kind, or none at all, are named errors too.
 TEST(CheckpointRegressionTest, ANonDictOrMisTypedRecordsAreErrors) {
   testing::TempDir dir;

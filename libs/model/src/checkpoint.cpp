@@ -135,6 +135,13 @@ Stored readStored(const std::string& path) {
   s.info.architecture = parseArchitecture(yaml.toStringRef(), path + " (stored architecture)");
   const auto meta = record(records, "metadata");
   if (meta.isString()) s.info.metadata = meta.toStringRef();
+  // The typed view checks the dict's declared types, not its values: a None under a name
+  // declared Tensor made the first access throw c10::Error past every caller (fuzz_checkpoint).
+  for (const auto& kv : tensors.toGenericDict()) {
+    if (!kv.key().isString()) throw Error(ErrorCode::kModel, path + ": parameters", "a key that is not a name");
+    if (!kv.value().isTensor() || !kv.value().toTensor().defined())
+      throw Error(ErrorCode::kModel, path + ": parameters[" + kv.key().toStringRef() + "]", "not a tensor");
+  }
   try {
     s.tensors = c10::impl::toTypedDict<std::string, at::Tensor>(tensors.toGenericDict());
   } catch (const c10::Error&) {  // a dict of other types
@@ -165,7 +172,13 @@ void loadState(const std::string& path, const Stored& s, PanopticNet& net) {
     }
   }
   torch::NoGradGuard no_grad;
-  for (auto& [name, tensor] : state) tensor.copy_(s.tensors.at(name));
+  for (auto& [name, tensor] : state) {
+    try {
+      tensor.copy_(s.tensors.at(name));
+    } catch (const c10::Error&) {  // e.g. a stored tensor whose strides leave its storage
+      throw Error(ErrorCode::kModel, path + ": " + name, "stored tensor cannot be read");
+    }
+  }
 }
 
 }  // namespace
