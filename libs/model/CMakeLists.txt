@@ -40,7 +40,7 @@ pls4d_add_library(model
   SOURCES
     src/runtime.cpp src/blas_kernels.cpp
     src/kpconv_op.cpp src/block_gemm.cpp
-    src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/inference.cpp
+    src/blocks.cpp src/network.cpp src/losses.cpp src/checkpoint.cpp src/child_process_read.cpp src/inference.cpp
   DEPS pls4d::model_io pls4d::model_config pls4d::model_geometry pls4d::core Eigen3::Eigen torch
   PRIVATE_DEPS OpenMP::OpenMP_CXX DNNL::dnnl pls4d::volume nanoflann::nanoflann yaml-cpp spdlog::spdlog Threads::Threads)
 

@@ -105,6 +105,7 @@ target_include_directories(fuzz_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/li
 pls4d_add_test(fuzz_checkpoint_regression_test LABEL unit SOURCES checkpoint_regression_test.cpp LIBS pls4d::model)
 pls4d_torch_target(fuzz_checkpoint_regression_test)
 target_compile_definitions(fuzz_checkpoint_regression_test PRIVATE PLS4D_FUZZ_SEED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/seeds")
+target_include_directories(fuzz_checkpoint_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/libs/model/src)  # child_process_read.hpp
 # A test of libs/model that loads LibTorch: it sits with the network's own tests, the only test
 # executables FootprintTest lets load it.
 set_target_properties(fuzz_checkpoint_regression_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/model)

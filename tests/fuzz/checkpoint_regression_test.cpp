@@ -9,11 +9,14 @@
 
 #include <sys/resource.h>
 
+#include <csignal>
+
 #include <filesystem>
 #include <vector>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/model/checkpoint.hpp"
+#include "child_process_read.hpp"  // libs/model/src
 #include "pls4d/testing/test_paths.hpp"
 
 namespace pls4d::model {
@@ -175,6 +178,40 @@ TEST(CheckpointRegressionTest, ANoneWhereATensorIsDeclaredIsAnError) {
     EXPECT_EQ(e.code(), ErrorCode::kModel);
     EXPECT_NE(e.where().find(net->named_parameters().begin()->key()), std::string::npos) << e.what();
   }
+}
+
+// fuzz_checkpoint: after 600k inputs this file made LibTorch 1.13's Unpickler::run read a wild
+// address (SEGV inside libtorch_cpu). It depended on the fuzzer's heap (replayed alone it does not
+// fault), so this test guards the outcome, not the crash: the loader reads a file in a child
+// process and only parses what the child hands back, so any such crash is the child's.
+TEST(CheckpointRegressionTest, ACrashInTheReadersChildIsANamedError) {
+  // A child that dies by a signal, as it would inside the unpickler.
+  try {
+    detail::runInChild([]() -> std::string { std::raise(SIGSEGV); return ""; }, 1024, "crash.pt");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_EQ(e.where(), "crash.pt");
+    EXPECT_NE(std::string(e.what()).find("crashed"), std::string::npos) << e.what();
+  }
+  // A pls4d::Error in the child comes back whole; the child's answer is bounded.
+  try {
+    detail::runInChild([]() -> std::string { throw Error(ErrorCode::kIo, "a.pt: field", "why"); }, 1024, "a.pt");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIo);
+    EXPECT_EQ(e.where(), "a.pt: field");
+    EXPECT_EQ(e.message(), "why");
+  }
+  EXPECT_THROW(detail::runInChild([] { return std::string(4096, 'x'); }, 1024, "big.pt"), Error);
+  EXPECT_EQ(detail::runInChild([] { return std::string("bytes"); }, 1024, "ok.pt"), "bytes");
+}
+
+TEST(CheckpointRegressionTest, AFileThatCrashedLibTorchsUnpicklerIsAnError) {
+  const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-unpickler-reads-a-wild-address";
+  ASSERT_TRUE(std::filesystem::exists(input)) << input;
+  EXPECT_THROW(readCheckpointInfo(input.string()), Error);
+  EXPECT_THROW(loadCheckpoint(input.string()), Error);
 }
 
 // Records of the wrong kind, or none at all, are named errors too.

@@ -2,6 +2,8 @@
 
 #include <sys/resource.h>
 
+#include <cstring>
+
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -10,6 +12,7 @@
 #include <torch/csrc/jit/serialization/import_read.h>
 #include <torch/serialize.h>
 
+#include "child_process_read.hpp"
 #include "pls4d/core/error.hpp"
 
 namespace pls4d::model {
@@ -86,17 +89,22 @@ class AddressSpaceCap {
   bool active_ = false;
 };
 
+c10::IValue unpickle(const std::string& path, std::size_t headroom) {
+  const AddressSpaceCap cap(headroom);
+  caffe2::serialize::PyTorchStreamReader reader{path};
+  return torch::jit::readArchiveAndTensors("data", "", "", c10::nullopt, c10::nullopt, c10::nullopt, reader);
+}
+
 c10::impl::GenericDict readRecords(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(ErrorCode::kIo, path, "checkpoint file not found");
   const auto file_size = std::filesystem::file_size(path, ec);
   if (ec) throw Error(ErrorCode::kIo, path, "cannot read checkpoint: " + ec.message());
+  // Room for the records (stored uncompressed, so at most the file) and the tensors built.
+  const std::size_t headroom = (std::size_t{1} << 30) + 4 * static_cast<std::size_t>(file_size);
   c10::IValue root;
   try {
-    // Room for the records (stored uncompressed, so at most the file) and the tensors built.
-    const AddressSpaceCap cap((std::size_t{1} << 30) + 4 * static_cast<std::size_t>(file_size));
-    caffe2::serialize::PyTorchStreamReader reader{path};
-    root = torch::jit::readArchiveAndTensors("data", "", "", c10::nullopt, c10::nullopt, c10::nullopt, reader);
+    root = unpickle(path, headroom);
   } catch (const std::exception&) {  // c10::Error, and whatever else the unpickler throws
     if (isFormatOne(path)) {
       throw Error(ErrorCode::kModel, path,
@@ -116,7 +124,7 @@ c10::IValue record(const c10::impl::GenericDict& records, const std::string& nam
   return c10::IValue();
 }
 
-Stored readStored(const std::string& path) {
+Stored readStoredHere(const std::string& path) {
   const auto records = readRecords(path);
   const auto tag = record(records, "tag");
   if (!tag.isString() || tag.toStringRef() != kTag) {
@@ -148,6 +156,127 @@ Stored readStored(const std::string& path) {
     throw Error(ErrorCode::kModel, path + ": parameters", "not a dict of tensors by name");
   }
   return s;
+}
+
+// Stored, as the child process hands it over: texts and tensors (dtype, shape, contiguous bytes).
+class Encoder {
+ public:
+  template <typename T>
+  void put(T v) {
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void text(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    out_ += s;
+  }
+  void bytes(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
+  std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+class Decoder {
+ public:
+  Decoder(const std::string& in, std::string where) : in_(in), where_(std::move(where)) {}
+  template <typename T>
+  T take() {
+    T v{};
+    std::memcpy(&v, need(sizeof v), sizeof v);
+    return v;
+  }
+  std::string text() {
+    const auto n = take<std::uint64_t>();
+    return std::string(need(n), n);
+  }
+  const char* need(std::size_t n) {
+    if (in_.size() - at_ < n) throw Error(ErrorCode::kModel, where_, "the reader's answer is cut short");
+    const char* p = in_.data() + at_;
+    at_ += n;
+    return p;
+  }
+  bool done() const { return at_ == in_.size(); }
+
+ private:
+  const std::string& in_;
+  std::string where_;
+  std::size_t at_ = 0;
+};
+
+std::string encodeStored(const std::string& path, const Stored& s) {
+  Encoder e;
+  e.text(s.info.architecture.yaml_text);
+  e.text(s.info.metadata);
+  e.put<std::uint64_t>(s.tensors.size());
+  for (const auto& kv : s.tensors) {
+    at::Tensor t;
+    try {
+      t = kv.value().contiguous();
+    } catch (const c10::Error&) {  // e.g. strides that leave the storage
+      throw Error(ErrorCode::kModel, path + ": parameters[" + kv.key() + "]", "stored tensor cannot be read");
+    }
+    e.text(kv.key());
+    e.put<std::int32_t>(static_cast<std::int32_t>(t.scalar_type()));
+    e.put<std::uint64_t>(static_cast<std::uint64_t>(t.dim()));
+    for (const auto d : t.sizes()) e.put<std::int64_t>(d);
+    const std::size_t n = static_cast<std::size_t>(t.numel()) * t.element_size();
+    e.put<std::uint64_t>(n);
+    e.bytes(t.data_ptr(), n);
+  }
+  return e.take();
+}
+
+Stored decodeStored(const std::string& bytes, const std::string& path) {
+  Decoder d(bytes, path);
+  Stored s;
+  s.info.architecture = parseArchitecture(d.text(), path + " (stored architecture)");
+  s.info.metadata = d.text();
+  const auto count = d.take<std::uint64_t>();
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::string name = d.text();
+    const auto type = static_cast<c10::ScalarType>(d.take<std::int32_t>());
+    switch (type) {
+      case c10::ScalarType::Byte: case c10::ScalarType::Char: case c10::ScalarType::Short:
+      case c10::ScalarType::Int: case c10::ScalarType::Long: case c10::ScalarType::Half:
+      case c10::ScalarType::Float: case c10::ScalarType::Double: case c10::ScalarType::Bool:
+      case c10::ScalarType::BFloat16:
+        break;
+      default:
+        throw Error(ErrorCode::kModel, path + ": parameters[" + name + "]", "not a tensor of numbers");
+    }
+    const auto dims = d.take<std::uint64_t>();
+    if (dims > 16) throw Error(ErrorCode::kModel, path + ": parameters[" + name + "]", "more than 16 dimensions");
+    std::vector<std::int64_t> sizes(dims);
+    for (auto& v : sizes) v = d.take<std::int64_t>();
+    const auto n = d.take<std::uint64_t>();
+    const char* data = d.need(n);  // bounds the sizes below: their product is checked against n
+    std::uint64_t numel = 1;
+    for (const auto v : sizes) {
+      if (v < 0 || (v > 0 && numel > n / static_cast<std::uint64_t>(v)))
+        throw Error(ErrorCode::kModel, path + ": parameters[" + name + "]", "a shape its bytes do not fill");
+      numel *= static_cast<std::uint64_t>(v);
+    }
+    at::Tensor t = torch::empty(sizes, torch::dtype(type));
+    if (numel * t.element_size() != n)
+      throw Error(ErrorCode::kModel, path + ": parameters[" + name + "]", "a shape its bytes do not fill");
+    std::memcpy(t.data_ptr(), data, n);
+    s.tensors.insert(name, t);
+  }
+  if (!d.done()) throw Error(ErrorCode::kModel, path, "the reader's answer has bytes left over");
+  return s;
+}
+
+// LibTorch 1.13's unpickler is not memory-safe on a crafted file (fuzz_checkpoint: Unpickler::run
+// read a wild address, SEGV, after 600k inputs). The file is read in a child process, which hands
+// back plain texts and tensor bytes; this process never runs the unpickler on it.
+Stored readStored(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  // Parameters come from the file's storages; 1 GB of room as in the child's own cap.
+  const std::size_t max_bytes = (std::size_t{1} << 30) + 4 * (ec ? 0 : static_cast<std::size_t>(size));
+  const std::string bytes =
+      detail::runInChild([&] { return encodeStored(path, readStoredHere(path)); }, max_bytes, path);
+  return decodeStored(bytes, path);
 }
 
 void loadState(const std::string& path, const Stored& s, PanopticNet& net) {
