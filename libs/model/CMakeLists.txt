@@ -15,7 +15,7 @@ pls4d_add_library(model_config
 
 # Kernel points and the point pyramid (subsampling, neighbourhoods, pools) of every layer.
 pls4d_add_library(model_geometry
-  SOURCES src/kernel_points.cpp src/point_pyramid.cpp
+  SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp
   DEPS pls4d::core Eigen3::Eigen
   PRIVATE_DEPS pls4d::volume nanoflann::nanoflann Threads::Threads)
 
@@ -51,6 +51,10 @@ pls4d_torch_target(pls4d_model)
 set_source_files_properties(src/blas_kernels.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 if(PLS4D_BUILD_BENCHMARKS)
+  add_executable(bench_pyramid bench/bench_pyramid.cpp)  # torch-free
+  target_link_libraries(bench_pyramid PRIVATE pls4d::model_geometry pls4d::model_config pls4d::kitti
+    nlohmann_json::nlohmann_json pls4d_warnings)
+  target_compile_definitions(bench_pyramid PRIVATE PLS4D_MINI_DATASET_DIR="${PROJECT_SOURCE_DIR}/../shared/data/semantickitti-mini")
   add_executable(bench_kpconv bench/bench_kpconv.cpp)
   target_link_libraries(bench_kpconv PRIVATE pls4d::model nlohmann_json::nlohmann_json pls4d_warnings)
   target_precompile_headers(bench_kpconv PRIVATE <torch/torch.h>)  # own PCH: executables are -fPIE

@@ -4,6 +4,9 @@ pls4d_add_test(kpconv_op_test LABEL unit SOURCES kpconv_op_test.cpp LIBS pls4d::
 target_precompile_headers(kpconv_op_test PRIVATE <torch/torch.h>)
 pls4d_add_test(kpconv_pyramid_test LABEL unit SOURCES kpconv_pyramid_test.cpp kpconv_kernel_points_test.cpp
   LIBS pls4d::model_geometry)
+# The cell grid is the pyramid's private neighbour search (libs/model/src).
+pls4d_add_test(cell_grid_test LABEL unit SOURCES cell_grid_test.cpp LIBS pls4d::model_geometry)
+target_include_directories(cell_grid_test PRIVATE ${PROJECT_SOURCE_DIR}/libs/model/src)
 pls4d_add_test(blas_kernels_test LABEL unit SOURCES blas_kernels_test.cpp LIBS pls4d::model)
 pls4d_add_test(network_config_test LABEL unit SOURCES network_config_test.cpp LIBS pls4d::model_config)
 pls4d_add_test(network_model_test LABEL unit SOURCES network_model_test.cpp LIBS pls4d::model)

@@ -5,12 +5,14 @@
 #include <limits>
 #include <utility>
 #include <memory>
+#include <optional>
 #include <nanoflann.hpp>
 #include <string>
-#include <thread>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
+#include "cell_grid.hpp"
+#include "parallel_ranges.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -61,21 +63,6 @@ class CappedRadiusResult {
   std::size_t count_ = 0;
 };
 
-template <class Fn>
-void parallelRanges(std::size_t n, int threads, Fn&& fn) {
-  const std::size_t t = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), n / 1024 + 1));
-  if (t == 1) {
-    fn(std::size_t{0}, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const std::size_t step = (n + t - 1) / t;
-  for (std::size_t b = 0; b < n; b += step) {
-    pool.emplace_back([&fn, b, e = std::min(n, b + step)] { fn(b, e); });
-  }
-  for (auto& th : pool) th.join();
-}
-
 // Row-major [queries x cap] neighbours of each query among the support points, within radius,
 // nearest first, padded with support.size().
 std::vector<int64_t> radiusNeighbors(const KdTree& tree, std::size_t support_size,
@@ -83,7 +70,7 @@ std::vector<int64_t> radiusNeighbors(const KdTree& tree, std::size_t support_siz
                                      int threads) {
   const auto h = static_cast<std::size_t>(cap);
   std::vector<int64_t> out(queries.size() * h, static_cast<int64_t>(support_size));
-  parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+  detail::parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
     std::vector<uint32_t> idx(h);
     std::vector<float> dist(h);
     for (std::size_t q = begin; q < end; ++q) {
@@ -97,7 +84,7 @@ std::vector<int64_t> radiusNeighbors(const KdTree& tree, std::size_t support_siz
 
 std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen::Vector3f>& queries, int threads) {
   std::vector<int64_t> out(queries.size());
-  parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+  detail::parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t q = begin; q < end; ++q) {
       uint32_t idx = 0;
       float dist = 0.0f;
@@ -107,6 +94,50 @@ std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen
   });
   return out;
 }
+
+// The search structure of one level: the cell grid (cells as large as the level's radius), or
+// nanoflann's kd-tree when asked for or when the level spans too many cells.
+class LevelIndex {
+ public:
+  LevelIndex(const std::vector<Eigen::Vector3f>& points, float radius, NeighborSearch search) : points_(points) {
+    if (search == NeighborSearch::kCellGrid) grid_ = detail::CellGrid::build(points, radius);
+  }
+  std::vector<int64_t> radius(const std::vector<Eigen::Vector3f>& queries, float r, int cap, int threads) {
+    if (grid_) return grid_->radiusNeighbors(queries, r, cap, threads);
+    return radiusNeighbors(tree(), points_.size(), queries, r, cap, threads);
+  }
+  // Nearest point to each query. With the grid, searched within the level's radius: a point of
+  // the finer level lies in a voxel of this level's grid (half the radius / 2.5 * 2), whose
+  // barycentre is a point of this level no farther than that voxel's diagonal, 0.69 radius.
+  // Neighbours of the level's own points.
+  std::vector<int64_t> own(float r, int cap, int threads) {
+    if (grid_) return grid_->selfNeighbors(points_, r, cap, threads);
+    return radiusNeighbors(tree(), points_.size(), points_, r, cap, threads);
+  }
+  std::vector<int64_t> nearest(const std::vector<Eigen::Vector3f>& queries, float level_radius, int threads) {
+    if (grid_) {
+      auto found = grid_->radiusNeighbors(queries, level_radius, 1, threads);
+      const auto pad = static_cast<int64_t>(points_.size());
+      if (std::find(found.begin(), found.end(), pad) == found.end()) return found;
+      // Queries that are not the finer level of this one: ask the tree.
+    }
+    return nearestNeighbor(tree(), queries, threads);
+  }
+
+ private:
+  const KdTree& tree() {
+    if (!tree_) {
+      adaptor_ = std::make_unique<CloudAdaptor>(CloudAdaptor{points_});
+      tree_ = std::make_unique<KdTree>(3, *adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+      tree_->buildIndex();
+    }
+    return *tree_;
+  }
+  const std::vector<Eigen::Vector3f>& points_;
+  std::optional<detail::CellGrid> grid_;
+  std::unique_ptr<CloudAdaptor> adaptor_;
+  std::unique_ptr<KdTree> tree_;
+};
 
 struct Subsampled {
   std::vector<Eigen::Vector3f> points;
@@ -200,8 +231,8 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
   const std::size_t num_levels = options.max_neighbors.size();
   pyramid.levels.resize(num_levels);
   float grid = options.first_grid;
-  std::vector<std::unique_ptr<CloudAdaptor>> adaptors;
-  std::vector<std::unique_ptr<KdTree>> owned;
+  // Levels never move once built (the vector is sized above), so their indexes may refer to them.
+  std::vector<std::unique_ptr<LevelIndex>> indexes;
   for (std::size_t l = 0; l < num_levels; ++l, grid *= 2.0f) {
     PyramidLevel& level = pyramid.levels[l];
     level.grid = grid;
@@ -220,16 +251,12 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
     } else {
       level.points = subsample(pyramid.levels[l - 1].points, grid).points;
     }
-    adaptors.push_back(std::make_unique<CloudAdaptor>(CloudAdaptor{level.points}));
-    owned.push_back(std::make_unique<KdTree>(3, *adaptors.back(), nanoflann::KDTreeSingleIndexAdaptorParams(10)));
-    owned.back()->buildIndex();
-    level.neighbors = radiusNeighbors(*owned.back(), level.size(), level.points, level.radius, level.max_neighbors,
-                                      options.threads);
+    indexes.push_back(std::make_unique<LevelIndex>(level.points, level.radius, options.search));
+    level.neighbors = indexes.back()->own(level.radius, level.max_neighbors, options.threads);
     if (l > 0) {
       PyramidLevel& finer = pyramid.levels[l - 1];
-      finer.pools = radiusNeighbors(*owned[l - 1], finer.size(), level.points, finer.radius, finer.max_neighbors,
-                                    options.threads);
-      finer.upsamples = nearestNeighbor(*owned[l], finer.points, options.threads);
+      finer.pools = indexes[l - 1]->radius(level.points, finer.radius, finer.max_neighbors, options.threads);
+      finer.upsamples = indexes[l]->nearest(finer.points, level.radius, options.threads);
     }
   }
   return pyramid;

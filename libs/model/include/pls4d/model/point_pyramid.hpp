@@ -9,6 +9,11 @@ namespace pls4d::model {
 // How the KPConv point pyramid is built (paper Sec. 3.1, reference KPFCNN). The network fills
 // this from its architecture YAML (config/model/*.yaml: first_grid, conv_radius, max_neighbors),
 // which is the single source of the values; the defaults are the reference configuration.
+// How radius neighbours are found: a grid of cells as large as the radius (fast on pyramid
+// levels), or nanoflann's kd-tree (the earlier method, kept for comparison, bench_pyramid). Both
+// give the same neighbours, up to the order of points at exactly equal distances.
+enum class NeighborSearch { kCellGrid, kKdTree };
+
 struct PyramidOptions {
   float first_grid = 0.06f;   // m, grid of level 0; level l uses first_grid * 2^l
   float conv_radius = 2.5f;   // neighbourhood radius in units of the level's grid
@@ -18,6 +23,7 @@ struct PyramidOptions {
   // are the level-0 voxels (e.g. the 4D volume was subsampled jointly) and are kept as given.
   bool subsample_input = true;
   int threads = 2;            // threads for the neighbour queries
+  NeighborSearch search = NeighborSearch::kCellGrid;
 };
 
 // One level. Index arrays are row-major int64 so that torch::from_blob can wrap them as they are;

@@ -1,0 +1,180 @@
+// bench_pyramid: the point pyramid of a real-sized 4-scan volume (the current SemanticKITTI scan
+// whole plus 10% of each of the 3 previous scans, as bench_network), built with the cell-grid
+// neighbour search and with nanoflann's kd-tree, interleaved in one process. Prints the medians
+// of the whole build and how many neighbour rows the two disagree on (expected 0), then JSON
+// (also written to --json FILE). Torch-free: the pyramid is plain C++.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <malloc.h>
+
+#include <nlohmann/json.hpp>
+
+#include "pls4d/kitti/sequence.hpp"
+#include "pls4d/model/architecture.hpp"
+#include "pls4d/model/point_pyramid.hpp"
+
+namespace {
+
+using namespace pls4d;
+using Clock = std::chrono::steady_clock;
+
+struct Args {
+  std::string dataset = PLS4D_MINI_DATASET_DIR;
+  std::string sequence = "00";
+  int frame = 3;
+  std::string model = "cpu_small";
+  int threads = 2;
+  int repeats = 7;
+  std::string json;
+};
+
+void usage() {
+  std::cout << "bench_pyramid [options]\n"
+               "  Point pyramid of a real 4-scan volume: cell grid vs kd-tree neighbours (medians).\n"
+               "  --dataset ROOT     SemanticKITTI root (the shared mini set)\n"
+               "  --sequence NN      sequence (00)\n"
+               "  --frame I          current frame, >= 3 (3)\n"
+               "  --model NAME       config/model/NAME.yaml: grid, radius, caps (cpu_small)\n"
+               "  --threads T        neighbour threads (2)\n"
+               "  --repeats R        timed rounds after one warm-up, each builds both (7)\n"
+               "  --json FILE        also write the JSON there\n";
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error("missing value after " + k);
+      return argv[++i];
+    };
+    if (k == "--help" || k == "-h") {
+      usage();
+      std::exit(0);
+    } else if (k == "--dataset") a.dataset = next();
+    else if (k == "--sequence") a.sequence = next();
+    else if (k == "--frame") a.frame = std::stoi(next());
+    else if (k == "--model") a.model = next();
+    else if (k == "--threads") a.threads = std::stoi(next());
+    else if (k == "--repeats") a.repeats = std::stoi(next());
+    else if (k == "--json") a.json = next();
+    else throw std::runtime_error("unknown option " + k + " (see --help)");
+  }
+  if (a.frame < 3 || a.threads < 1 || a.repeats < 1) throw std::runtime_error("need --frame >= 3, --threads >= 1, --repeats >= 1");
+  return a;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+std::vector<Eigen::Vector3f> realVolume(const Args& args) {
+  const auto seq = kitti::Sequence::open(std::filesystem::path(args.dataset) / "sequences" / args.sequence);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<Eigen::Vector3f> pts;
+  const Eigen::Vector3d origin = seq.pose(static_cast<std::size_t>(args.frame)).translation();
+  for (int o = 0; o < 4; ++o) {
+    const auto f = static_cast<std::size_t>(args.frame - o);
+    const auto cloud = seq.scan(f);
+    const auto& pose = seq.pose(f);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (o > 0 && u(rng) >= 0.1f) continue;
+      pts.push_back((pose * cloud.xyz(i).cast<double>() - origin).cast<float>());
+    }
+  }
+  return pts;
+}
+
+// Rows (neighbours, pools, upsamples over all levels) in which the two pyramids differ.
+std::size_t differingRows(const model::PointPyramid& a, const model::PointPyramid& b) {
+  std::size_t rows = 0;
+  auto count = [&rows](const std::vector<int64_t>& x, const std::vector<int64_t>& y, std::size_t width) {
+    if (x.size() != y.size()) {
+      rows += std::max(x.size(), y.size()) / std::max<std::size_t>(width, 1);
+      return;
+    }
+    for (std::size_t r = 0; r * width < x.size(); ++r) {
+      if (!std::equal(x.begin() + static_cast<std::ptrdiff_t>(r * width), x.begin() + static_cast<std::ptrdiff_t>((r + 1) * width),
+                      y.begin() + static_cast<std::ptrdiff_t>(r * width)))
+        ++rows;
+    }
+  };
+  for (std::size_t l = 0; l < a.levels.size(); ++l) {
+    const auto h = static_cast<std::size_t>(a.levels[l].max_neighbors);
+    count(a.levels[l].neighbors, b.levels[l].neighbors, h);
+    count(a.levels[l].pools, b.levels[l].pools, h);
+    count(a.levels[l].upsamples, b.levels[l].upsamples, 1);
+  }
+  return rows;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // As model::configureRuntime sets it up in the network's processes (torch-free here): freed
+  // blocks stay in the heap, so repeated builds do not page-fault on every large array.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+  mallopt(M_TOP_PAD, 256 << 20);
+  Args args;
+  std::vector<Eigen::Vector3f> pts;
+  model::PyramidOptions options;
+  try {
+    args = parse(argc, argv);
+    const auto arch = model::loadShippedArchitecture(args.model);
+    options.first_grid = static_cast<float>(arch.first_grid);
+    options.conv_radius = static_cast<float>(arch.conv_radius);
+    options.max_neighbors = arch.max_neighbors;
+    options.threads = args.threads;
+    pts = realVolume(args);
+  } catch (const std::exception& e) {
+    std::cerr << "bench_pyramid: " << e.what() << "\n";
+    return 2;
+  }
+  std::vector<double> t_grid, t_tree;
+  std::size_t differing = 0;
+  std::vector<std::size_t> sizes;
+  for (int r = 0; r <= args.repeats; ++r) {
+    options.search = model::NeighborSearch::kCellGrid;
+    const auto t0 = Clock::now();
+    const auto a = model::buildPointPyramid(pts, options);
+    const auto t1 = Clock::now();
+    options.search = model::NeighborSearch::kKdTree;
+    const auto b = model::buildPointPyramid(pts, options);
+    const auto t2 = Clock::now();
+    if (r == 0) {  // warm-up; also the check
+      differing = differingRows(a, b);
+      for (const auto& level : a.levels) sizes.push_back(level.size());
+      continue;
+    }
+    t_grid.push_back(ms(t0, t1));
+    t_tree.push_back(ms(t1, t2));
+  }
+  const double g = median(t_grid), k = median(t_tree);
+  std::printf("volume: %zu points, %s, %d threads, medians of %d interleaved rounds\n", pts.size(), args.model.c_str(),
+              args.threads, args.repeats);
+  std::printf("level sizes:");
+  for (auto s : sizes) std::printf(" %zu", s);
+  std::printf("\n%-10s %10s\n%-10s %10.1f\n%-10s %10.1f\n%-10s %9.2fx\n", "search", "pyramid_ms", "cell_grid", g, "kd_tree",
+              k, "speed-up", k / g);
+  std::printf("rows that differ: %zu\n", differing);
+  nlohmann::json j{{"volume_points", pts.size()}, {"model", args.model},        {"threads", args.threads},
+                   {"repeats", args.repeats},     {"level_sizes", sizes},       {"cell_grid_ms", g},
+                   {"kd_tree_ms", k},             {"speedup", k / g},           {"differing_rows", differing}};
+  if (!args.json.empty()) std::ofstream(args.json) << j.dump(2) << "\n";
+  std::cout << j.dump() << "\n";
+  return differing == 0 ? 0 : 1;
+}
