@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <utility>
 
 #include "parallel_ranges.hpp"
@@ -38,7 +39,26 @@ uint64_t CellGrid::keyOf(const Eigen::Vector3f& p) const {
   return packKey(c[0], c[1], c[2]);
 }
 
-std::optional<CellGrid> CellGrid::build(const std::vector<Eigen::Vector3f>& support, float cell) {
+void CellGrid::sortByCell(const std::vector<Eigen::Vector3f>& points, std::vector<std::pair<uint64_t, uint32_t>>& keyed,
+                          int threads) const {
+  keyed.resize(points.size());
+  // Sorted in slices, one per thread, then merged: the sort is most of a build's time.
+  std::vector<std::pair<std::size_t, std::size_t>> slices;
+  std::mutex m;
+  parallelRanges(points.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) keyed[i] = {keyOf(points[i]), static_cast<uint32_t>(i)};
+    std::sort(keyed.begin() + static_cast<std::ptrdiff_t>(begin), keyed.begin() + static_cast<std::ptrdiff_t>(end));
+    std::lock_guard<std::mutex> lock(m);
+    slices.emplace_back(begin, end);
+  });
+  std::sort(slices.begin(), slices.end());
+  for (std::size_t k = 1; k < slices.size(); ++k) {
+    std::inplace_merge(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(slices[k].first),
+                       keyed.begin() + static_cast<std::ptrdiff_t>(slices[k].second));
+  }
+}
+
+std::optional<CellGrid> CellGrid::build(const std::vector<Eigen::Vector3f>& support, float cell, int threads) {
   CellGrid g;
   g.cell_ = cell;
   if (support.empty()) {
@@ -62,8 +82,7 @@ std::optional<CellGrid> CellGrid::build(const std::vector<Eigen::Vector3f>& supp
     g.base_[a] = lo[a] - 2.0;
   }
   std::vector<std::pair<uint64_t, uint32_t>> keyed(support.size());
-  for (std::size_t i = 0; i < support.size(); ++i) keyed[i] = {g.keyOf(support[i]), static_cast<uint32_t>(i)};
-  std::sort(keyed.begin(), keyed.end());
+  g.sortByCell(support, keyed, threads);
   const std::size_t n = keyed.size();
   g.x_.resize(n);
   g.y_.resize(n);
@@ -88,8 +107,7 @@ std::vector<int64_t> CellGrid::radiusNeighbors(const std::vector<Eigen::Vector3f
                                                int threads) const {
   // Queries grouped by cell, cells in key order.
   std::vector<std::pair<uint64_t, uint32_t>> keyed(queries.size());
-  for (std::size_t q = 0; q < queries.size(); ++q) keyed[q] = {keyOf(queries[q]), static_cast<uint32_t>(q)};
-  std::sort(keyed.begin(), keyed.end());
+  sortByCell(queries, keyed, threads);
   return search(queries, keyed, radius, cap, threads);
 }
 

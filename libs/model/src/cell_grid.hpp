@@ -19,7 +19,7 @@ class CellGrid {
  public:
   // nullopt when the support spans more cells than the 21-bit cell keys hold (some 2 million
   // cells an axis: hundreds of km at a pyramid's radii); the caller then uses a kd-tree.
-  static std::optional<CellGrid> build(const std::vector<Eigen::Vector3f>& support, float cell);
+  static std::optional<CellGrid> build(const std::vector<Eigen::Vector3f>& support, float cell, int threads = 1);
 
   // Row-major [queries x cap]: for each query the indices of its support points within `radius`
   // (radius <= the cell edge), nearest first, equal distances by index, padded with the
@@ -38,6 +38,9 @@ class CellGrid {
   CellGrid() = default;
   // Key of a point's cell, or kOutside for a query beyond the support's cells and their ring.
   uint64_t keyOf(const Eigen::Vector3f& p) const;
+  // (cell key, index) of every point, sorted (queries outside the grid last).
+  void sortByCell(const std::vector<Eigen::Vector3f>& points, std::vector<std::pair<uint64_t, uint32_t>>& keyed,
+                  int threads) const;
   // `keyed`: (cell key, query index), sorted; queries outside the grid come last.
   std::vector<int64_t> search(const std::vector<Eigen::Vector3f>& queries,
                               const std::vector<std::pair<uint64_t, uint32_t>>& keyed, float radius, int cap,

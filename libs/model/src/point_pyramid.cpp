@@ -99,29 +99,31 @@ std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen
 // nanoflann's kd-tree when asked for or when the level spans too many cells.
 class LevelIndex {
  public:
-  LevelIndex(const std::vector<Eigen::Vector3f>& points, float radius, NeighborSearch search) : points_(points) {
-    if (search == NeighborSearch::kCellGrid) grid_ = detail::CellGrid::build(points, radius);
+  LevelIndex(const std::vector<Eigen::Vector3f>& points, float radius, NeighborSearch search, int threads)
+      : points_(points) {
+    if (search == NeighborSearch::kCellGrid) grid_ = detail::CellGrid::build(points, radius, threads);
   }
   std::vector<int64_t> radius(const std::vector<Eigen::Vector3f>& queries, float r, int cap, int threads) {
     if (grid_) return grid_->radiusNeighbors(queries, r, cap, threads);
     return radiusNeighbors(tree(), points_.size(), queries, r, cap, threads);
   }
-  // Nearest point to each query. With the grid, searched within the level's radius: a point of
-  // the finer level lies in a voxel of this level's grid (half the radius / 2.5 * 2), whose
-  // barycentre is a point of this level no farther than that voxel's diagonal, 0.69 radius.
   // Neighbours of the level's own points.
   std::vector<int64_t> own(float r, int cap, int threads) {
     if (grid_) return grid_->selfNeighbors(points_, r, cap, threads);
     return radiusNeighbors(tree(), points_.size(), points_, r, cap, threads);
   }
-  std::vector<int64_t> nearest(const std::vector<Eigen::Vector3f>& queries, float level_radius, int threads) {
+  // The nearest point of this level to each point of the finer level. With the grid, searched
+  // within this level's radius: a finer point lies in a voxel of this level's grid whose
+  // barycentre is one of this level's points, so the nearest is within that voxel's diagonal,
+  // sqrt(3) grid = 0.69 radius. (Cells of that diagonal instead: 7% faster, not worth a build.)
+  std::vector<int64_t> nearest(const std::vector<Eigen::Vector3f>& finer, float level_radius, int threads) {
     if (grid_) {
-      auto found = grid_->radiusNeighbors(queries, level_radius, 1, threads);
+      auto found = grid_->radiusNeighbors(finer, level_radius, 1, threads);
       const auto pad = static_cast<int64_t>(points_.size());
       if (std::find(found.begin(), found.end(), pad) == found.end()) return found;
-      // Queries that are not the finer level of this one: ask the tree.
+      // Not the finer level of this one: ask the tree.
     }
-    return nearestNeighbor(tree(), queries, threads);
+    return nearestNeighbor(tree(), finer, threads);
   }
 
  private:
@@ -199,7 +201,9 @@ std::vector<std::size_t> spatialOrder(const std::vector<Eigen::Vector3f>& points
     }
     keys[i] = {code, i};
   }
-  std::sort(keys.begin(), keys.end());
+  // A level subsampled from a level in this order comes in it already (its voxels are numbered
+  // by first point, and a cell's code at twice the size is the code at this size >> 3).
+  if (!std::is_sorted(keys.begin(), keys.end())) std::sort(keys.begin(), keys.end());
   std::vector<std::size_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = keys[i].second;
   return order;
@@ -251,7 +255,7 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
     } else {
       level.points = subsample(pyramid.levels[l - 1].points, grid).points;
     }
-    indexes.push_back(std::make_unique<LevelIndex>(level.points, level.radius, options.search));
+    indexes.push_back(std::make_unique<LevelIndex>(level.points, level.radius, options.search, options.threads));
     level.neighbors = indexes.back()->own(level.radius, level.max_neighbors, options.threads);
     if (l > 0) {
       PyramidLevel& finer = pyramid.levels[l - 1];
