@@ -39,6 +39,8 @@ struct Args {
   int threads = 2;
   int repeats = 5;
   std::string json;
+  double first_grid = 0.0;  // > 0: overrides every model's first_grid (the size/speed trade-off)
+  int first_features = 0;   // > 0: overrides every model's first_features
 };
 
 void usage() {
@@ -50,6 +52,8 @@ void usage() {
                "  --model NAME       config/model/NAME.yaml; repeatable (cpu_small)\n"
                "  --threads T        torch/BLAS and neighbour threads (2)\n"
                "  --repeats R        timed runs after one warm-up (5)\n"
+               "  --first-grid M     override the models' first_grid (m): what a coarser level 0 costs\n"
+               "  --first-features F override the models' first_features (widths double per level)\n"
                "  --json FILE        also write the JSON there\n";
 }
 
@@ -75,6 +79,8 @@ Args parse(int argc, char** argv) {
     } else if (k == "--threads") a.threads = std::stoi(next());
     else if (k == "--repeats") a.repeats = std::stoi(next());
     else if (k == "--json") a.json = next();
+    else if (k == "--first-grid") a.first_grid = std::stod(next());
+    else if (k == "--first-features") a.first_features = std::stoi(next());
     else throw std::runtime_error("unknown option " + k + " (see --help)");
   }
   return a;
@@ -135,13 +141,18 @@ int main(int argc, char** argv) {
   j["volume_points"] = input.size();
   j["current_scan_points"] = current;
   j["threads"] = args.threads;
+  if (args.first_grid > 0.0) j["first_grid"] = args.first_grid;
+  if (args.first_features > 0) j["first_features"] = args.first_features;
   std::cout << "volume: " << input.size() << " points (current scan " << current << "), " << args.threads
             << " threads, medians of " << args.repeats << "\n";
   std::cout << "model         params  level0   pyramid_ms  forward_ms  infer_ms\n";
   const auto tmp = std::filesystem::temp_directory_path() / ("bench_network_" + std::to_string(::getpid()) + ".pt");
   for (const auto& name : args.models) {
     torch::manual_seed(0);
-    model::PanopticNet net(model::loadShippedArchitecture(name));
+    auto arch = model::loadShippedArchitecture(name);
+    if (args.first_grid > 0.0) arch.first_grid = args.first_grid;
+    if (args.first_features > 0) arch.first_features = args.first_features;
+    model::PanopticNet net(arch);
     model::saveCheckpoint(tmp.string(), net);
     int64_t params = 0;
     for (const auto& p : net->parameters()) params += p.numel();
