@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -149,10 +150,14 @@ int main(int argc, char** argv) {
   const auto tmp = std::filesystem::temp_directory_path() / ("bench_network_" + std::to_string(::getpid()) + ".pt");
   for (const auto& name : args.models) {
     torch::manual_seed(0);
-    auto arch = model::loadShippedArchitecture(name);
-    if (args.first_grid > 0.0) arch.first_grid = args.first_grid;
-    if (args.first_features > 0) arch.first_features = args.first_features;
-    model::PanopticNet net(arch);
+    // Overrides go into the YAML text, which the checkpoint stores and the loader parses.
+    std::string yaml = model::loadShippedArchitecture(name).yaml_text;
+    if (args.first_grid > 0.0)
+      yaml = std::regex_replace(yaml, std::regex("first_grid:[^#\n]*"), "first_grid: " + std::to_string(args.first_grid) + " ");
+    if (args.first_features > 0)
+      yaml = std::regex_replace(yaml, std::regex("first_features:[^#\n]*"),
+                                "first_features: " + std::to_string(args.first_features) + " ");
+    model::PanopticNet net(model::parseArchitecture(yaml, name + " (bench_network overrides)"));
     model::saveCheckpoint(tmp.string(), net);
     int64_t params = 0;
     for (const auto& p : net->parameters()) params += p.numel();
