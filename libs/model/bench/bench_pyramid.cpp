@@ -10,12 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <malloc.h>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "pls4d/kitti/sequence.hpp"
@@ -37,40 +39,25 @@ struct Args {
   std::string json;
 };
 
-void usage() {
-  std::cout << "bench_pyramid [options]\n"
-               "  Point pyramid of a real 4-scan volume: cell grid vs kd-tree neighbours (medians).\n"
-               "  --dataset ROOT     SemanticKITTI root (the shared mini set)\n"
-               "  --sequence NN      sequence (00)\n"
-               "  --frame I          current frame, >= 3 (3)\n"
-               "  --model NAME       config/model/NAME.yaml: grid, radius, caps (cpu_small)\n"
-               "  --threads T        neighbour threads (2)\n"
-               "  --repeats R        timed rounds after one warm-up, each builds both (7)\n"
-               "  --json FILE        also write the JSON there\n";
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value after " + k);
-      return argv[++i];
-    };
-    if (k == "--help" || k == "-h") {
-      usage();
-      std::exit(0);
-    } else if (k == "--dataset") a.dataset = next();
-    else if (k == "--sequence") a.sequence = next();
-    else if (k == "--frame") a.frame = std::stoi(next());
-    else if (k == "--model") a.model = next();
-    else if (k == "--threads") a.threads = std::stoi(next());
-    else if (k == "--repeats") a.repeats = std::stoi(next());
-    else if (k == "--json") a.json = next();
-    else throw std::runtime_error("unknown option " + k + " (see --help)");
+// Flags with CLI11, as the project's binaries take them. An exit code where the program should
+// stop (--help, a bad flag), nothing otherwise.
+std::optional<int> parse(int argc, char** argv, Args& a) {
+  CLI::App app{"bench_pyramid: the point pyramid of a real 4-scan volume, cell-grid vs kd-tree neighbours (medians)"};
+  app.add_option("--dataset", a.dataset, "SemanticKITTI root")->capture_default_str();
+  app.add_option("--sequence", a.sequence, "sequence")->capture_default_str();
+  app.add_option("--frame", a.frame, "current frame")->check(CLI::Range(3, 1 << 30))->capture_default_str();
+  app.add_option("--model", a.model, "config/model/NAME.yaml: grid, radius, caps")->capture_default_str();
+  app.add_option("--threads", a.threads, "neighbour threads")->check(CLI::Range(1, 256))->capture_default_str();
+  app.add_option("--repeats", a.repeats, "timed rounds after one warm-up, each builds both")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  app.add_option("--json", a.json, "also write the JSON there");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
   }
-  if (a.frame < 3 || a.threads < 1 || a.repeats < 1) throw std::runtime_error("need --frame >= 3, --threads >= 1, --repeats >= 1");
-  return a;
+  return std::nullopt;
 }
 
 double median(std::vector<double> v) {
@@ -132,8 +119,8 @@ int main(int argc, char** argv) {
   Args args;
   std::vector<Eigen::Vector3f> pts;
   model::PyramidOptions options;
+  if (const auto code = parse(argc, argv, args)) return *code;
   try {
-    args = parse(argc, argv);
     const auto arch = model::loadShippedArchitecture(args.model);
     options.first_grid = static_cast<float>(arch.first_grid);
     options.conv_radius = static_cast<float>(arch.conv_radius);
