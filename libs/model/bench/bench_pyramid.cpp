@@ -1,8 +1,8 @@
 // bench_pyramid: the point pyramid of a real-sized 4-scan volume (the current SemanticKITTI scan
 // whole plus 10% of each of the 3 previous scans, as bench_network), built with the cell-grid
 // neighbour search and with nanoflann's kd-tree, interleaved in one process. Prints the medians
-// of the whole build and how many neighbour rows the two disagree on (expected 0), then JSON
-// (also written to --json FILE). Torch-free: the pyramid is plain C++.
+// of the whole build, the rows whose neighbours differ (exit 1 unless 0) and those that differ
+// only in order, then JSON (also written to --json FILE). Torch-free: the pyramid is plain C++.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -85,18 +85,28 @@ std::vector<Eigen::Vector3f> realVolume(const Args& args) {
   return pts;
 }
 
-// Rows (neighbours, pools, upsamples over all levels) in which the two pyramids differ.
-std::size_t differingRows(const model::PointPyramid& a, const model::PointPyramid& b) {
-  std::size_t rows = 0;
-  auto count = [&rows](const std::vector<int64_t>& x, const std::vector<int64_t>& y, std::size_t width) {
+// Rows (neighbours, pools, upsamples over all levels) where the two pyramids differ: as sets
+// (a wrong neighbour: must be 0), and only in order (points at exactly equal distances, which
+// the grid orders by index and the kd-tree by its traversal).
+struct RowDiff {
+  std::size_t sets = 0;
+  std::size_t order = 0;
+};
+
+RowDiff differingRows(const model::PointPyramid& a, const model::PointPyramid& b) {
+  RowDiff d;
+  auto count = [&d](const std::vector<int64_t>& x, const std::vector<int64_t>& y, std::size_t width) {
     if (x.size() != y.size()) {
-      rows += std::max(x.size(), y.size()) / std::max<std::size_t>(width, 1);
+      d.sets += std::max(x.size(), y.size()) / std::max<std::size_t>(width, 1);
       return;
     }
     for (std::size_t r = 0; r * width < x.size(); ++r) {
-      if (!std::equal(x.begin() + static_cast<std::ptrdiff_t>(r * width), x.begin() + static_cast<std::ptrdiff_t>((r + 1) * width),
-                      y.begin() + static_cast<std::ptrdiff_t>(r * width)))
-        ++rows;
+      std::vector<int64_t> u(x.begin() + static_cast<std::ptrdiff_t>(r * width), x.begin() + static_cast<std::ptrdiff_t>((r + 1) * width));
+      std::vector<int64_t> v(y.begin() + static_cast<std::ptrdiff_t>(r * width), y.begin() + static_cast<std::ptrdiff_t>((r + 1) * width));
+      if (u == v) continue;
+      std::sort(u.begin(), u.end());
+      std::sort(v.begin(), v.end());
+      ++(u == v ? d.order : d.sets);
     }
   };
   for (std::size_t l = 0; l < a.levels.size(); ++l) {
@@ -105,7 +115,7 @@ std::size_t differingRows(const model::PointPyramid& a, const model::PointPyrami
     count(a.levels[l].pools, b.levels[l].pools, h);
     count(a.levels[l].upsamples, b.levels[l].upsamples, 1);
   }
-  return rows;
+  return d;
 }
 
 }  // namespace
@@ -132,7 +142,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<double> t_grid, t_tree;
-  std::size_t differing = 0;
+  RowDiff differing;
   std::vector<std::size_t> sizes;
   for (int r = 0; r <= args.repeats; ++r) {
     options.search = model::NeighborSearch::kCellGrid;
@@ -157,11 +167,13 @@ int main(int argc, char** argv) {
   for (auto s : sizes) std::printf(" %zu", s);
   std::printf("\n%-10s %10s\n%-10s %10.1f\n%-10s %10.1f\n%-10s %9.2fx\n", "search", "pyramid_ms", "cell_grid", g, "kd_tree",
               k, "speed-up", k / g);
-  std::printf("rows that differ: %zu\n", differing);
+  std::printf("rows with other neighbours: %zu (must be 0); rows in another order only (equal distances): %zu\n",
+              differing.sets, differing.order);
   nlohmann::json j{{"volume_points", pts.size()}, {"model", args.model},        {"threads", args.threads},
                    {"repeats", args.repeats},     {"level_sizes", sizes},       {"cell_grid_ms", g},
-                   {"kd_tree_ms", k},             {"speedup", k / g},           {"differing_rows", differing}};
+                   {"kd_tree_ms", k},             {"speedup", k / g},           {"rows_with_other_neighbours", differing.sets},
+                   {"rows_reordered", differing.order}};
   if (!args.json.empty()) std::ofstream(args.json) << j.dump(2) << "\n";
   std::cout << j.dump() << "\n";
-  return differing == 0 ? 0 : 1;
+  return differing.sets == 0 ? 0 : 1;
 }
