@@ -59,7 +59,7 @@ if(PLS4D_BUILD_BENCHMARKS)
   target_link_libraries(bench_kpconv PRIVATE pls4d::model nlohmann_json::nlohmann_json pls4d_warnings)
   target_precompile_headers(bench_kpconv PRIVATE <torch/torch.h>)  # own PCH: executables are -fPIE
   add_executable(bench_network bench/bench_network.cpp)
-  target_link_libraries(bench_network PRIVATE pls4d::model pls4d::kitti nlohmann_json::nlohmann_json pls4d_warnings)
+  target_link_libraries(bench_network PRIVATE pls4d::model pls4d::kitti CLI11::CLI11 nlohmann_json::nlohmann_json pls4d_warnings)
   target_precompile_headers(bench_network REUSE_FROM bench_kpconv)
   pls4d_torch_target(bench_kpconv bench_network)
   target_compile_definitions(bench_network PRIVATE PLS4D_MINI_DATASET_DIR="${PROJECT_SOURCE_DIR}/../shared/data/semantickitti-mini")

@@ -12,11 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -44,47 +46,27 @@ struct Args {
   int first_features = 0;   // > 0: overrides every model's first_features
 };
 
-void usage() {
-  std::cout << "bench_network [options]\n"
-               "  Inference time of the panoptic network on a real 4-scan volume (medians).\n"
-               "  --dataset ROOT     SemanticKITTI root (the shared mini set)\n"
-               "  --sequence NN      sequence (00)\n"
-               "  --frame I          current frame, >= 3 (3)\n"
-               "  --model NAME       config/model/NAME.yaml; repeatable (cpu_small)\n"
-               "  --threads T        torch/BLAS and neighbour threads (2)\n"
-               "  --repeats R        timed runs after one warm-up (5)\n"
-               "  --first-grid M     override the models' first_grid (m): what a coarser level 0 costs\n"
-               "  --first-features F override the models' first_features (widths double per level)\n"
-               "  --json FILE        also write the JSON there\n";
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  bool models_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value after " + k);
-      return argv[++i];
-    };
-    if (k == "--help" || k == "-h") {
-      usage();
-      std::exit(0);
-    } else if (k == "--dataset") a.dataset = next();
-    else if (k == "--sequence") a.sequence = next();
-    else if (k == "--frame") a.frame = std::stoi(next());
-    else if (k == "--model") {
-      if (!models_given) a.models.clear();
-      models_given = true;
-      a.models.push_back(next());
-    } else if (k == "--threads") a.threads = std::stoi(next());
-    else if (k == "--repeats") a.repeats = std::stoi(next());
-    else if (k == "--json") a.json = next();
-    else if (k == "--first-grid") a.first_grid = std::stod(next());
-    else if (k == "--first-features") a.first_features = std::stoi(next());
-    else throw std::runtime_error("unknown option " + k + " (see --help)");
+// Flags with CLI11, as the project's binaries take them. An exit code where the program should
+// stop (--help, a bad flag), nothing otherwise.
+std::optional<int> parse(int argc, char** argv, Args& a) {
+  CLI::App app{"bench_network: inference time of the panoptic network on a real 4-scan volume (medians)"};
+  app.add_option("--dataset", a.dataset, "SemanticKITTI root")->capture_default_str();
+  app.add_option("--sequence", a.sequence, "sequence")->capture_default_str();
+  app.add_option("--frame", a.frame, "current frame")->check(CLI::Range(3, 1 << 30))->capture_default_str();
+  app.add_option("--model", a.models, "config/model/NAME.yaml; repeatable")->capture_default_str();
+  app.add_option("--threads", a.threads, "torch/BLAS and neighbour threads")->check(CLI::Range(1, 256))->capture_default_str();
+  app.add_option("--repeats", a.repeats, "timed runs after one warm-up")->check(CLI::Range(1, 10000))->capture_default_str();
+  app.add_option("--first-grid", a.first_grid, "override the models' first_grid (m): what a coarser level 0 costs")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--first-features", a.first_features, "override the models' first_features (widths double per level)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--json", a.json, "also write the JSON there");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
   }
-  return a;
+  return std::nullopt;
 }
 
 double median(std::vector<double> v) {
@@ -123,12 +105,7 @@ model::NetworkInput realVolume(const Args& args, std::size_t& current_points) {
 int main(int argc, char** argv) {
   pls4d::model::useFastTensorRuntime(argv);
   Args args;
-  try {
-    args = parse(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  }
+  if (const auto code = parse(argc, argv, args)) return *code;
   model::configureRuntime(args.threads);
   std::size_t current = 0;
   model::NetworkInput input;
