@@ -52,7 +52,7 @@ set_source_files_properties(src/blas_kernels.cpp PROPERTIES SKIP_PRECOMPILE_HEAD
 
 if(PLS4D_BUILD_BENCHMARKS)
   add_executable(bench_pyramid bench/bench_pyramid.cpp)  # torch-free
-  target_link_libraries(bench_pyramid PRIVATE pls4d::model_geometry pls4d::model_config pls4d::kitti
+  target_link_libraries(bench_pyramid PRIVATE pls4d::model_geometry pls4d::model_config pls4d::model_io pls4d::kitti
     CLI11::CLI11 nlohmann_json::nlohmann_json pls4d_warnings)
   target_compile_definitions(bench_pyramid PRIVATE PLS4D_MINI_DATASET_DIR="${PROJECT_SOURCE_DIR}/../shared/data/semantickitti-mini")
   add_executable(bench_kpconv bench/bench_kpconv.cpp)

@@ -13,7 +13,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <random>
 #include <regex>
 #include <string>
 #include <vector>
@@ -22,8 +21,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "bench_volume_input.hpp"
 #include "pls4d/core/paths.hpp"
-#include "pls4d/kitti/sequence.hpp"
 #include "pls4d/model/blas_kernels.hpp"
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/inference.hpp"
@@ -34,39 +33,22 @@ namespace {
 using namespace pls4d;
 using Clock = std::chrono::steady_clock;
 
-struct Args {
-  std::string dataset = PLS4D_MINI_DATASET_DIR;
-  std::string sequence = "00";
-  int frame = 3;
+struct Args : bench::VolumeArgs {
   std::vector<std::string> models = {"cpu_small"};
-  int threads = 2;
-  int repeats = 5;
-  std::string json;
   double first_grid = 0.0;  // > 0: overrides every model's first_grid (the size/speed trade-off)
   int first_features = 0;   // > 0: overrides every model's first_features
 };
 
-// Flags with CLI11, as the project's binaries take them. An exit code where the program should
-// stop (--help, a bad flag), nothing otherwise.
+// Flags with CLI11, as the project's binaries take them.
 std::optional<int> parse(int argc, char** argv, Args& a) {
   CLI::App app{"bench_network: inference time of the panoptic network on a real 4-scan volume (medians)"};
-  app.add_option("--dataset", a.dataset, "SemanticKITTI root")->capture_default_str();
-  app.add_option("--sequence", a.sequence, "sequence")->capture_default_str();
-  app.add_option("--frame", a.frame, "current frame")->check(CLI::Range(3, 1 << 30))->capture_default_str();
+  bench::addVolumeOptions(app, a, "timed runs after one warm-up");
   app.add_option("--model", a.models, "config/model/NAME.yaml; repeatable")->capture_default_str();
-  app.add_option("--threads", a.threads, "torch/BLAS and neighbour threads")->check(CLI::Range(1, 256))->capture_default_str();
-  app.add_option("--repeats", a.repeats, "timed runs after one warm-up")->check(CLI::Range(1, 10000))->capture_default_str();
   app.add_option("--first-grid", a.first_grid, "override the models' first_grid (m): what a coarser level 0 costs")
       ->check(CLI::PositiveNumber);
   app.add_option("--first-features", a.first_features, "override the models' first_features (widths double per level)")
       ->check(CLI::Range(1, 4096));
-  app.add_option("--json", a.json, "also write the JSON there");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return std::nullopt;
+  return bench::parseFlags(app, argc, argv);
 }
 
 double median(std::vector<double> v) {
@@ -75,30 +57,6 @@ double median(std::vector<double> v) {
 }
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-
-// Current scan whole, 10% of each past scan (uniform here: the bench times the network, not the
-// sampler), world coordinates; z feature in the current sensor frame.
-model::NetworkInput realVolume(const Args& args, std::size_t& current_points) {
-  const auto seq = kitti::Sequence::open(std::filesystem::path(args.dataset) / "sequences" / args.sequence);
-  model::NetworkInput in;
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  const auto world_to_current = seq.pose(static_cast<std::size_t>(args.frame)).inverse();
-  for (int o = 0; o < 4; ++o) {
-    const auto f = static_cast<std::size_t>(args.frame - o);
-    const auto cloud = seq.scan(f);
-    const auto& pose = seq.pose(f);
-    if (o == 0) current_points = cloud.size();
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (o > 0 && u(rng) >= 0.1f) continue;
-      const Eigen::Vector3d w = pose * cloud.xyz(i).cast<double>();
-      in.xyzt.insert(in.xyzt.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()),
-                                     static_cast<float>(o)});
-      in.sensor_z.push_back(static_cast<float>((world_to_current * w).z()));
-    }
-  }
-  return in;
-}
 
 }  // namespace
 
@@ -110,7 +68,7 @@ int main(int argc, char** argv) {
   std::size_t current = 0;
   model::NetworkInput input;
   try {
-    input = realVolume(args, current);
+    input = bench::realVolume(args, current);
   } catch (const std::exception& e) {
     std::cerr << "cannot build the volume: " << e.what() << "\n";
     return 2;
@@ -140,10 +98,7 @@ int main(int argc, char** argv) {
     for (const auto& p : net->parameters()) params += p.numel();
     const auto infer_net = model::PanopticNetwork::load(tmp.string(), model::InferenceOptions{args.threads, "cpu", true});
     // Pieces, timed on their own: pyramid build and forward on the built pyramid.
-    std::vector<Eigen::Vector3f> pts(input.size());
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      pts[i] = Eigen::Vector3f(input.xyzt[4 * i] - input.xyzt[0], input.xyzt[4 * i + 1] - input.xyzt[1],
-                               input.xyzt[4 * i + 2] - input.xyzt[2]);
+    const auto pts = bench::relativePoints(input);
     const auto popt = model::pyramidOptions(net->architecture(), true, args.threads);
     std::vector<double> tp, tf, ti;
     std::size_t level0 = 0;

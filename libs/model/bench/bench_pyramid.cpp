@@ -7,11 +7,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -20,7 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "pls4d/kitti/sequence.hpp"
+#include "bench_volume_input.hpp"
 #include "pls4d/model/architecture.hpp"
 #include "pls4d/model/point_pyramid.hpp"
 
@@ -29,35 +27,17 @@ namespace {
 using namespace pls4d;
 using Clock = std::chrono::steady_clock;
 
-struct Args {
-  std::string dataset = PLS4D_MINI_DATASET_DIR;
-  std::string sequence = "00";
-  int frame = 3;
+struct Args : bench::VolumeArgs {
+  Args() { repeats = 7; }
   std::string model = "cpu_small";
-  int threads = 2;
-  int repeats = 7;
-  std::string json;
 };
 
-// Flags with CLI11, as the project's binaries take them. An exit code where the program should
-// stop (--help, a bad flag), nothing otherwise.
+// Flags with CLI11, as the project's binaries take them.
 std::optional<int> parse(int argc, char** argv, Args& a) {
   CLI::App app{"bench_pyramid: the point pyramid of a real 4-scan volume, cell-grid vs kd-tree neighbours (medians)"};
-  app.add_option("--dataset", a.dataset, "SemanticKITTI root")->capture_default_str();
-  app.add_option("--sequence", a.sequence, "sequence")->capture_default_str();
-  app.add_option("--frame", a.frame, "current frame")->check(CLI::Range(3, 1 << 30))->capture_default_str();
+  bench::addVolumeOptions(app, a, "timed rounds after one warm-up, each builds both");
   app.add_option("--model", a.model, "config/model/NAME.yaml: grid, radius, caps")->capture_default_str();
-  app.add_option("--threads", a.threads, "neighbour threads")->check(CLI::Range(1, 256))->capture_default_str();
-  app.add_option("--repeats", a.repeats, "timed rounds after one warm-up, each builds both")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
-  app.add_option("--json", a.json, "also write the JSON there");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return std::nullopt;
+  return bench::parseFlags(app, argc, argv);
 }
 
 double median(std::vector<double> v) {
@@ -66,24 +46,6 @@ double median(std::vector<double> v) {
 }
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-
-std::vector<Eigen::Vector3f> realVolume(const Args& args) {
-  const auto seq = kitti::Sequence::open(std::filesystem::path(args.dataset) / "sequences" / args.sequence);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<Eigen::Vector3f> pts;
-  const Eigen::Vector3d origin = seq.pose(static_cast<std::size_t>(args.frame)).translation();
-  for (int o = 0; o < 4; ++o) {
-    const auto f = static_cast<std::size_t>(args.frame - o);
-    const auto cloud = seq.scan(f);
-    const auto& pose = seq.pose(f);
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (o > 0 && u(rng) >= 0.1f) continue;
-      pts.push_back((pose * cloud.xyz(i).cast<double>() - origin).cast<float>());
-    }
-  }
-  return pts;
-}
 
 // Rows (neighbours, pools, upsamples over all levels) where the two pyramids differ: as sets
 // (a wrong neighbour: must be 0), and only in order (points at exactly equal distances, which
@@ -136,7 +98,8 @@ int main(int argc, char** argv) {
     options.conv_radius = static_cast<float>(arch.conv_radius);
     options.max_neighbors = arch.max_neighbors;
     options.threads = args.threads;
-    pts = realVolume(args);
+    std::size_t current = 0;
+    pts = bench::relativePoints(bench::realVolume(args, current));
   } catch (const std::exception& e) {
     std::cerr << "bench_pyramid: " << e.what() << "\n";
     return 2;
