@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # SkipWhenBehindTest: the six services with volume_sampler.max_backlog 1 and full-size synthetic
-# scans (HDL-64E, about 120k points) replayed as fast as scan_ingest can send them (--rate 0),
-# far faster than the closed loop processes them on any machine, so the chain falls behind: the sampler
+# scans (HDL-64E, about 120k points) replayed at the sensor's 10 Hz. Each volume waits for the
+# predictions of the scan before it, a round trip through inference and tracker longer than the
+# 100 ms between scans, so the chain falls behind (about 20 of the 30 scans skipped): the sampler
 # skips scans, and every skipped scan still reaches the sink marked (listed in its report, a
 # prediction file of label 0), nothing is lost, and every scan the chain processed has real
 # labels. What is tested is the sampler's policy, not the transport under a flood: public_output
-# (a seventh reader a loaded machine can starve) is off, and a reliable write may wait 60 s
-# instead of 10 before it gives up.
+# (a seventh reader a loaded machine can starve) is off, a reliable write may wait 60 s instead
+# of 10 before it gives up, and the scans come at 10 Hz, not as fast as scan_ingest can send
+# them: at --rate 0 the closed loop stood still in 2 to 4 of 5 runs here (inference had taken 12
+# of 29 volumes, the tracker 9 of its 12 outputs, and nothing moved until a write timed out).
 # Usage: skip_when_behind.sh SOURCE_DIR BUILD_DIR OUT_DIR
 set -euo pipefail
 src="$1" build="$2" out="$3"
@@ -21,7 +24,7 @@ grep -q "max_blocking_time_ms: 60000$" "$config/qos.yaml" || { echo "could not s
 frames=30
 "$build/services/pls4d/pls4d" synth --config "$config/synth.yaml" --out "$out/data" --sequences 1 --frames $frames \
   --seed 3 > "$out/synth.log" 2>&1
-"$src/scripts/launch" --dataset "$out/data" --sequence 00 --backend oracle --rate 0 --config-dir "$config" \
+"$src/scripts/launch" --dataset "$out/data" --sequence 00 --backend oracle --rate 10 --config-dir "$config" \
   --build "$build" --out "$out/run" --domain 49 > "$out/launch.log" 2>&1 \
   || { echo "launch failed, see $out/launch.log" >&2; tail -20 "$out/launch.log" >&2; exit 1; }
 python3 - "$out/run" "$frames" <<'PY'
