@@ -17,15 +17,18 @@ if(PLS4D_ALL_SERVICES_BUILT)
 endif()
 # kill -9 of each of the six services mid-sequence (scripts/bench_recovery, oracle, 30 frames at
 # 10 Hz): launch restarts it, nothing is lost and LSTQ stays within 0.01 of an undisturbed run.
+# Alone (RUN_SERIAL): a restart must come back within the 8 samples a writer keeps for a late
+# reader, and beside SecurityTest's chain on 2 cores the sampler's once took 5 frames too long.
 if(PLS4D_ALL_SERVICES_BUILT)
   add_test(NAME RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench_recovery --build ${CMAKE_BINARY_DIR}
             --out ${CMAKE_BINARY_DIR}/test-out/bench_recovery)
   set_tests_properties(RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost PROPERTIES
-    LABELS "integration;slow" TIMEOUT 900)
+    LABELS "integration;slow" TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
-# volume_sampler.max_backlog 1 with a replay as fast as possible: scans are skipped, and each
-# reaches the sink marked (report, label-0 prediction file); nothing is lost (domain 49).
+# volume_sampler.max_backlog 1 with a 10 Hz replay the closed loop cannot keep up with: scans are
+# skipped, and each reaches the sink marked (report, label-0 prediction file); nothing is lost
+# (domain 49).
 if(PLS4D_ALL_SERVICES_BUILT)
   add_test(NAME SkipWhenBehindTest.SkippedScansReachTheSinkMarkedAndNothingIsLost
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/skip_when_behind.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
