@@ -25,6 +25,14 @@ uint32_t floatBits(float f) {
 
 uint64_t packKey(uint64_t cx, uint64_t cy, uint64_t cz) { return (cx << (2 * kBits)) | (cy << kBits) | cz; }
 
+// Key of the lowest cell (dz = -1) of column k = 0..8, (dx, dy) = (k / 3 - 1, k % 3 - 1), of the
+// 3 x 3 x 3 block around the cell `key`; the column's cells are that key + 0, 1, 2. Every field
+// of a query's key is >= 1 and <= 2^21 - 2, so no field borrows or carries into the next.
+uint64_t columnLow(uint64_t key, int k) {
+  const auto dx = static_cast<uint64_t>(k / 3), dy = static_cast<uint64_t>(k % 3);
+  return key + (dx << (2 * kBits)) + (dy << kBits) - packKey(1, 1, 1);
+}
+
 }  // namespace
 
 uint64_t CellGrid::keyOf(const Eigen::Vector3f& p) const {
@@ -145,15 +153,13 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
   const float r2 = radius * radius;
   const std::size_t num_groups = groups.size() - 1;
   parallelRanges(num_groups, threads, [&](std::size_t gbegin, std::size_t gend) {
-    constexpr uint64_t kOne = 1;
     // One cursor per (dx, dy) column of the 3 x 3 x 3 block; keys of a column's lowest cell
     // grow with the query cell's key, so cursors only move forward.
     std::size_t cursor[9];
     {
       const uint64_t first = keyed[groups[gbegin]].first;
       for (int k = 0; k < 9; ++k) {
-        const uint64_t lo = first + (static_cast<uint64_t>(k / 3) << (2 * kBits)) + (static_cast<uint64_t>(k % 3) << kBits) -
-                            (kOne << (2 * kBits)) - (kOne << kBits) - kOne;
+        const uint64_t lo = columnLow(first, k);
         cursor[k] = static_cast<std::size_t>(std::lower_bound(cell_keys_.begin(), cell_keys_.end(), lo) - cell_keys_.begin());
       }
     }
@@ -165,9 +171,7 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
       // The 9 runs of candidates, copied into one block (shared by the cell's queries).
       std::size_t run_begin[9], run_end[9], m = 0;
       for (int k = 0; k < 9; ++k) {
-        // Column (dx, dy) = (k / 3 - 1, k % 3 - 1): cells dz = -1, 0, 1 are keys lo .. lo + 2.
-        const uint64_t lo = key + (static_cast<uint64_t>(k / 3) << (2 * kBits)) + (static_cast<uint64_t>(k % 3) << kBits) -
-                            (kOne << (2 * kBits)) - (kOne << kBits) - kOne;
+        const uint64_t lo = columnLow(key, k);
         std::size_t& c = cursor[k];
         while (c < cell_keys_.size() && cell_keys_[c] < lo) ++c;
         std::size_t e = c;

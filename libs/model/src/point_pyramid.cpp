@@ -95,35 +95,36 @@ std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen
   return out;
 }
 
-// The search structure of one level: the cell grid (cells as large as the level's radius), or
-// nanoflann's kd-tree when asked for or when the level spans too many cells.
+// The search structure of one level, for queries within the level's radius: the cell grid
+// (cells that size), or nanoflann's kd-tree when asked for or when the level spans too many cells.
 class LevelIndex {
  public:
   LevelIndex(const std::vector<Eigen::Vector3f>& points, float radius, NeighborSearch search, int threads)
-      : points_(points) {
+      : points_(points), radius_(radius), threads_(threads) {
     if (search == NeighborSearch::kCellGrid) grid_ = detail::CellGrid::build(points, radius, threads);
   }
-  std::vector<int64_t> radius(const std::vector<Eigen::Vector3f>& queries, float r, int cap, int threads) {
-    if (grid_) return grid_->radiusNeighbors(queries, r, cap, threads);
-    return radiusNeighbors(tree(), points_.size(), queries, r, cap, threads);
+  // The `cap` nearest of this level's points within its radius, for each query.
+  std::vector<int64_t> radius(const std::vector<Eigen::Vector3f>& queries, int cap) {
+    if (grid_) return grid_->radiusNeighbors(queries, radius_, cap, threads_);
+    return radiusNeighbors(tree(), points_.size(), queries, radius_, cap, threads_);
   }
-  // Neighbours of the level's own points.
-  std::vector<int64_t> own(float r, int cap, int threads) {
-    if (grid_) return grid_->selfNeighbors(points_, r, cap, threads);
-    return radiusNeighbors(tree(), points_.size(), points_, r, cap, threads);
+  // The same for the level's own points.
+  std::vector<int64_t> own(int cap) {
+    if (grid_) return grid_->selfNeighbors(points_, radius_, cap, threads_);
+    return radiusNeighbors(tree(), points_.size(), points_, radius_, cap, threads_);
   }
   // The nearest point of this level to each point of the finer level. With the grid, searched
   // within this level's radius: a finer point lies in a voxel of this level's grid whose
   // barycentre is one of this level's points, so the nearest is within that voxel's diagonal,
   // sqrt(3) grid = 0.69 radius. (Cells of that diagonal instead: 7% faster, not worth a build.)
-  std::vector<int64_t> nearest(const std::vector<Eigen::Vector3f>& finer, float level_radius, int threads) {
+  std::vector<int64_t> nearest(const std::vector<Eigen::Vector3f>& finer) {
     if (grid_) {
-      auto found = grid_->radiusNeighbors(finer, level_radius, 1, threads);
+      auto found = grid_->radiusNeighbors(finer, radius_, 1, threads_);
       const auto pad = static_cast<int64_t>(points_.size());
       if (std::find(found.begin(), found.end(), pad) == found.end()) return found;
       // Not the finer level of this one: ask the tree.
     }
-    return nearestNeighbor(tree(), finer, threads);
+    return nearestNeighbor(tree(), finer, threads_);
   }
 
  private:
@@ -136,6 +137,8 @@ class LevelIndex {
     return *tree_;
   }
   const std::vector<Eigen::Vector3f>& points_;
+  float radius_;
+  int threads_;
   std::optional<detail::CellGrid> grid_;
   std::unique_ptr<CloudAdaptor> adaptor_;
   std::unique_ptr<KdTree> tree_;
@@ -256,11 +259,11 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
       level.points = subsample(pyramid.levels[l - 1].points, grid).points;
     }
     indexes.push_back(std::make_unique<LevelIndex>(level.points, level.radius, options.search, options.threads));
-    level.neighbors = indexes.back()->own(level.radius, level.max_neighbors, options.threads);
+    level.neighbors = indexes.back()->own(level.max_neighbors);
     if (l > 0) {
       PyramidLevel& finer = pyramid.levels[l - 1];
-      finer.pools = indexes[l - 1]->radius(level.points, finer.radius, finer.max_neighbors, options.threads);
-      finer.upsamples = indexes[l]->nearest(finer.points, level.radius, options.threads);
+      finer.pools = indexes[l - 1]->radius(level.points, finer.max_neighbors);
+      finer.upsamples = indexes[l]->nearest(finer.points);
     }
   }
   return pyramid;
