@@ -33,6 +33,11 @@ if(PLS4D_SANITIZE OR (PLS4D_FUZZ AND PLS4D_FUZZ_ASAN))
   # -g1: line tables only, so reports name file:line without full debug info in the torch units.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
+  # GCC's -Wmaybe-uninitialized gives false positives under -fsanitize=address (GCC documents
+  # that sanitizers change its flow analysis): LibTorch's c10::optional inlined into our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 elseif(PLS4D_FUZZ)
   add_compile_options(-fsanitize=undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=undefined)
