@@ -113,6 +113,31 @@ inline std::vector<float> xyztValues(ByteReader& in, std::size_t values) {
   return v;
 }
 
+// A window's scan_frames: mostly `count` consecutive frames back from the header's (what a
+// sampler sends), now and then any values. At most 16: the sequence's bound, which Cyclone's
+// deserialiser enforces.
+inline std::vector<std::uint32_t> scanFrames(ByteReader& in, std::uint32_t frame, std::size_t count) {
+  count = count < 16 ? count : 16;
+  if (in.flag()) return in.values<std::uint32_t>(count);
+  std::vector<std::uint32_t> frames(count);
+  for (std::size_t o = 0; o < count; ++o) frames[o] = frame - static_cast<std::uint32_t>(o);
+  return frames;
+}
+
+// Points per scan of a window of `scans` (at most 16): mostly `points` shared out in order,
+// now and then any values.
+inline std::vector<std::uint32_t> scanCounts(ByteReader& in, std::size_t points, std::size_t scans) {
+  scans = scans < 16 ? scans : 16;
+  if (in.flag()) return in.values<std::uint32_t>(scans);
+  std::vector<std::uint32_t> counts(scans, 0);
+  for (std::size_t o = 0; o < scans && points > 0; ++o) {
+    const std::size_t c = o + 1 == scans ? points : in.u8() % (points + 1);
+    counts[o] = static_cast<std::uint32_t>(c);
+    points -= c;
+  }
+  return counts;
+}
+
 // A dimension field: mostly small, sometimes any 32-bit value.
 inline std::uint32_t dimension(ByteReader& in) {
   const std::uint8_t b = in.u8();

@@ -14,16 +14,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   s.embedding_dim = dimension(in);
   s.variance_dim = dimension(in);
   const auto dim = [](std::uint32_t d) -> std::size_t { return d < 8 ? d : 1; };
-  storage.set(s.xyzt, xyztValues(in, in.lengthNear(n * 4)));
-  storage.fill<std::uint32_t>(s.source_frame, in, in.lengthNear(n));
+  storage.set(s.scan_frames, scanFrames(in, s.header.frame, in.lengthNear(4)));
+  storage.set(s.scan_points, scanCounts(in, n, s.scan_frames._length));
   storage.fill<std::uint32_t>(s.source_index, in, in.lengthNear(n));
   storage.fill<std::uint8_t>(s.semantic_class, in, in.lengthNear(n));
   storage.fill<float>(s.class_probability, in, in.lengthNear(n));
   storage.fill<float>(s.objectness, in, in.lengthNear(n));
-  // Embedding and variance rows come for the thing points only (classes 1..8).
+  // Positions, embedding and variance rows come for the thing points only (classes 1..8).
   std::size_t things = 0;
   for (std::uint32_t i = 0; i < s.semantic_class._length; ++i)
     things += s.semantic_class._buffer[i] >= 1 && s.semantic_class._buffer[i] <= 8;
+  storage.fill<float>(s.xyz, in, in.lengthNear(things * 3));
   storage.fill<float>(s.embedding, in, in.lengthNear(things * dim(s.embedding_dim)));
   storage.fill<float>(s.variance, in, in.lengthNear(things * dim(s.variance_dim)));
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));
@@ -33,6 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     expectOnlyPls4dErrors([&] {
       const auto v = pls4d::service::toVolume(m);
       PLS4D_FUZZ_CHECK(v.xyz.size() == 3 * v.size() && v.source_index.size() == v.size());
+      PLS4D_FUZZ_CHECK(v.source_frame.size() == v.size());
       PLS4D_FUZZ_CHECK(v.scan_begin.size() == v.frames.size() + 1 && v.scan_begin.back() == v.size());
     });
     expectOnlyPls4dErrors([&] {

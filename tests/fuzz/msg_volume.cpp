@@ -15,8 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   s.num_scans = scans < 240 ? scans % 10 : in.u32();
   const std::uint8_t dim = in.u8();
   s.feature_dim = dim < 240 ? 1 : dim < 248 ? dim % 4 : in.u32();
+  storage.set(s.scan_frames, scanFrames(in, s.header.frame, in.lengthNear(s.num_scans < 16 ? s.num_scans : 1)));
   storage.set(s.xyzt, xyztValues(in, in.lengthNear(n * 4)));
-  storage.fill<std::uint32_t>(s.source_frame, in, in.lengthNear(n));
   storage.fill<std::uint32_t>(s.source_index, in, in.lengthNear(n));
   storage.fill<float>(s.features, in, in.lengthNear(n * (s.feature_dim < 4 ? s.feature_dim : 1)));
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));

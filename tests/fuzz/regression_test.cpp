@@ -1,5 +1,6 @@
 // Inputs the fuzz targets found, as unit tests of the code they broke. Each one failed before
 // its fix; seeds/<target>/regression-* replays the same bytes through the target.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -23,19 +24,26 @@ transport::Volume4D volumeMessage(std::vector<float> xyzt, std::uint32_t num_sca
   transport::Volume4D m;
   const std::size_t n = xyzt.size() / 4;
   m.num_scans = num_scans;
+  // As many frames as num_scans says, up to one more than a window has.
+  m.scan_frames.assign(std::min<std::uint32_t>(num_scans, volume::kMaxTau + 1), 0);
   m.xyzt = std::move(xyzt);
-  m.source_frame.assign(n, 0);
   m.source_index.assign(n, 0);
   m.feature_dim = 1;
   m.features.assign(n, 0.f);
   return m;
 }
 
-transport::NetworkOutput outputMessage(float t) {
+// One point in a window of `scans` scans (the frames say how many), at the last offset.
+transport::NetworkOutput outputMessage(std::size_t scans, std::size_t frames) {
   transport::NetworkOutput m;
-  m.xyzt = {1.f, 2.f, 3.f, t};
-  m.source_frame = {0};
+  m.scan_frames.assign(frames, 0);
+  m.scan_points.assign(scans, 0);
+  if (scans > 0) m.scan_points.back() = 1;
   m.source_index = {0};
+  m.semantic_class = {1};
+  m.class_probability = {1.f};
+  m.objectness = {1.f};
+  m.xyz = {1.f, 2.f, 3.f};
   return m;
 }
 
@@ -48,15 +56,18 @@ TEST(FuzzRegressionTest, VolumeMessageWithMoreScansThanAWindowIsAnError) {
             static_cast<std::size_t>(volume::kMaxTau));
 }
 
-// fuzz_msg_network_output: the window was the largest t + 1, with t cast to an integer unchecked
-// (UBSan: -nan is outside the range of representable values of type 'unsigned int'); a large t
-// sized the window arrays too.
-TEST(FuzzRegressionTest, NetworkOutputWithAnOffsetOutsideAnyWindowIsAnError) {
-  for (float t : {std::nanf(""), -1.f, -0.5f, static_cast<float>(volume::kMaxTau), 3e9f,
-                  std::numeric_limits<float>::infinity()}) {
-    EXPECT_THROW(toVolume(outputMessage(t)), Error) << "t = " << t;
-  }
-  EXPECT_EQ(toVolume(outputMessage(volume::kMaxTau - 1)).frames.size(), static_cast<std::size_t>(volume::kMaxTau));
+// fuzz_msg_network_output: t was cast to an integer unchecked (UBSan: -nan is outside the range
+// of representable values of type 'unsigned int'), and a large t sized the window arrays. The
+// message now carries no t: the window is scan_frames with a count of points per scan, and a
+// window larger than a volume's, or counts that disagree with it, are errors.
+TEST(FuzzRegressionTest, NetworkOutputWithAWindowLargerThanAnyVolumeIsAnError) {
+  const auto tau = static_cast<std::size_t>(volume::kMaxTau);
+  EXPECT_THROW(toVolume(outputMessage(tau + 1, tau + 1)), Error);
+  EXPECT_THROW(toVolume(outputMessage(tau, tau - 1)), Error);
+  EXPECT_THROW(toVolume(outputMessage(0, 0)), Error);  // a point in no scan
+  const auto v = toVolume(outputMessage(tau, tau));
+  EXPECT_EQ(v.frames.size(), tau);
+  EXPECT_EQ(v.t, std::vector<float>{static_cast<float>(tau - 1)});
 }
 
 // fuzz_msg_network_output: an embedding_dim past INT_MAX (with no points, so every size check
@@ -73,7 +84,7 @@ TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
 // dim, and the dense rows (points x dim) asked for 24 GB (ASan: out of memory). And a variance_dim
 // other than embedding_dim + 4 passed too, so the tracker's clustering read past the variance.
 TEST(FuzzRegressionTest, NetworkOutputDimsAreBoundedAndAgree) {
-  transport::NetworkOutput m = outputMessage(0.f);
+  transport::NetworkOutput m = outputMessage(1, 1);
   m.semantic_class = {9};  // road: not a thing, so no embedding or variance row comes
   m.class_probability = {1.f};
   m.objectness = {0.f};

@@ -67,9 +67,9 @@ TEST_F(RoundTripTest, Volume4DArrivesBitExact) {
   Volume4D m;
   m.header = seededHeader(rng_, "s", 5);
   m.num_scans = 4;
+  m.scan_frames = seededUints(rng_, 4);
   const std::size_t n = 5000;
   m.xyzt = seededFloats(rng_, n * 4);
-  m.source_frame = seededUints(rng_, n);
   m.source_index = seededUints(rng_, n);
   m.feature_dim = 2;
   m.features = seededFloats(rng_, n * 2);
@@ -80,15 +80,16 @@ TEST_F(RoundTripTest, NetworkOutputArrivesBitExact) {
   NetworkOutput m;
   m.header = seededHeader(rng_, "s", 6);
   const std::size_t n = 3000;
-  m.xyzt = seededFloats(rng_, n * 4);
-  m.source_frame = seededUints(rng_, n);
+  m.scan_frames = seededUints(rng_, 4);
+  m.scan_points = seededUints(rng_, 4);
   m.source_index = seededUints(rng_, n);
   m.semantic_class = seededBytes(rng_, n);
   m.class_probability = seededFloats(rng_, n);
   m.objectness = seededFloats(rng_, n);
-  // Embedding and variance rows come for the thing points (classes 1..8) only.
+  // Positions, embedding and variance rows come for the thing points (classes 1..8) only.
   std::size_t things = 0;
   for (const auto c : m.semantic_class) things += c >= 1 && c <= 8;
+  m.xyz = seededFloats(rng_, things * 3);
   m.embedding_dim = 8;
   m.embedding = seededFloats(rng_, things * 8);
   m.variance_dim = 8;

@@ -126,8 +126,8 @@ void fromIdl(const pls4d_msg_GroundTruthLabels& in, GroundTruthLabels& out, cons
 void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
   toIdl(m.header, out.header, out.sensor_id, scratch);
   out.num_scans = m.num_scans;
+  borrow(out.scan_frames, m.scan_frames, "scan_frames");
   borrow(out.xyzt, m.xyzt, "xyzt");
-  borrow(out.source_frame, m.source_frame, "source_frame");
   borrow(out.source_index, m.source_index, "source_index");
   out.feature_dim = m.feature_dim;
   borrow(out.features, m.features, "features");
@@ -140,11 +140,10 @@ void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& whe
   out.num_scans = in.num_scans;
   if (in.xyzt._length % 4 != 0) throw Error(ErrorCode::kFormat, where + ".xyzt", "not a multiple of 4 values");
   const std::size_t n = in.xyzt._length / 4;
-  checkSize(in.source_frame._length, n, where, "source_frame");
   checkSize(in.source_index._length, n, where, "source_index");
   checkSize(in.features._length, n * in.feature_dim, where, "features");
+  out.scan_frames = copyOut<std::uint32_t>(in.scan_frames);
   out.xyzt = copyOut<float>(in.xyzt);
-  out.source_frame = copyOut<std::uint32_t>(in.source_frame);
   out.source_index = copyOut<std::uint32_t>(in.source_index);
   out.feature_dim = in.feature_dim;
   out.features = copyOut<float>(in.features);
@@ -154,12 +153,13 @@ void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& whe
 
 void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratch) {
   toIdl(m.header, out.header, out.sensor_id, scratch);
-  borrow(out.xyzt, m.xyzt, "xyzt");
-  borrow(out.source_frame, m.source_frame, "source_frame");
+  borrow(out.scan_frames, m.scan_frames, "scan_frames");
+  borrow(out.scan_points, m.scan_points, "scan_points");
   borrow(out.source_index, m.source_index, "source_index");
   borrow(out.semantic_class, m.semantic_class, "semantic_class");
   borrow(out.class_probability, m.class_probability, "class_probability");
   borrow(out.objectness, m.objectness, "objectness");
+  borrow(out.xyz, m.xyz, "xyz");
   out.embedding_dim = m.embedding_dim;
   borrow(out.embedding, m.embedding, "embedding");
   out.variance_dim = m.variance_dim;
@@ -170,23 +170,22 @@ void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratc
 
 void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
-  if (in.xyzt._length % 4 != 0) throw Error(ErrorCode::kFormat, where + ".xyzt", "not a multiple of 4 values");
-  const std::size_t n = in.xyzt._length / 4;
-  checkSize(in.source_frame._length, n, where, "source_frame");
-  checkSize(in.source_index._length, n, where, "source_index");
+  const std::size_t n = in.source_index._length;
   checkSize(in.semantic_class._length, n, where, "semantic_class");
   checkSize(in.class_probability._length, n, where, "class_probability");
   checkSize(in.objectness._length, n, where, "objectness");
-  // Embedding and variance rows come for the thing points only (idl/pls4d.idl).
+  // Positions, embedding and variance rows come for the thing points only (idl/pls4d.idl).
   std::size_t things = 0;
   for (std::uint32_t i = 0; i < in.semantic_class._length; ++i) {
     const int c = in.semantic_class._buffer[i];
     things += c >= LabelConfig::kFirstThing && c <= LabelConfig::kLastThing;
   }
+  checkSize(in.xyz._length, things * 3, where, "xyz");
   checkSize(in.embedding._length, things * in.embedding_dim, where, "embedding");
   checkSize(in.variance._length, things * in.variance_dim, where, "variance");
-  out.xyzt = copyOut<float>(in.xyzt);
-  out.source_frame = copyOut<std::uint32_t>(in.source_frame);
+  out.scan_frames = copyOut<std::uint32_t>(in.scan_frames);
+  out.scan_points = copyOut<std::uint32_t>(in.scan_points);
+  out.xyz = copyOut<float>(in.xyz);
   out.source_index = copyOut<std::uint32_t>(in.source_index);
   out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
   out.class_probability = copyOut<float>(in.class_probability);

@@ -1,5 +1,7 @@
 #include "pls4d/service/stage_messages.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -53,7 +55,9 @@ TEST(StageMessagesTest, VolumeSurvivesTheVolumeMessageExactly) {
   EXPECT_EQ(back.currentSize(), v.currentSize());
 }
 
-TEST(StageMessagesTest, NetworkOutputCarriesTheVolumeGeometryAndEveryOutput) {
+bool isThing(std::uint8_t c) { return c >= 1 && c <= 8; }
+
+TEST(StageMessagesTest, NetworkOutputCarriesEveryOutputAndTheThingPointsGeometry) {
   const auto v = randomVolume(2);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(0.f, 1.f);
@@ -68,31 +72,148 @@ TEST(StageMessagesTest, NetworkOutputCarriesTheVolumeGeometryAndEveryOutput) {
   }
   const auto msg = toOutputMessage(v, out, header());
   EXPECT_EQ(msg.variance_dim, 7u);
-  // Embedding and variance rows travel for the thing points (classes 1..8) only, which the
-  // clustering reads; the receiver gets them back in place and 0 elsewhere.
+  // Positions, embedding and variance rows travel for the thing points (classes 1..8) only,
+  // which the clustering reads; the receiver gets them back in place and 0 elsewhere.
   std::size_t things = 0;
-  for (const auto c : out.semantic) things += c >= 1 && c <= 8;
+  for (const auto c : out.semantic) things += isThing(c);
   ASSERT_GT(things, 0u);
   ASSERT_LT(things, v.size());
+  EXPECT_EQ(msg.xyz.size(), things * 3);
   EXPECT_EQ(msg.embedding.size(), things * 3);
   EXPECT_EQ(msg.variance.size(), things * 7);
+  EXPECT_EQ(msg.scan_points, (std::vector<std::uint32_t>{50, 60, 70}));
+
   const auto back = toNetworkOutput(msg);
   EXPECT_EQ(back.semantic, out.semantic);
   EXPECT_EQ(back.semantic_probability, out.semantic_probability);
   EXPECT_EQ(back.objectness, out.objectness);
+  const auto geometry = toVolume(msg);
+  EXPECT_EQ(geometry.frames, v.frames);
+  EXPECT_EQ(geometry.scan_begin, v.scan_begin);
+  EXPECT_EQ(geometry.t, v.t);
+  EXPECT_EQ(geometry.source_frame, v.source_frame);
+  EXPECT_EQ(geometry.source_index, v.source_index);
   ASSERT_EQ(back.embedding.size(), out.embedding.size());
   ASSERT_EQ(back.variance.size(), out.variance.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const bool thing = out.semantic[i] >= 1 && out.semantic[i] <= 8;
-    for (std::size_t k = 0; k < 3; ++k)
+    const bool thing = isThing(out.semantic[i]);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(geometry.xyz[i * 3 + k], thing ? v.xyz[i * 3 + k] : 0.f) << i;
       EXPECT_EQ(back.embedding[i * 3 + k], thing ? out.embedding[i * 3 + k] : 0.f) << i;
+    }
     for (std::size_t k = 0; k < 7; ++k)
       EXPECT_EQ(back.variance[i * 7 + k], thing ? out.variance[i * 7 + k] : 0.f) << i;
   }
-  const auto geometry = toVolume(msg);
-  EXPECT_EQ(geometry.xyz, v.xyz);
-  EXPECT_EQ(geometry.frames, v.frames);
-  EXPECT_EQ(geometry.currentSize(), v.currentSize());
+}
+
+// Three scans of a street: three cars seen in every scan (thing points with an embedding per
+// car), road and buildings around them; the network's outputs with some noise.
+struct Street {
+  volume::Volume volume;
+  model::NetworkOutput out;
+};
+
+Street street(std::uint32_t frame, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> n(0.f, 1.f);
+  std::uniform_real_distribution<float> u(-40.f, 40.f);
+  Street s;
+  auto& v = s.volume;
+  v.sequence = "04";
+  v.scan_begin = {0};
+  s.out.embedding_dim = 2;
+  for (std::uint32_t o = 0; o < 3; ++o) {
+    v.frames.push_back(frame - o);
+    std::uint32_t index = 0;
+    auto add = [&](float x, float y, float z, std::uint8_t c, float objectness, float e0, float e1) {
+      v.xyz.insert(v.xyz.end(), {x, y, z});
+      v.t.push_back(static_cast<float>(o));
+      v.z_sensor.push_back(z);
+      v.source_frame.push_back(frame - o);
+      v.source_index.push_back(index);
+      index += o == 0 ? 1 : 1 + rng() % 3;  // past scans: a sample of their points
+      s.out.semantic.push_back(c);
+      s.out.semantic_probability.push_back(0.5f + 0.5f * std::abs(std::tanh(n(rng))));
+      s.out.objectness.push_back(objectness);
+      s.out.embedding.insert(s.out.embedding.end(), {e0 + 0.05f * n(rng), e1 + 0.05f * n(rng)});
+      s.out.variance.insert(s.out.variance.end(), {0.2f, 0.2f, 1.f, 1.f, 1.f, 4.f});
+    };
+    for (int i = 0; i < 400; ++i) add(u(rng), u(rng), -1.7f, 9, 0.02f, 0.f, 0.f);            // road
+    for (int car = 0; car < 3; ++car) {
+      const float cx = -15.f + 15.f * static_cast<float>(car) + 0.4f * static_cast<float>(o);
+      for (int i = 0; i < 60; ++i) {
+        const float dx = 2.f * n(rng) / 3.f, dy = 0.8f * n(rng) / 3.f;
+        // Now and then a past scan's car point is predicted road this time, although an earlier
+        // volume gave it a track: the association's overlap counts read such points too.
+        const std::uint8_t c = o > 0 && rng() % 5 == 0 ? 9 : 1;
+        add(cx + dx, 6.f + dy, -1.f + 0.3f * n(rng), c, std::max(0.f, 0.95f - 0.1f * std::hypot(dx, dy)),
+            static_cast<float>(car), -static_cast<float>(car));
+      }
+    }
+    for (int i = 0; i < 200; ++i) add(u(rng), 20.f + 0.2f * n(rng), 3.f * std::abs(n(rng)), 13, 0.05f, 0.f, 0.f);
+    v.scan_begin.push_back(v.t.size());
+  }
+  v.current_scan_size = v.scan_begin[1] + 30;  // 30 invalid current points
+  return s;
+}
+
+// What makes the lean message safe: the tracker labels the current scan from it exactly as from
+// the whole volume (the runner's path), over consecutive volumes so that association runs too.
+TEST(StageMessagesTest, TheTrackerLabelsTheLeanMessageAsTheWholeVolume) {
+  const LabelConfig labels = LabelConfig::loadDefault();
+  pipeline::TrackStage whole({}, {}, labels);
+  pipeline::TrackStage lean({}, {}, labels);
+  std::size_t instances = 0;
+  for (std::uint32_t frame = 7; frame < 10; ++frame) {
+    const Street s = street(frame, frame);
+    transport::Header h = header();
+    h.frame = frame;
+    const auto msg = toOutputMessage(s.volume, s.out, h);
+    ASSERT_LT(msg.xyz.size(), s.volume.xyz.size());
+    const auto a = whole.process(s.volume, s.out);
+    const auto b = lean.process(toVolume(msg), toNetworkOutput(msg));
+    EXPECT_EQ(a.scan.labels, b.scan.labels) << frame;
+    EXPECT_EQ(a.scan.objectness, b.scan.objectness) << frame;
+    EXPECT_EQ(a.scan.confidence, b.scan.confidence) << frame;
+    EXPECT_EQ(a.scan.invalid_points, b.scan.invalid_points) << frame;
+    EXPECT_EQ(a.feedback.learning_class, b.feedback.learning_class) << frame;
+    for (auto l : a.scan.labels) instances += instanceOf(l) != 0;
+  }
+  EXPECT_GT(instances, 0u);  // the cars were found, so the comparison covers instances
+}
+
+TEST(StageMessagesTest, RejectsNetworkOutputsThatBreakTheLeanLayout) {
+  const Street s = street(7, 1);
+  const auto good = toOutputMessage(s.volume, s.out, header());
+  auto expectField = [](transport::NetworkOutput m, const std::string& field) {
+    try {
+      toVolume(m);
+      ADD_FAILURE() << "accepted; expected an error naming " << field;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kMismatch);
+      EXPECT_EQ(e.where(), field) << e.what();
+    }
+  };
+  auto m = good;
+  m.xyz.pop_back();  // not 3 values per thing point
+  expectField(m, "NetworkOutput.xyz");
+  m = good;
+  *std::find(m.semantic_class.begin(), m.semantic_class.end(), 1) = 9;  // one thing fewer than positions
+  expectField(m, "NetworkOutput.xyz");
+  m = good;
+  m.scan_points.back() += 1;  // more points than the message has
+  expectField(m, "NetworkOutput.scan_points");
+  m = good;
+  m.scan_points.pop_back();  // a count per scan
+  expectField(m, "NetworkOutput.scan_points");
+  m = good;
+  m.scan_frames[0] = 3;  // not the header's frame
+  expectField(m, "NetworkOutput.scan_frames");
+  m = good;
+  m.scan_frames.assign(9, 7);  // more scans than a volume has
+  m.scan_points.assign(9, 0);
+  m.scan_points[0] = static_cast<std::uint32_t>(m.source_index.size());
+  expectField(m, "NetworkOutput.scan_frames");
 }
 
 TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
@@ -158,7 +279,11 @@ TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
   msg.feature_dim = 2;
   EXPECT_THROW(toVolume(msg), Error);
   msg = toVolumeMessage(randomVolume(5), header());
-  msg.num_scans = 2;  // points at offset 2 beyond the window
+  msg.num_scans = 2;  // disagrees with the three frames of scan_frames
+  EXPECT_THROW(toVolume(msg), Error);
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.num_scans = 2;
+  msg.scan_frames.pop_back();  // points at offset 2 beyond the window
   EXPECT_THROW(toVolume(msg), Error);
 }
 
@@ -223,7 +348,7 @@ TEST(StageMessagesTest, ASkippedScanStaysMarkedAndKeepsItsSizeDownTheChain) {
   EXPECT_EQ(v.current_scan_size, 7u);
   const auto o = skippedOutputMessage(v);
   EXPECT_TRUE(o.skipped);
-  EXPECT_TRUE(o.xyzt.empty());
+  EXPECT_TRUE(o.source_index.empty());
   EXPECT_EQ(o.header.frame, 5u);
   EXPECT_EQ(o.current_scan_size, 7u);
   const auto l = skippedLabelledMessage(o);

@@ -33,18 +33,6 @@ std::size_t thingCount(const std::vector<std::uint8_t>& semantic) {
   return static_cast<std::size_t>(std::count_if(semantic.begin(), semantic.end(), isThingClass));
 }
 
-// The embedding and variance rows of the thing points only, in point order: the clustering reads
-// no other (it clusters predicted things), and they are most of NetworkOutput's bytes.
-std::vector<float> thingRows(const std::vector<float>& dense, const std::vector<std::uint8_t>& semantic,
-                             std::size_t dim) {
-  std::vector<float> rows;
-  rows.reserve(thingCount(semantic) * dim);
-  for (std::size_t i = 0; i < semantic.size(); ++i) {
-    if (isThingClass(semantic[i])) rows.insert(rows.end(), dense.begin() + i * dim, dense.begin() + (i + 1) * dim);
-  }
-  return rows;
-}
-
 // Back to one row per point; the other points' rows are 0 (never read).
 std::vector<float> denseRows(const std::vector<float>& rows, const std::vector<std::uint8_t>& semantic,
                              std::size_t dim) {
@@ -58,18 +46,32 @@ std::vector<float> denseRows(const std::vector<float>& rows, const std::vector<s
   return dense;
 }
 
-void rebuildWindow(volume::Volume& v, FrameIndex current, std::uint32_t num_scans) {
+// frames and scan_begin of a volume whose points are in window order (by offset t), from the
+// message's frame of each scan. `field` names the message for errors.
+void rebuildWindow(volume::Volume& v, const std::vector<std::uint32_t>& scan_frames, FrameIndex current,
+                   const std::string& field) {
   // The count sizes the arrays below: a message must not make them gigabytes.
-  if (num_scans > static_cast<std::uint32_t>(volume::kMaxTau))
-    throw Error(ErrorCode::kMismatch, "Volume4D.num_scans",
-                std::to_string(num_scans) + " scans, a volume has at most " + std::to_string(volume::kMaxTau));
-  const std::size_t scans = std::max<std::size_t>(num_scans, 1);
-  v.frames.clear();
+  if (scan_frames.size() > static_cast<std::size_t>(volume::kMaxTau))
+    throw Error(ErrorCode::kMismatch, field + ".scan_frames",
+                std::to_string(scan_frames.size()) + " scans, a volume has at most " + std::to_string(volume::kMaxTau));
+  if (!scan_frames.empty() && scan_frames[0] != current)
+    throw Error(ErrorCode::kMismatch, field + ".scan_frames",
+                "offset 0 is frame " + std::to_string(scan_frames[0]) + ", the header's frame is " + std::to_string(current));
+  const std::size_t scans = std::max<std::size_t>(scan_frames.size(), 1);
+  v.frames.assign(scan_frames.begin(), scan_frames.end());
+  if (v.frames.empty()) v.frames.push_back(current);
   v.scan_begin.assign(scans + 1, 0);
   std::vector<std::size_t> counts(scans, 0);
-  for (float t : v.t) ++counts[scanOffset(t, scans, "Volume4D.xyzt")];
+  std::size_t previous = 0;
+  for (float t : v.t) {
+    const std::size_t o = scanOffset(t, scans, (field + ".xyzt").c_str());
+    if (o < previous) throw Error(ErrorCode::kMismatch, field + ".xyzt", "points are not in window order (by offset t)");
+    previous = o;
+    ++counts[o];
+  }
+  v.source_frame.resize(v.t.size());
+  for (std::size_t i = 0; i < v.t.size(); ++i) v.source_frame[i] = v.frames[static_cast<std::size_t>(v.t[i])];
   for (std::size_t o = 0; o < scans; ++o) {
-    v.frames.push_back(current >= o ? current - static_cast<FrameIndex>(o) : 0);
     v.scan_begin[o + 1] = v.scan_begin[o] + counts[o];
     if (o > 0 && counts[o] == 0) v.skipped_offsets.push_back(static_cast<int>(o));
   }
@@ -129,8 +131,8 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
   transport::Volume4D m;
   m.header = std::move(header);
   m.num_scans = static_cast<std::uint32_t>(volume.frames.size());
+  m.scan_frames.assign(volume.frames.begin(), volume.frames.end());
   m.xyzt = joinXyzt(volume);
-  m.source_frame.assign(volume.source_frame.begin(), volume.source_frame.end());
   m.source_index = volume.source_index;
   m.feature_dim = 1;
   m.features = volume.z_sensor;
@@ -141,57 +143,86 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
 volume::Volume toVolume(const transport::Volume4D& msg) {
   const std::size_t n = msg.xyzt.size() / 4;
   expectSize(msg.xyzt.size(), n * 4, "Volume4D.xyzt");
-  expectSize(msg.source_frame.size(), n, "Volume4D.source_frame");
   expectSize(msg.source_index.size(), n, "Volume4D.source_index");
+  if (!msg.scan_frames.empty() || msg.num_scans != 0) expectSize(msg.scan_frames.size(), msg.num_scans, "Volume4D.scan_frames");
   if (msg.feature_dim != 1) throw Error(ErrorCode::kMismatch, "Volume4D.feature_dim", "expected 1 (z_sensor)");
   expectSize(msg.features.size(), n, "Volume4D.features");
   volume::Volume v;
   v.sequence = msg.header.sequence;
   splitXyzt(msg.xyzt, v);
   v.z_sensor = msg.features;
-  v.source_frame.assign(msg.source_frame.begin(), msg.source_frame.end());
   v.source_index = msg.source_index;
-  rebuildWindow(v, msg.header.frame, msg.num_scans);
+  rebuildWindow(v, msg.scan_frames, msg.header.frame, "Volume4D");
   v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "Volume4D.current_scan_size");
   return v;
 }
+
+namespace {
+
+template <typename T>
+void appendRow(std::vector<T>& to, const std::vector<T>& from, std::size_t i, std::size_t dim) {
+  to.insert(to.end(), from.begin() + static_cast<std::ptrdiff_t>(i * dim),
+            from.begin() + static_cast<std::ptrdiff_t>((i + 1) * dim));
+}
+
+}  // namespace
 
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
                                          transport::Header header) {
   const std::size_t n = volume.size();
   expectSize(out.size(), n, "NetworkOutput.objectness");
+  expectSize(out.semantic.size(), n, "NetworkOutput.semantic_class");
+  const auto dim = static_cast<std::size_t>(std::max(out.embedding_dim, 0));
+  expectSize(out.embedding.size(), n * dim, "NetworkOutput.embedding");
+  if (n > 0 && out.variance.size() % n != 0)
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.variance", "not a whole number of rows per point");
+  const std::size_t variance_dim = n > 0 ? out.variance.size() / n : 0;
   transport::NetworkOutput m;
   m.header = std::move(header);
-  m.xyzt = joinXyzt(volume);
-  m.source_frame.assign(volume.source_frame.begin(), volume.source_frame.end());
+  m.scan_frames.assign(volume.frames.begin(), volume.frames.end());
+  for (std::size_t o = 0; o + 1 < volume.scan_begin.size(); ++o)
+    m.scan_points.push_back(static_cast<std::uint32_t>(volume.scan_begin[o + 1] - volume.scan_begin[o]));
   m.source_index = volume.source_index;
   m.semantic_class = out.semantic;
   m.class_probability = out.semantic_probability;
   m.objectness = out.objectness;
-  m.embedding_dim = static_cast<std::uint32_t>(out.embedding_dim);
-  expectSize(out.embedding.size(), n * m.embedding_dim, "NetworkOutput.embedding");
-  if (n > 0 && out.variance.size() % n != 0)
-    throw Error(ErrorCode::kMismatch, "NetworkOutput.variance", "not a whole number of rows per point");
-  m.embedding = thingRows(out.embedding, out.semantic, m.embedding_dim);
-  m.variance_dim = n > 0 ? static_cast<std::uint32_t>(out.variance.size() / n) : 0;
-  m.variance = thingRows(out.variance, out.semantic, m.variance_dim);
+  m.embedding_dim = static_cast<std::uint32_t>(dim);
+  m.variance_dim = static_cast<std::uint32_t>(variance_dim);
+  const std::size_t things = thingCount(out.semantic);
+  m.xyz.reserve(things * 3);
+  m.embedding.reserve(things * dim);
+  m.variance.reserve(things * variance_dim);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!isThingClass(out.semantic[i])) continue;
+    appendRow(m.xyz, volume.xyz, i, 3);
+    appendRow(m.embedding, out.embedding, i, dim);
+    appendRow(m.variance, out.variance, i, variance_dim);
+  }
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
 }
 
 volume::Volume toVolume(const transport::NetworkOutput& msg) {
-  const std::size_t n = msg.xyzt.size() / 4;
-  expectSize(msg.source_frame.size(), n, "NetworkOutput.source_frame");
-  expectSize(msg.source_index.size(), n, "NetworkOutput.source_index");
+  const std::size_t n = msg.source_index.size();
+  expectSize(msg.semantic_class.size(), n, "NetworkOutput.semantic_class");
+  expectSize(msg.xyz.size(), thingCount(msg.semantic_class) * 3, "NetworkOutput.xyz");
+  expectSize(msg.scan_points.size(), msg.scan_frames.size(), "NetworkOutput.scan_points");
+  std::size_t total = 0;  // summed in 64 bits: the counts are any 32-bit values
+  for (std::uint32_t c : msg.scan_points) total += c;
+  if (!msg.scan_points.empty() || n > 0) expectSize(total, n, "NetworkOutput.scan_points");
   volume::Volume v;
   v.sequence = msg.header.sequence;
-  splitXyzt(msg.xyzt, v);
-  v.source_frame.assign(msg.source_frame.begin(), msg.source_frame.end());
+  v.xyz.assign(n * 3, 0.0f);  // the other points are never clustered
+  v.t.reserve(n);
+  for (std::size_t o = 0; o < msg.scan_points.size(); ++o) v.t.insert(v.t.end(), msg.scan_points[o], static_cast<float>(o));
+  std::size_t row = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!isThingClass(msg.semantic_class[i])) continue;
+    std::copy_n(msg.xyz.begin() + static_cast<std::ptrdiff_t>(row * 3), 3, v.xyz.begin() + static_cast<std::ptrdiff_t>(i * 3));
+    ++row;
+  }
   v.source_index = msg.source_index;
-  std::uint32_t scans = 1;
-  for (float t : v.t)
-    scans = std::max(scans, static_cast<std::uint32_t>(scanOffset(t, volume::kMaxTau, "NetworkOutput.xyzt")) + 1);
-  rebuildWindow(v, msg.header.frame, scans);
+  rebuildWindow(v, msg.scan_frames, msg.header.frame, "NetworkOutput");
   v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "NetworkOutput.current_scan_size");
   return v;
 }
@@ -254,11 +285,11 @@ static std::size_t bytes(const std::vector<T>& v) {
 }
 
 std::size_t payloadBytes(const transport::Volume4D& m) {
-  return bytes(m.xyzt) + bytes(m.source_frame) + bytes(m.source_index) + bytes(m.features);
+  return bytes(m.scan_frames) + bytes(m.xyzt) + bytes(m.source_index) + bytes(m.features);
 }
 
 std::size_t payloadBytes(const transport::NetworkOutput& m) {
-  return bytes(m.xyzt) + bytes(m.source_frame) + bytes(m.source_index) + bytes(m.semantic_class) +
+  return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.xyz) + bytes(m.source_index) + bytes(m.semantic_class) +
          bytes(m.class_probability) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance);
 }
 

@@ -13,7 +13,7 @@
 namespace pls4d::transport {
 
 // Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
-inline constexpr std::uint32_t kSchemaVersion = 3;
+inline constexpr std::uint32_t kSchemaVersion = 4;
 
 // One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
 struct StageStamp {
@@ -67,28 +67,30 @@ struct GroundTruthLabels {
 struct Volume4D {
   Header header;
   std::uint32_t num_scans = 0;
+  std::vector<std::uint32_t> scan_frames;   // frame of each scan of the window, by offset t
   std::vector<float> xyzt;                  // 4 per point
-  std::vector<std::uint32_t> source_frame;  // 1 per point
   std::vector<std::uint32_t> source_index;  // 1 per point
   std::uint32_t feature_dim = 0;
   std::vector<float> features;  // feature_dim per point
   std::uint32_t current_scan_size = 0;  // raw points of the current scan, invalid ones included
   bool skipped = false;  // the sampler skipped the scan (the chain was behind): no points, no window
   bool operator==(const Volume4D& o) const {
-    return header == o.header && num_scans == o.num_scans && xyzt == o.xyzt && source_frame == o.source_frame &&
+    return header == o.header && num_scans == o.num_scans && scan_frames == o.scan_frames && xyzt == o.xyzt &&
            source_index == o.source_index && feature_dim == o.feature_dim && features == o.features &&
            current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };
 
+// Positions and embedding rows for the thing points only (idl/pls4d.idl).
 struct NetworkOutput {
   Header header;
-  std::vector<float> xyzt;
-  std::vector<std::uint32_t> source_frame;
-  std::vector<std::uint32_t> source_index;
+  std::vector<std::uint32_t> scan_frames;  // as Volume4D
+  std::vector<std::uint32_t> scan_points;  // points of each scan, by offset
+  std::vector<std::uint32_t> source_index;  // 1 per point
   std::vector<std::uint8_t> semantic_class;
   std::vector<float> class_probability;
   std::vector<float> objectness;
+  std::vector<float> xyz;  // 3 per thing point
   std::uint32_t embedding_dim = 0;
   std::vector<float> embedding;
   std::uint32_t variance_dim = 0;
@@ -96,7 +98,7 @@ struct NetworkOutput {
   std::uint32_t current_scan_size = 0;
   bool skipped = false;  // as Volume4D: no network pass, no points
   bool operator==(const NetworkOutput& o) const {
-    return header == o.header && xyzt == o.xyzt && source_frame == o.source_frame &&
+    return header == o.header && scan_frames == o.scan_frames && scan_points == o.scan_points && xyz == o.xyz &&
            source_index == o.source_index && semantic_class == o.semantic_class &&
            class_probability == o.class_probability && objectness == o.objectness &&
            embedding_dim == o.embedding_dim && embedding == o.embedding && variance_dim == o.variance_dim &&

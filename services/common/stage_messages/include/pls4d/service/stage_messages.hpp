@@ -21,17 +21,21 @@ namespace pls4d::service {
 // (translation minus origin, in double), the stamp is the header's sensor stamp.
 alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg);
 
-// Volume <-> Volume4D. The message carries xyz + t, the sources and z_sensor as the single
-// feature; frames/scan_begin are rebuilt from t (the window is consecutive frames, VolumeStage
-// clears it otherwise). Labels are not carried (the oracle reads pls4d/ground_truth).
+// Volume <-> Volume4D. The message carries xyz + t, the window's frames, each point's index in
+// its scan and z_sensor as the single feature; scan_begin and source_frame are rebuilt from t.
+// Labels are not carried (the oracle reads pls4d/ground_truth).
 transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Header header);
 // Throws pls4d::Error (kMismatch) naming the field when array sizes disagree.
 volume::Volume toVolume(const transport::Volume4D& msg);
 
-// Network outputs with the volume's geometry, so the tracker needs only this one message.
+// Network outputs with the geometry the tracker reads, so that it needs only this one message:
+// the current scan's points and the past scans' predicted things; positions and embedding rows
+// for the things only (TrackStage clusters nothing else). Its predictions are the same as from
+// the whole volume.
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
                                          transport::Header header);
-// The volume (without z_sensor and labels) and the outputs back. Throws pls4d::Error (kMismatch).
+// Those points as a volume (positions of the current scan's other points 0, no z_sensor and
+// labels) and their outputs. Throws pls4d::Error (kMismatch) naming the field.
 volume::Volume toVolume(const transport::NetworkOutput& msg);
 model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
 
