@@ -88,7 +88,12 @@ TEST_F(InstallTest, TheExampleBuildsOutOfTreeAndCountsWhatWasPublished) {
       std::string("\"") + PLS4D_CMAKE_COMMAND + "\" -S " + PLS4D_SOURCE_DIR + "/libs/client/examples/pls4d_listen -B " +
       build.string() + " -G Ninja -DCMAKE_MAKE_PROGRAM=" + PLS4D_MAKE_PROGRAM + " -DCMAKE_CXX_COMPILER=" +
       PLS4D_CXX_COMPILER + " -DCMAKE_C_COMPILER=" + PLS4D_C_COMPILER +
-      " -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_PREFIX_PATH=" + prefix().string();
+      " -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_PREFIX_PATH=" + prefix().string()
+#if defined(__SANITIZE_ADDRESS__)
+      // An instrumented client library (scripts/test --sanitize) needs an instrumented program.
+      + " -DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
+#endif
+      ;
   ASSERT_EQ(sh(configure, tmp_.path() / "configure.log"), 0) << readFile(tmp_.path() / "configure.log");
   ASSERT_EQ(sh(std::string("\"") + PLS4D_CMAKE_COMMAND + "\" --build " + build.string(), tmp_.path() / "build.log"), 0)
       << readFile(tmp_.path() / "build.log");

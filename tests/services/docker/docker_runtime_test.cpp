@@ -13,6 +13,10 @@ namespace {
 TEST(DockerRuntimeTest, RuntimePackagesProvideEveryLibraryOfTheBinaries) {
   if (std::system("command -v dpkg-query > /dev/null 2>&1 && command -v apt-get > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "not a Debian system: runtime packages not checked";
+#if defined(__SANITIZE_ADDRESS__)
+  // The image ships the product build; this one also loads libasan and libubsan.
+  GTEST_SKIP() << "a sanitizer build: its binaries are not what the runtime image carries";
+#endif
   std::string command = std::string(PLS4D_SOURCE_DIR) + "/docker/check-runtime-packages";
   for (const char* s : {"pls4d", "scan_ingest", "ego_align", "volume_sampler", "inference", "tracker", "metrics_sink",
                         "public_output"})

@@ -108,12 +108,22 @@ TEST(FootprintTest, BinariesThatDoNotRunTheNetworkNeverLoadTorch) {
 // leave room for a loaded CI machine, and the 0.8 s and 160 MB of a LibTorch start are far
 // above them. The peak RSS a spawned child reports includes this test process's own pages
 // (they are the child's until exec), so it is an upper bound.
+#if defined(__SANITIZE_ADDRESS__)
+// scripts/test --sanitize: ASan's allocator and shadow pages make a torch-free --help about
+// 100 MB and 0.25 s, a LibTorch one 500 MB and 3.3 s; the bounds stay between the two.
+constexpr long kHelpRssKb = 200 * 1024;
+constexpr double kHelpWallMs = 1500.0;
+#else
+constexpr long kHelpRssKb = 30 * 1024;
+constexpr double kHelpWallMs = 300.0;
+#endif
+
 TEST(FootprintTest, HelpIsQuickAndSmallWithoutTorch) {
   for (const auto& [folder, name] : kTorchFree) {
     const auto f = runProcess({serviceBinary(folder, name).string(), "--help"});
     EXPECT_EQ(f.exit_code, 0) << name << ":\n" << f.output;
-    EXPECT_LT(f.max_rss_kb, 30 * 1024) << name;
-    EXPECT_LT(f.wall_ms, 300.0) << name;
+    EXPECT_LT(f.max_rss_kb, kHelpRssKb) << name;
+    EXPECT_LT(f.wall_ms, kHelpWallMs) << name;
     std::printf("%-15s --help: %6.1f ms, peak RSS %5.1f MB\n", name.c_str(), f.wall_ms, f.max_rss_kb / 1024.0);
   }
 }
