@@ -7,11 +7,11 @@ add_library(pls4d_model_io INTERFACE)
 add_library(pls4d::model_io ALIAS pls4d_model_io)
 target_include_directories(pls4d_model_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 
-# Architecture and training configuration files (YAML).
+# Architecture and training configuration files (YAML), and the training log read back.
 pls4d_add_library(model_config
-  SOURCES src/architecture.cpp src/train_config.cpp
+  SOURCES src/architecture.cpp src/train_config.cpp src/training_log.cpp
   DEPS pls4d::core
-  PRIVATE_DEPS pls4d::model_io yaml-cpp)
+  PRIVATE_DEPS pls4d::model_io yaml-cpp nlohmann_json::nlohmann_json)
 
 # Kernel points and the point pyramid (subsampling, neighbourhoods, pools) of every layer.
 pls4d_add_library(model_geometry

@@ -8,5 +8,6 @@ pls4d_add_library(render
     src/bev.cpp
     src/frame_picture.cpp
     src/bar_chart.cpp
+    src/line_chart.cpp
   DEPS pls4d::core
   PRIVATE_DEPS pls4d::interop PNG::PNG)

@@ -5,8 +5,10 @@
 add_library(pls4d_cli_common STATIC run_commands.cpp sequence_list.cpp)
 target_link_libraries(pls4d_cli_common PUBLIC pls4d::core CLI11::CLI11 spdlog::spdlog PRIVATE pls4d_warnings)
 
-add_executable(pls4d main.cpp synth_command.cpp eval_command.cpp render_command.cpp status_command.cpp)
+add_executable(pls4d main.cpp synth_command.cpp eval_command.cpp render_command.cpp plot_training_command.cpp
+  status_command.cpp)
 target_link_libraries(pls4d PRIVATE pls4d_cli_common pls4d::synth pls4d::metrics pls4d::kitti pls4d::render
+  pls4d::model_config
   pls4d::service_common nlohmann_json::nlohmann_json pls4d_warnings)
 
 add_executable(pls4d-network network_main.cpp train_command.cpp run_command.cpp public_output_sink.cpp)

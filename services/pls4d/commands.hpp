@@ -12,12 +12,13 @@ struct Command {
   std::function<int()> run;
 };
 
-// One declaration per subcommand, in pipeline order. synth, eval, render and status are in `pls4d`;
+// One declaration per subcommand, in pipeline order. synth, eval, render, plot-training and status are in `pls4d`;
 // train and run need the network and are in `pls4d-network`, which `pls4d train|run` becomes;
 // export needs PCL's I/O and is in `pls4d-pcl`, which `pls4d export` becomes.
 Command addSynthCommand(CLI::App& parent);
 Command addEvalCommand(CLI::App& parent);
 Command addRenderCommand(CLI::App& parent);
+Command addPlotTrainingCommand(CLI::App& parent);
 Command addTrainCommand(CLI::App& parent);
 Command addRunCommand(CLI::App& parent);
 Command addExportCommand(CLI::App& parent);

@@ -1,5 +1,5 @@
-// pls4d: one command, one subcommand per job. synth, eval, render and status run in this process,
-// which links neither LibTorch nor PCL's I/O (a few ms and MB to start); train and run need the
+// pls4d: one command, one subcommand per job. synth, eval, render, plot-training and status run in
+// this process, which links neither LibTorch nor PCL's I/O (a few ms and MB to start); train and run need the
 // network and export needs PCL, so for them this process becomes pls4d-network or pls4d-pcl,
 // beside it in the same folder (execv, same arguments).
 #include <unistd.h>
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
       pls4d::cli::addSynthCommand(app),
       pls4d::cli::addEvalCommand(app),
       pls4d::cli::addRenderCommand(app),
+      pls4d::cli::addPlotTrainingCommand(app),
       pls4d::cli::addStatusCommand(app),
   };
   // Listed for --help; `pls4d train|run|export ...` never reaches the parser (see above).

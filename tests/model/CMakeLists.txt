@@ -8,7 +8,8 @@ pls4d_add_test(kpconv_pyramid_test LABEL unit SOURCES kpconv_pyramid_test.cpp kp
 pls4d_add_test(cell_grid_test LABEL unit SOURCES cell_grid_test.cpp LIBS pls4d::model_geometry)
 target_include_directories(cell_grid_test PRIVATE ${PROJECT_SOURCE_DIR}/libs/model/src)
 pls4d_add_test(blas_kernels_test LABEL unit SOURCES blas_kernels_test.cpp LIBS pls4d::model)
-pls4d_add_test(network_config_test LABEL unit SOURCES network_config_test.cpp LIBS pls4d::model_config)
+pls4d_add_test(network_config_test LABEL unit SOURCES network_config_test.cpp training_log_test.cpp
+  LIBS pls4d::model_config pls4d::testing)
 pls4d_add_test(network_model_test LABEL unit SOURCES network_model_test.cpp LIBS pls4d::model)
 target_precompile_headers(network_model_test REUSE_FROM kpconv_op_test)
 pls4d_add_test(network_overfit_test LABEL unit SOURCES network_overfit_test.cpp LIBS pls4d::model)

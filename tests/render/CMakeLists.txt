@@ -1,5 +1,5 @@
 pls4d_add_test(render_test LABEL unit
-  SOURCES image_test.cpp font_test.cpp bev_test.cpp frame_picture_test.cpp bar_chart_test.cpp
+  SOURCES image_test.cpp font_test.cpp bev_test.cpp frame_picture_test.cpp bar_chart_test.cpp line_chart_test.cpp
   LIBS pls4d::render pls4d::interop)
 
 # PNGs decoded by pngjs (tests/node, installed by scripts/setup with npm ci), not by libpng.
@@ -16,7 +16,7 @@ pls4d_add_test(render_png_test LABEL unit
   SOURCES png_test.cpp
   LIBS pls4d_png_check pls4d::render pls4d::interop)
 
-# Runs the built CLI (render, eval --plot); the binary's path comes from CMake.
+# Runs the built CLI (render, eval --plot, plot-training); the binary's path comes from CMake.
 pls4d_add_test(render_cli_test LABEL integration
   SOURCES render_cli_test.cpp
   LIBS pls4d_png_check pls4d::render pls4d::kitti)

@@ -1,5 +1,5 @@
 // Runs the built `pls4d render` and `pls4d eval --plot` on a small synthetic sequence (pls4d
-// synth): the PNG files, decoded by pngjs, are the pictures the library draws; one test per kind
+// synth), and `pls4d plot-training` on a training log: the PNG files, decoded by pngjs, are the pictures the library draws; one test per kind
 // of bad input (exit 2, message naming file or option).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,6 +16,7 @@
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/render/bar_chart.hpp"
 #include "pls4d/render/frame_picture.hpp"
+#include "pls4d/render/line_chart.hpp"
 #include "pls4d/testing/test_paths.hpp"
 #include "png_check.hpp"
 
@@ -268,6 +269,49 @@ TEST_F(RenderCliTest, EvalPlotIntoAFileIsRefused) {
                          "--sequences", "00", "--plot", file.string()});
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr(file.string()));
+}
+
+// pls4d plot-training on a training log: the two pictures are the library's line charts of its
+// curves, as pngjs decodes them.
+TEST_F(RenderCliTest, PlotTrainingDrawsTheLossesAndTheValidationScores) {
+  PLS4D_REQUIRE_PNGJS();
+  const fs::path dir = out("train");
+  fs::create_directories(dir);
+  std::ofstream(dir / "train_log.jsonl") << "{\"iteration\": 10, \"loss\": 4.0, \"ce\": 3.0, \"it_per_s\": 2.0}\n"
+                                          << "{\"iteration\": 20, \"loss\": 2.0, \"ce\": 1.5, \"it_per_s\": 2.0}\n"
+                                          << "{\"iteration\": 20, \"val_s_cls\": 0.1, \"val_lstq\": 0.05}\n"
+                                          << "{\"iteration\": 30, \"loss\": 1.0, \"ce\": 0.5, \"it_per_s\": 2.0}\n"
+                                          << "{\"iteration\": 40, \"val_s_cls\": 0.3, \"val_lstq\": 0.2}\n";
+  const auto r = runCli({"plot-training", dir.string(), "--out", out("plots").string()});
+  ASSERT_EQ(r.rc, 0) << r.out;
+  LineChartOptions o;
+  o.x_label = "iteration";
+  o.title = "training losses (log scale)";
+  o.log_y = true;
+  const auto losses = renderLineChart({{"ce", {10, 20, 30}, {3.0, 1.5, 0.5}}, {"loss", {10, 20, 30}, {4.0, 2.0, 1.0}}}, o);
+  o.title = "validation scores";
+  o.log_y = false;
+  const auto scores = renderLineChart({{"val_lstq", {20, 40}, {0.05, 0.2}}, {"val_s_cls", {20, 40}, {0.1, 0.3}}}, o);
+  for (const auto& [file, chart] : {std::pair{"losses.png", &losses}, std::pair{"validation.png", &scores}}) {
+    const auto d = testing::decodeWithPngjs(out("plots") / file);
+    ASSERT_TRUE(d) << file;
+    EXPECT_EQ(d->width, chart->image.width()) << file;
+    EXPECT_EQ(d->height, chart->image.height()) << file;
+    EXPECT_EQ(d->fnv1a, testing::fnv1a(chart->image)) << file;
+  }
+}
+
+TEST_F(RenderCliTest, PlotTrainingNamesABadLogLineAndAMissingLog) {
+  const fs::path dir = out("train");
+  fs::create_directories(dir);
+  std::ofstream(dir / "train_log.jsonl") << "{\"iteration\": 10, \"loss\": 4.0}\n{\"loss\": 2.0}\n";
+  auto r = runCli({"plot-training", (dir / "train_log.jsonl").string()});
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr((dir / "train_log.jsonl").string() + ":2"));
+  EXPECT_FALSE(fs::exists(dir / "losses.png"));
+  r = runCli({"plot-training", (dir / "absent.jsonl").string()});
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("absent.jsonl"));
 }
 
 }  // namespace
