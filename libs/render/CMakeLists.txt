@@ -7,6 +7,7 @@ pls4d_add_library(render
     src/font.cpp
     src/bev.cpp
     src/frame_picture.cpp
+    src/chart_frame.cpp
     src/bar_chart.cpp
     src/line_chart.cpp
   DEPS pls4d::core

@@ -4,15 +4,16 @@
 #include <cmath>
 #include <string>
 
+#include "chart_frame.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/render/font.hpp"
 
 namespace pls4d::render {
 namespace {
 
-constexpr Rgb kBackground{255, 255, 255};
-constexpr Rgb kInk{30, 30, 30};
-constexpr Rgb kGrid{225, 225, 225};
+constexpr Rgb kBackground = detail::kChartBackground;
+constexpr Rgb kInk = detail::kChartInk;
+constexpr Rgb kGrid = detail::kChartGrid;
 // Colour-blind-safe (Okabe-Ito), dark enough on white.
 constexpr Rgb kPalette[] = {{0, 114, 178}, {230, 159, 0}, {0, 158, 115}, {204, 121, 167}, {213, 94, 0}, {86, 180, 233}};
 
@@ -50,9 +51,9 @@ BarChart renderBarChart(const std::vector<std::string>& categories, const std::v
   plot.height = options.plot_height_px;
 
   // Legend entries: swatch, name; on one line above the plot, under the title.
-  const int swatch = th;
-  int legend_w = 0;
-  for (const auto& se : series) legend_w += swatch + s + 2 + textWidth(se.name, s) + 4 * s;
+  std::vector<std::string> names;
+  for (const auto& se : series) names.push_back(se.name);
+  const int legend_w = detail::legendWidth(names, s);
   const int width = std::max(plot.x + plot.width + pad, pad + std::max(legend_w, textWidth(options.title, s)) + pad);
   const int title_h = options.title.empty() ? 0 : th + pad;
   const int legend_y = pad + title_h;
@@ -62,13 +63,7 @@ BarChart renderBarChart(const std::vector<std::string>& categories, const std::v
   chart.image = Image(width, height, kBackground);
   Image& im = chart.image;
 
-  if (!options.title.empty()) drawText(im, pad, pad, options.title, {kInk, s, std::nullopt});
-  int lx = pad;
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    im.fillRect({lx, legend_y, swatch, swatch}, seriesColor(k));
-    drawText(im, lx + swatch + s + 2, legend_y, series[k].name, {kInk, s, std::nullopt});
-    lx += swatch + s + 2 + textWidth(series[k].name, s) + 4 * s;
-  }
+  detail::drawTitleAndLegend(im, options.title, names, pad, legend_y, s);
 
   // Grid every 20%, labelled at the left.
   for (int pct = 0; pct <= 100; pct += 20) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "chart_frame.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/render/bar_chart.hpp"  // seriesColor: the same colours as the bar charts
 #include "pls4d/render/font.hpp"
@@ -14,9 +15,9 @@
 namespace pls4d::render {
 namespace {
 
-constexpr Rgb kBackground{255, 255, 255};
-constexpr Rgb kInk{30, 30, 30};
-constexpr Rgb kGrid{225, 225, 225};
+constexpr Rgb kBackground = detail::kChartBackground;
+constexpr Rgb kInk = detail::kChartInk;
+constexpr Rgb kGrid = detail::kChartGrid;
 
 // Whole numbers (iterations) in full, anything else with 3 significant digits.
 std::string axisLabel(double v, bool log) {
@@ -80,9 +81,9 @@ LineChart renderLineChart(const std::vector<LineSeries>& series, const LineChart
   plot.x = pad + std::max(textWidth(y_top, s), textWidth(y_bottom, s)) + 2 * s + 4;
   plot.width = options.plot_width_px;
   plot.height = options.plot_height_px;
-  const int swatch = th;
-  int legend_w = 0;
-  for (const auto& se : series) legend_w += swatch + s + 2 + textWidth(se.name, s) + 4 * s;
+  std::vector<std::string> names;
+  for (const auto& se : series) names.push_back(se.name);
+  const int legend_w = detail::legendWidth(names, s);
   const int title_h = options.title.empty() ? 0 : th + pad;
   const int legend_y = pad + title_h;
   plot.y = legend_y + th + pad + th / 2;
@@ -93,13 +94,7 @@ LineChart renderLineChart(const std::vector<LineSeries>& series, const LineChart
   chart.image = Image(width, height, kBackground);
   Image& im = chart.image;
 
-  if (!options.title.empty()) drawText(im, pad, pad, options.title, {kInk, s, std::nullopt});
-  int lx = pad;
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    im.fillRect({lx, legend_y, swatch, swatch}, seriesColor(k));
-    drawText(im, lx + swatch + s + 2, legend_y, series[k].name, {kInk, s, std::nullopt});
-    lx += swatch + s + 2 + textWidth(series[k].name, s) + 4 * s;
-  }
+  detail::drawTitleAndLegend(im, options.title, names, pad, legend_y, s);
   // Grid in quarters; the range's ends labelled on both axes.
   for (int q = 0; q <= 4; ++q) {
     im.fillRect({plot.x, plot.y + (plot.height - 1) * q / 4, plot.width, 1}, q == 4 ? kInk : kGrid);
