@@ -29,13 +29,12 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
 volume::Volume toVolume(const transport::Volume4D& msg);
 
 // Network outputs with the geometry the tracker reads, so that it needs only this one message:
-// the current scan's points and the past scans' predicted things; positions and embedding rows
-// for the things only (TrackStage clusters nothing else). Its predictions are the same as from
-// the whole volume.
+// every point's class, scores and source; positions and embedding rows for the predicted things
+// only (TrackStage clusters nothing else). Its predictions are the same as from the volume.
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
                                          transport::Header header);
-// Those points as a volume (positions of the current scan's other points 0, no z_sensor and
-// labels) and their outputs. Throws pls4d::Error (kMismatch) naming the field.
+// The volume back (the other points' positions 0, no z_sensor and labels) and the outputs.
+// Throws pls4d::Error (kMismatch) naming the field.
 volume::Volume toVolume(const transport::NetworkOutput& msg);
 model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
 
