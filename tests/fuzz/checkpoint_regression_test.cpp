@@ -180,6 +180,36 @@ TEST(CheckpointRegressionTest, ANoneWhereATensorIsDeclaredIsAnError) {
   }
 }
 
+// fuzz_checkpoint (UBSan): a parameter with no elements has no storage, and the loader copied
+// its 0 bytes to data_ptr(), which is null: memcpy to null is undefined even for 0 bytes. The
+// normal build does not notice; UBSan (scripts/fuzz, scripts/test --sanitize) stops on it. Such a
+// parameter is now a named shape error like any other.
+TEST(CheckpointRegressionTest, AnEmptyParameterIsANamedErrorWithoutUndefinedBehaviour) {
+  const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-empty-tensor";
+  ASSERT_TRUE(std::filesystem::exists(input)) << input;
+  EXPECT_THROW(loadCheckpoint(input.string()), Error);
+  testing::TempDir dir;
+  PanopticNet net(loadShippedArchitecture("tiny_test"));
+  c10::impl::GenericDict params(c10::StringType::get(), c10::TensorType::get());
+  bool first = true;
+  for (const auto& p : net->named_parameters()) {
+    params.insert(p.key(), first ? torch::empty({0}) : p.value().detach().clone());
+    first = false;
+  }
+  for (const auto& b : net->named_buffers()) params.insert(b.key(), c10::IValue(b.value().detach().clone()));
+  auto records = recordsOf(net);
+  records.insert(std::string("parameters"), c10::IValue(params));
+  const auto path = dir.path() / "empty.pt";
+  writeRecords(path, records);
+  try {
+    loadCheckpoint(path.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_NE(std::string(e.what()).find(net->named_parameters().begin()->key()), std::string::npos) << e.what();
+  }
+}
+
 // fuzz_checkpoint: after 600k inputs this file made LibTorch 1.13's Unpickler::run read a wild
 // address (SEGV inside libtorch_cpu). It depended on the fuzzer's heap (replayed alone it does not
 // fault), so this test guards the outcome, not the crash: the loader reads a file in a child

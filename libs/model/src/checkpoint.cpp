@@ -259,7 +259,9 @@ Stored decodeStored(const std::string& bytes, const std::string& path) {
     at::Tensor t = torch::empty(sizes, torch::dtype(type));
     if (numel * t.element_size() != n)
       throw Error(ErrorCode::kModel, path + ": parameters[" + name + "]", "a shape its bytes do not fill");
-    std::memcpy(t.data_ptr(), data, n);
+    // An empty tensor has no storage (data_ptr() is null), and memcpy to null is undefined even
+    // for 0 bytes (fuzz_checkpoint, UBSan).
+    if (n > 0) std::memcpy(t.data_ptr(), data, n);
     s.tensors.insert(name, t);
   }
   if (!d.done()) throw Error(ErrorCode::kModel, path, "the reader's answer has bytes left over");
