@@ -42,6 +42,31 @@ c10::impl::GenericDict recordsOf(PanopticNet& net) {
   return records;
 }
 
+// A checkpoint of the tiny network whose first parameter is `first` instead: loading it must be
+// Error(kModel) naming that parameter.
+void expectFirstParameterNamed(const c10::IValue& first, const std::string& file) {
+  testing::TempDir dir;
+  PanopticNet net(loadShippedArchitecture("tiny_test"));
+  c10::impl::GenericDict params(c10::StringType::get(), c10::TensorType::get());
+  bool is_first = true;
+  for (const auto& p : net->named_parameters()) {
+    params.insert(p.key(), is_first ? first : c10::IValue(p.value().detach().clone()));
+    is_first = false;
+  }
+  for (const auto& b : net->named_buffers()) params.insert(b.key(), c10::IValue(b.value().detach().clone()));
+  auto records = recordsOf(net);
+  records.insert(std::string("parameters"), c10::IValue(params));
+  const auto path = dir.path() / file;
+  writeRecords(path, records);
+  try {
+    loadCheckpoint(path.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kModel);
+    EXPECT_NE(std::string(e.what()).find(net->named_parameters().begin()->key()), std::string::npos) << e.what();
+  }
+}
+
 // fuzz_checkpoint: format 1 was a TorchScript archive, and this input (mutated from one) made
 // LibTorch 1.13's TorchScript importer dereference a wild pointer (SEGV in
 // ScriptTypeParser::parseClassConstant, under torch::jit::load). Format 2 is read with
@@ -158,26 +183,7 @@ TEST(CheckpointRegressionTest, ANoneWhereATensorIsDeclaredIsAnError) {
   const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-none-where-a-tensor-is-declared";
   ASSERT_TRUE(std::filesystem::exists(input)) << input;
   EXPECT_THROW(loadCheckpoint(input.string()), Error);
-  testing::TempDir dir;
-  PanopticNet net(loadShippedArchitecture("tiny_test"));
-  c10::impl::GenericDict params(c10::StringType::get(), c10::TensorType::get());
-  bool first = true;
-  for (const auto& p : net->named_parameters()) {
-    params.insert(p.key(), first ? c10::IValue() : c10::IValue(p.value().detach().clone()));
-    first = false;
-  }
-  for (const auto& b : net->named_buffers()) params.insert(b.key(), c10::IValue(b.value().detach().clone()));
-  auto records = recordsOf(net);
-  records.insert(std::string("parameters"), c10::IValue(params));
-  const auto path = dir.path() / "none.pt";
-  writeRecords(path, records);
-  try {
-    loadCheckpoint(path.string());
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kModel);
-    EXPECT_NE(e.where().find(net->named_parameters().begin()->key()), std::string::npos) << e.what();
-  }
+  expectFirstParameterNamed(c10::IValue(), "none.pt");
 }
 
 // fuzz_checkpoint (UBSan): a parameter with no elements has no storage, and the loader copied
@@ -188,26 +194,7 @@ TEST(CheckpointRegressionTest, AnEmptyParameterIsANamedErrorWithoutUndefinedBeha
   const std::filesystem::path input = PLS4D_FUZZ_SEED_DIR "/checkpoint/regression-empty-tensor";
   ASSERT_TRUE(std::filesystem::exists(input)) << input;
   EXPECT_THROW(loadCheckpoint(input.string()), Error);
-  testing::TempDir dir;
-  PanopticNet net(loadShippedArchitecture("tiny_test"));
-  c10::impl::GenericDict params(c10::StringType::get(), c10::TensorType::get());
-  bool first = true;
-  for (const auto& p : net->named_parameters()) {
-    params.insert(p.key(), first ? torch::empty({0}) : p.value().detach().clone());
-    first = false;
-  }
-  for (const auto& b : net->named_buffers()) params.insert(b.key(), c10::IValue(b.value().detach().clone()));
-  auto records = recordsOf(net);
-  records.insert(std::string("parameters"), c10::IValue(params));
-  const auto path = dir.path() / "empty.pt";
-  writeRecords(path, records);
-  try {
-    loadCheckpoint(path.string());
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kModel);
-    EXPECT_NE(std::string(e.what()).find(net->named_parameters().begin()->key()), std::string::npos) << e.what();
-  }
+  expectFirstParameterNamed(c10::IValue(torch::empty({0})), "empty.pt");
 }
 
 // fuzz_checkpoint: after 600k inputs this file made LibTorch 1.13's Unpickler::run read a wild
