@@ -32,6 +32,8 @@
       <ReceiveBufferSize>256KiB</ReceiveBufferSize>
     </Sizing>
     <Internal>
+      <!-- Received samples from a delivery queue, as in config/cyclonedds.xml (which says why). -->
+      <SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>
       <SocketReceiveBufferSize max="4MB"/>
       <SocketSendBufferSize max="4MB"/>
     </Internal>

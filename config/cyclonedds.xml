@@ -35,6 +35,14 @@
       <ReceiveBufferSize>256KiB</ReceiveBufferSize>
     </Sizing>
     <Internal>
+      <!-- Deliver received samples from a delivery queue, not on the thread that reads the socket
+           (Cyclone's default). A reliable sample for a full reader is retried until it fits; on
+           the socket thread that also stopped this process hearing the acknowledgements its own
+           writers wait for, so a service whose input was full while it wrote could not finish
+           the write: the closed loop stood still when scans came faster than it ran
+           (BackpressureTest.AFullReaderDoesNotStopItsProcessFromHearingAcknowledgements).
+           Writers have transport_priority 0, below this threshold, so none delivers synchronously. -->
+      <SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>
       <!-- 4 MB socket buffers for 2 MB scans, asked for with max, not min: a min above the
            kernel's cap (net.core.rmem_max / wmem_max, 208 KB on a stock kernel) makes
            participant creation fail, a max only gets less. prepareTransport() warns once with
