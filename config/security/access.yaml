@@ -3,6 +3,8 @@
 # Everything not listed is denied.
 identities:
   scan_ingest:
+    # pls4d/status: at --rate 0 the replay window paces on the trackers' progress
+    subscribe: [pls4d/status]
     publish: [pls4d/raw_scan, pls4d/ground_truth, pls4d/stage_timing, pls4d/status]
   ego_align:
     subscribe: [pls4d/raw_scan]

@@ -17,6 +17,10 @@ IngestOptions loadIngestOptions(const std::string& path) {
   o.publish_ground_truth = s.get<bool>("publish_ground_truth", defaults.publish_ground_truth);
   o.ground_truth_readers = s.get<int>("ground_truth_readers", defaults.ground_truth_readers);
   s.inRange("ground_truth_readers", o.ground_truth_readers, 0, 64);
+  o.max_in_flight = s.get<int>("max_in_flight", defaults.max_in_flight);
+  s.inRange("max_in_flight", o.max_in_flight, 0, 1000);
+  o.max_in_flight_wait_ms = s.get<int>("max_in_flight_wait_ms", defaults.max_in_flight_wait_ms);
+  s.inRange("max_in_flight_wait_ms", o.max_in_flight_wait_ms, 0, 3'600'000);
   s.rejectUnknown();
   return o;
 }

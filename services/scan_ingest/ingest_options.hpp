@@ -12,6 +12,11 @@ struct IngestOptions {
   // plus inference with the oracle backend. Lossless topics are volatile, so ground truth
   // written before a reader matched is lost (the oracle then times out).
   int ground_truth_readers = 1;
+  // At rate 0 only: frames sent ahead of the last one a tracker finished (0: no window, the
+  // lossless topics' backpressure alone), and how long a full window waits for progress
+  // before the next frame goes anyway (ReplayWindow).
+  int max_in_flight = 8;
+  int max_in_flight_wait_ms = 5000;
 };
 
 // Section `scan_ingest` of the file; Error(kIo/kConfig) naming the file and field.

@@ -1,5 +1,5 @@
 // scan_ingest: replays a SemanticKITTI-layout sequence as RawScan (and GroundTruthLabels) at a
-// fixed rate, or as fast as the lossless pipeline takes it (the writer blocks: backpressure).
+// fixed rate, or at pipeline pace: a window of frames ahead of the tracker (ReplayWindow).
 #include <chrono>
 #include <optional>
 #include <thread>
@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "ingest_options.hpp"
+#include "replay_window.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
     auto& labels = node.writer<transport::GroundTruthLabels>("ground_truth");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StatusReporter status(node, "scan_ingest");  // pls4d status; "starting" until readers match
+    // At pipeline pace, the trackers' statuses say how far the chain has got (ReplayWindow).
+    auto& statuses = node.reader<transport::ServiceStatus>("status");
     const auto wait = std::chrono::milliseconds(static_cast<long>(options.wait_for_readers_s * 1000));
     // Discovery is asynchronous: every consumer must have matched before the first frame, or
     // the frame is lost on these volatile topics (the oracle then fails on missing ground truth).
@@ -96,12 +99,34 @@ int main(int argc, char** argv) {
       while (!matched() && !shutdown.requested() && std::chrono::steady_clock::now() < until)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     };
+    scan_ingest::ReplayWindow window(options.rate_hz > 0 ? 0 : static_cast<std::size_t>(options.max_in_flight),
+                                     std::chrono::milliseconds(options.max_in_flight_wait_ms));
+    const auto trackerProgress = [&] {
+      scan_ingest::TrackerProgress p;
+      for (const auto& s : statuses.readInstances()) {
+        const auto& m = s.message;
+        if (!s.alive || m.service != "tracker" || m.header.sensor_id != common.sensor_id || m.state == "stopping")
+          continue;
+        p.alive = true;
+        if (m.header.sequence == sequence.id() && (!p.finished || m.header.frame > *p.finished))
+          p.finished = m.header.frame;
+      }
+      return p;
+    };
     auto next = std::chrono::steady_clock::now();
     for (std::size_t i = first; i < sequence.size() && !shutdown.requested(); ++i) {
       if (options.rate_hz > 0) {
         std::this_thread::sleep_until(next);
         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
             std::chrono::duration<double>(1.0 / options.rate_hz));
+      } else {
+        const std::size_t forced = window.forced();
+        while (!shutdown.requested() &&
+               !window.allows(static_cast<FrameIndex>(i), trackerProgress(), std::chrono::steady_clock::now()))
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        if (window.forced() > forced)
+          spdlog::warn("frame {}: sent with {} frames in flight: no tracker finished a frame for {} ms", i,
+                       options.max_in_flight, options.max_in_flight_wait_ms);
       }
       // A frame that cannot be read (a truncated .bin, a bad .label) is dropped, named in the
       // log; the replay goes on, and the metrics sink reports the frame as lost.

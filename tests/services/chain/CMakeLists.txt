@@ -28,11 +28,17 @@ if(PLS4D_ALL_SERVICES_BUILT)
 endif()
 # volume_sampler.max_backlog 1 with a 10 Hz replay the closed loop cannot keep up with: scans are
 # skipped, and each reaches the sink marked (report, label-0 prediction file); nothing is lost
-# (domain 49).
+# (domain 49). The same at pipeline pace (--rate 0, domain 59): paced by scan_ingest's replay
+# window, the closed loop neither stands still nor loses a frame.
 if(PLS4D_ALL_SERVICES_BUILT)
   add_test(NAME SkipWhenBehindTest.SkippedScansReachTheSinkMarkedAndNothingIsLost
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/skip_when_behind.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
             ${CMAKE_BINARY_DIR}/test-out/skip_when_behind)
   set_tests_properties(SkipWhenBehindTest.SkippedScansReachTheSinkMarkedAndNothingIsLost PROPERTIES
+    LABELS integration TIMEOUT 300)
+  add_test(NAME SkipWhenBehindTest.AReplayAtPipelinePaceNeitherStandsStillNorLosesFrames
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/skip_when_behind.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+            ${CMAKE_BINARY_DIR}/test-out/skip_when_behind_flood 0)
+  set_tests_properties(SkipWhenBehindTest.AReplayAtPipelinePaceNeitherStandsStillNorLosesFrames PROPERTIES
     LABELS integration TIMEOUT 300)
 endif()

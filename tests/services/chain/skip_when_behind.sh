@@ -5,14 +5,18 @@
 # 100 ms between scans, so the chain falls behind (about 20 of the 30 scans skipped): the sampler
 # skips scans, and every skipped scan still reaches the sink marked (listed in its report, a
 # prediction file of label 0), nothing is lost, and every scan the chain processed has real
-# labels. What is tested is the sampler's policy, not the transport under a flood: public_output
-# (a seventh reader a loaded machine can starve) is off, a reliable write may wait 60 s instead
-# of 10 before it gives up, and the scans come at 10 Hz, not as fast as scan_ingest can send
-# them: at --rate 0 the closed loop stood still in 2 to 4 of 5 runs here (inference had taken 12
-# of 29 volumes, the tracker 9 of its 12 outputs, and nothing moved until a write timed out).
-# Usage: skip_when_behind.sh SOURCE_DIR BUILD_DIR OUT_DIR
+# labels. public_output (a seventh reader a loaded machine can starve) is off and a reliable
+# write may wait 60 s instead of 10 before it gives up.
+# With RATE 0 the scans come as fast as scan_ingest's replay window lets them (8 frames ahead of
+# the tracker): the same must hold, and the window, not a full reader, must have paced the
+# replay. Without the window the closed loop stood still in 3 of 11 such runs here (a service
+# blocked in a write whose acknowledgement its own socket thread could not read while it retried
+# a sample into a full reader), and lost the last frames in 5 of 10 with Cyclone delivering from
+# a queue instead.
+# Usage: skip_when_behind.sh SOURCE_DIR BUILD_DIR OUT_DIR [RATE]
 set -euo pipefail
-src="$1" build="$2" out="$3"
+src="$1" build="$2" out="$3" rate="${4:-10}"
+domain=49; [ "$rate" = 0 ] && domain=59  # ctest may run both rates at once
 rm -rf "$out"; mkdir -p "$out"
 config="$out/config"
 cp -r "$src/config" "$config"
@@ -24,9 +28,13 @@ grep -q "max_blocking_time_ms: 60000$" "$config/qos.yaml" || { echo "could not s
 frames=30
 "$build/services/pls4d/pls4d" synth --config "$config/synth.yaml" --out "$out/data" --sequences 1 --frames $frames \
   --seed 3 > "$out/synth.log" 2>&1
-"$src/scripts/launch" --dataset "$out/data" --sequence 00 --backend oracle --rate 10 --config-dir "$config" \
-  --build "$build" --out "$out/run" --domain 49 > "$out/launch.log" 2>&1 \
+"$src/scripts/launch" --dataset "$out/data" --sequence 00 --backend oracle --rate "$rate" --config-dir "$config" \
+  --build "$build" --out "$out/run" --domain "$domain" > "$out/launch.log" 2>&1 \
   || { echo "launch failed, see $out/launch.log" >&2; tail -20 "$out/launch.log" >&2; exit 1; }
+if [ "$rate" = 0 ] && grep -q "frames in flight" "$out/run/logs/scan_ingest.log"; then
+  echo "the replay window was forced open (no tracker progress):" >&2; grep "frames in flight" "$out/run/logs/scan_ingest.log" >&2
+  exit 1
+fi
 python3 - "$out/run" "$frames" <<'PY'
 import json, os, struct, sys
 run, frames = sys.argv[1], int(sys.argv[2])

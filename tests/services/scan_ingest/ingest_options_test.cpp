@@ -34,6 +34,18 @@ TEST(IngestOptionsTest, RejectsNegativeRate) {
   EXPECT_NE(errorOf("scan_ingest: {rate_hz: -1}\n").find("scan_ingest.rate_hz"), std::string::npos);
 }
 
+TEST(IngestOptionsTest, ReadsTheReplayWindowAndRejectsANegativeOne) {
+  pls4d::testing::TempDir dir;
+  const auto path = (dir.path() / "ingest.yaml").string();
+  std::ofstream(path) << "scan_ingest: {rate_hz: 0, max_in_flight: 3, max_in_flight_wait_ms: 250}\n";
+  const auto o = loadIngestOptions(path);
+  EXPECT_EQ(o.max_in_flight, 3);
+  EXPECT_EQ(o.max_in_flight_wait_ms, 250);
+  EXPECT_NE(errorOf("scan_ingest: {max_in_flight: -1}\n").find("scan_ingest.max_in_flight"), std::string::npos);
+  EXPECT_NE(errorOf("scan_ingest: {max_in_flight_wait_ms: -5}\n").find("scan_ingest.max_in_flight_wait_ms"),
+            std::string::npos);
+}
+
 TEST(IngestOptionsTest, RejectsNegativeGroundTruthReaders) {
   EXPECT_NE(errorOf("scan_ingest: {ground_truth_readers: -1}\n").find("scan_ingest.ground_truth_readers"),
             std::string::npos);
