@@ -127,8 +127,10 @@ TEST_F(PublicOutputChainTest, RecordingsOfRunAndLaunchDecodeAsRos2WithThePredict
   EXPECT_EQ(without_times(run_summary["topics"]["/pls4d/instances"]["messages"]),
             without_times(svc_summary["topics"]["/pls4d/instances"]["messages"]));
   bool any_instance = false;
-  for (const auto& m : svc_summary["topics"]["/pls4d/instances"]["messages"])
-    any_instance = any_instance || !m["instances"].empty();
+  // at(): check_mcap.js writes each message's instance "count" (and ids); a const operator[]
+  // on a key it does not write is undefined, and read as "no instance" under ASan.
+  for (const auto& m : svc_summary.at("topics").at("/pls4d/instances").at("messages"))
+    any_instance = any_instance || m.at("count").get<int>() > 0;
   EXPECT_TRUE(any_instance) << "no instance in any scan: a vacuous comparison";
 }
 
