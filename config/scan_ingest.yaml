@@ -9,8 +9,8 @@ scan_ingest:
   # rate_hz 0 only: at most this many frames sent ahead of the last frame a tracker finished
   # (read from pls4d/status), so that no reader of the chain fills up: 8, half of what a
   # lossless reader holds (qos.yaml), the other half being the history a restarted reader is
-  # sent. 0: no window (the topics' backpressure alone). Without a live tracker: no window.
+  # sent. 0: no window (the topics' backpressure alone). Until a live tracker is seen: no window.
   max_in_flight: 8
   # a full window waits this long for a tracker to finish a frame, then sends the next anyway
-  # (the chain dropped the frames in flight, or its tracker is restarting)
+  # (the chain dropped the frames in flight, or its tracker is gone or slow to come back)
   max_in_flight_wait_ms: 5000

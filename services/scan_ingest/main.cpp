@@ -100,7 +100,12 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     };
     scan_ingest::ReplayWindow window(options.rate_hz > 0 ? 0 : static_cast<std::size_t>(options.max_in_flight),
-                                     std::chrono::milliseconds(options.max_in_flight_wait_ms));
+                                     std::chrono::milliseconds(options.max_in_flight_wait_ms),
+                                     static_cast<FrameIndex>(first));
+    // A tracker's last frame counts only if this replay sent it (its stamp is this run's, or the
+    // resent frame's): a tracker still up from an earlier replay of the same sequence reports
+    // frames this one has not sent yet.
+    const std::int64_t own_stamps_from = resend ? resend->stamp_ns : service::nowNs();
     const auto trackerProgress = [&] {
       scan_ingest::TrackerProgress p;
       for (const auto& s : statuses.readInstances()) {
@@ -108,7 +113,8 @@ int main(int argc, char** argv) {
         if (!s.alive || m.service != "tracker" || m.header.sensor_id != common.sensor_id || m.state == "stopping")
           continue;
         p.alive = true;
-        if (m.header.sequence == sequence.id() && (!p.finished || m.header.frame > *p.finished))
+        if (m.header.sequence == sequence.id() && m.header.sensor_stamp_ns >= own_stamps_from &&
+            (!p.finished || m.header.frame > *p.finished))
           p.finished = m.header.frame;
       }
       return p;
@@ -124,9 +130,10 @@ int main(int argc, char** argv) {
         while (!shutdown.requested() &&
                !window.allows(static_cast<FrameIndex>(i), trackerProgress(), std::chrono::steady_clock::now()))
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        if (shutdown.requested()) break;
         if (window.forced() > forced)
-          spdlog::warn("frame {}: sent with {} frames in flight: no tracker finished a frame for {} ms", i,
-                       options.max_in_flight, options.max_in_flight_wait_ms);
+          spdlog::warn("frame {}: sent although {} or more frames are in flight: no tracker finished a frame for {} ms",
+                       i, options.max_in_flight, options.max_in_flight_wait_ms);
       }
       // A frame that cannot be read (a truncated .bin, a bad .label) is dropped, named in the
       // log; the replay goes on, and the metrics sink reports the frame as lost.

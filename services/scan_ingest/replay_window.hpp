@@ -24,11 +24,13 @@ class ReplayWindow {
   using Clock = std::chrono::steady_clock;
   // max_in_flight 0: no window. max_wait: how long to hold a frame while the trackers finish
   // nothing (the chain dropped the frames in flight, or its tracker is restarting) before it
-  // goes anyway.
-  ReplayWindow(std::size_t max_in_flight, std::chrono::milliseconds max_wait);
+  // goes anyway. first: the replay's first frame (a resumed replay's frames before it count
+  // as done).
+  ReplayWindow(std::size_t max_in_flight, std::chrono::milliseconds max_wait, FrameIndex first = 0);
 
-  // Whether frame `next` may be sent now. Without a live tracker there is nothing to pace on
-  // (ingest alone, or ingest and ego_align): it may.
+  // Whether frame `next` may be sent now. Until a live tracker has been seen there is nothing
+  // to pace on (ingest alone, or ingest and ego_align): it may. Once one has, a tracker that
+  // is gone (killed, restarting) is no progress: the window holds, up to max_wait a frame.
   bool allows(FrameIndex next, const TrackerProgress& progress, Clock::time_point now);
   // Frames sent although the window was full, after max_wait without progress.
   std::size_t forced() const { return forced_; }
@@ -36,6 +38,8 @@ class ReplayWindow {
  private:
   std::size_t max_in_flight_;
   std::chrono::milliseconds max_wait_;
+  FrameIndex first_;
+  bool tracker_seen_ = false;
   std::optional<FrameIndex> finished_;
   std::optional<Clock::time_point> held_since_;
   std::size_t forced_ = 0;

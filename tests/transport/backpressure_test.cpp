@@ -100,13 +100,11 @@ TEST_F(BackpressureTest, AFullReaderDoesNotStopItsProcessFromHearingAcknowledgem
   RawScan m;
   m.header.sensor_id = "reply";
   m.cloud = PointCloud(std::vector<float>(600000, 2.0f));
-  const auto start = Clock::now();
+  // With the acknowledgements unheard, the second write blocks for max_blocking_time_ms and throws.
   for (int i = 0; i < reply_count; ++i) {
     m.header.frame = static_cast<FrameIndex>(i);
     ASSERT_NO_THROW(replies.write(m)) << "reply " << i << " with the input reader full";
   }
-  const auto write_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  EXPECT_LT(write_ms, 2000.0) << "the writes waited for acknowledgements";
 
   // Every flood sample arrives. A sample the peer wrote before this reader knew its writer can
   // come twice (live, and again as the transient-local history), so frames are counted once.

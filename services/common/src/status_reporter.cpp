@@ -87,6 +87,9 @@ void StatusReporter::done(const std::string& sequence, std::uint32_t frame, std:
   status_.header.sequence = sequence;
   status_.header.frame = frame;
   status_.header.sensor_stamp_ns = sensor_stamp_ns;
+  // Published at once, not at the next period: scan_ingest's replay window paces on it.
+  pending_ = true;
+  wake_.notify_one();
 }
 
 void StatusReporter::dropped(const std::string& error) {

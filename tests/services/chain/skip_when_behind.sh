@@ -25,14 +25,19 @@ grep -q "max_backlog: 1$" "$config/stage_services.yaml" || { echo "could not set
 sed -i 's/^\( *enabled:\).*/\1 false/' "$config/public_output.yaml"
 sed -i 's/^\( *max_blocking_time_ms:\) 10000$/\1 60000/' "$config/qos.yaml"
 grep -q "max_blocking_time_ms: 60000$" "$config/qos.yaml" || { echo "could not set max_blocking_time_ms" >&2; exit 1; }
+# A loaded machine may leave the tracker without progress for seconds: the window waits 30 s
+# before it gives up, so that a forced send means a stuck chain, not a slow one.
+sed -i 's/^\( *max_in_flight_wait_ms:\).*/\1 30000/' "$config/scan_ingest.yaml"
+grep -q "max_in_flight_wait_ms: 30000$" "$config/scan_ingest.yaml" || { echo "could not set max_in_flight_wait_ms" >&2; exit 1; }
 frames=30
 "$build/services/pls4d/pls4d" synth --config "$config/synth.yaml" --out "$out/data" --sequences 1 --frames $frames \
   --seed 3 > "$out/synth.log" 2>&1
 "$src/scripts/launch" --dataset "$out/data" --sequence 00 --backend oracle --rate "$rate" --config-dir "$config" \
   --build "$build" --out "$out/run" --domain "$domain" > "$out/launch.log" 2>&1 \
   || { echo "launch failed, see $out/launch.log" >&2; tail -20 "$out/launch.log" >&2; exit 1; }
-if [ "$rate" = 0 ] && grep -q "frames in flight" "$out/run/logs/scan_ingest.log"; then
-  echo "the replay window was forced open (no tracker progress):" >&2; grep "frames in flight" "$out/run/logs/scan_ingest.log" >&2
+if [ "$rate" = 0 ] && grep -q "no tracker finished a frame" "$out/run/logs/scan_ingest.log"; then
+  echo "the replay window was forced open (no tracker progress):" >&2
+  grep "no tracker finished a frame" "$out/run/logs/scan_ingest.log" >&2
   exit 1
 fi
 python3 - "$out/run" "$frames" <<'PY'

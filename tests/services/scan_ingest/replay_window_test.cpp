@@ -59,6 +59,27 @@ TEST(ReplayWindowTest, ProgressRestartsTheWait) {
   EXPECT_EQ(window.forced(), 1u);
 }
 
+TEST(ReplayWindowTest, ATrackerGoneAfterItWasSeenIsNoProgress) {
+  ReplayWindow window(2, milliseconds(500));
+  const auto t = Clock::now();
+  EXPECT_TRUE(window.allows(2, tracker(0), t));
+  // Killed and not yet back: the window holds instead of opening, up to the wait.
+  EXPECT_FALSE(window.allows(3, TrackerProgress{}, t));
+  EXPECT_FALSE(window.allows(3, TrackerProgress{}, t + milliseconds(499)));
+  // Back, and it finished frame 1: frame 3 may go.
+  EXPECT_TRUE(window.allows(3, tracker(1), t + milliseconds(499)));
+  EXPECT_EQ(window.forced(), 0u);
+}
+
+TEST(ReplayWindowTest, AResumedReplayCountsTheFramesBeforeItsFirstAsDone) {
+  ReplayWindow window(2, milliseconds(500), 10);
+  const auto t = Clock::now();
+  EXPECT_TRUE(window.allows(10, tracker(std::nullopt), t));
+  EXPECT_TRUE(window.allows(11, tracker(std::nullopt), t));
+  EXPECT_FALSE(window.allows(12, tracker(std::nullopt), t));
+  EXPECT_TRUE(window.allows(12, tracker(10), t));
+}
+
 TEST(ReplayWindowTest, WithoutALiveTrackerOrWithWindowZeroNothingIsHeld) {
   ReplayWindow window(2, milliseconds(500));
   const auto t = Clock::now();

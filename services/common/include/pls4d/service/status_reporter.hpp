@@ -36,7 +36,7 @@ class StatusReporter {
   void idle();
   // Holding a sample for another input (the sampler, for past predictions); since when it began.
   void waiting();
-  // A frame finished (the last one is shown).
+  // A frame finished (the last one is shown); published at once.
   void done(const std::string& sequence, std::uint32_t frame, std::int64_t sensor_stamp_ns);
   template <typename Header>
   void done(const Header& h) {
