@@ -6,6 +6,12 @@ stage_services:
   # Before its first write a stage waits this long for a reader of its output (the launch
   # starts consumers first; lossless topics are volatile, so nothing written earlier is kept).
   wait_for_readers_s: 10.0
+  # The sampler's window and the tracker's tracks need each stream's frames in order. A restarted
+  # service is sent the last samples of its input again, and Cyclone may hand it a newer live
+  # sample before the last of those (seen: 15, 18, 16, 17). A frame that skips ahead of the next
+  # one expected waits this long for those before it; one that comes after its stream moved past
+  # it goes on marked skipped (label 0 at the sink), never dropped silently.
+  frame_gap_timeout_ms: 500
   volume_sampler:
     # How long the sampler holds a new scan for the predictions of the past scans of its window
     # (from pls4d/labelled_scan). When they are late it builds the volume anyway, sampling those

@@ -9,6 +9,7 @@ add_library(pls4d_service_common STATIC
   src/stage_timer.cpp
   src/service_node.cpp
   src/frame_log.cpp
+  src/frame_order.cpp
   src/status_reporter.cpp
   src/heap_release.cpp
   src/health.cpp)

@@ -11,6 +11,7 @@
 #include "pls4d/pipeline/head_of_line_queue.hpp"
 #include "pls4d/pipeline/network_backend.hpp"
 #include "pls4d/service/frame_log.hpp"
+#include "pls4d/service/frame_order.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -79,11 +80,17 @@ int main(int argc, char** argv) {
           if (truth) {
             for (auto& g : truth->take(16)) gt.add(g.header.sequence, g.header.frame, std::move(g.labels));
           }
+          // In sensor-stamp order: a restarted worker may be sent a volume before older ones.
           for (auto& v : volumes.take(4)) {
-            if (!service::alreadyDone(log, v.header, volumes.topicName())) pending.push(std::move(v), Clock::now());
+            if (!service::alreadyDone(log, v.header, volumes.topicName()))
+              pending.insert(std::move(v), Clock::now(), service::stampedBefore<transport::Volume4D>);
           }
           while (!pending.empty()) {
             const auto& msg = pending.front();
+            if (service::alreadyDone(log, msg.header, volumes.topicName())) {  // queued twice
+              pending.pop(Clock::now());
+              continue;
+            }
             if (msg.skipped) {  // the sampler skipped this scan: passed on marked, no network pass
               guard.run(volumes.topicName(), msg.header.sequence, msg.header.frame, [&] {
                 timer.received();

@@ -4,13 +4,17 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <optional>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/public_output_options.hpp"
+#include "pls4d/pipeline/head_of_line_queue.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/pipeline/track_stage.hpp"
 #include "pls4d/service/frame_log.hpp"
+#include "pls4d/service/frame_order.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -71,28 +75,62 @@ int main(int argc, char** argv) {
     spdlog::info("ready: sensor {}, tracker {}", common.sensor_id, tracking::toString(options.tracking.tracker));
     status.ready();
 
-    const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
-      for (auto& msg : inputs.take(4)) {
-        if (service::alreadyDone(log, msg.header, inputs.topicName())) continue;
-        guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {
-          timer.received();
-          transport::LabelledScan out;
-          if (msg.skipped) {  // skipped by the sampler: every point label 0; the tracks wait for the next
-            out = service::skippedLabelledMessage(msg);
-          } else {
-            const volume::Volume volume = service::toVolume(msg);
-            const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
-            const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
-            out = service::toLabelledMessage(result, std::move(msg.header));
+    // In sensor-stamp order, and each frame in its turn (service::FrameOrder): a restarted
+    // tracker may be sent a frame before older ones.
+    service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.last());
+    pipeline::HeadOfLineQueue<transport::NetworkOutput> pending;
+    std::optional<FrameIndex> gap_logged;  // the frame whose wait for older ones was logged
+    using Clock = std::chrono::steady_clock;
+
+    const int rc = service::runMainLoop(
+        shutdown, node.waitset(),
+        [&] {
+          for (auto& msg : inputs.take(4)) {
+            if (service::alreadyDone(log, msg.header, inputs.topicName())) continue;
+            pending.insert(std::move(msg), Clock::now(), service::stampedBefore<transport::NetworkOutput>);
           }
-          const auto timing = timer.finish(out.header);
-          publisher.publish(out, timing, service::payloadBytes(out));
-          log.markDone(service::frameOf(out.header), stage.saveState());
-          status.done(out.header);
-        });
-      }
-      return true;
-    });
+          while (!pending.empty()) {
+            auto& msg = pending.front();
+            const service::LoggedFrame frame = service::frameOf(msg.header);
+            if (service::alreadyDone(log, msg.header, inputs.topicName())) {  // queued twice
+              pending.pop(Clock::now());
+              continue;
+            }
+            const service::FrameTurn turn = order.turn(frame, pending.waited(Clock::now()));
+            if (turn == service::FrameTurn::kWait) {  // an older frame may still come
+              if (gap_logged != frame.frame) {
+                spdlog::info("frame {}: waiting up to {} ms for frame(s) {}-{} before it", frame.frame,
+                             stage_options.frame_gap_timeout_ms, order.last()->frame + 1, frame.frame - 1);
+                gap_logged = frame.frame;
+              }
+              break;
+            }
+            guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {
+              timer.received();
+              transport::LabelledScan out;
+              if (turn == service::FrameTurn::kLate) {  // its tracks have moved on: label 0, marked
+                spdlog::warn("frame {}: arrived after frame {} was tracked: passed on skipped", msg.header.frame,
+                             order.last()->frame);
+                out = service::skippedLabelledMessage(msg);
+              } else if (msg.skipped) {  // skipped by the sampler: every point label 0; the tracks wait for the next
+                out = service::skippedLabelledMessage(msg);
+              } else {
+                const volume::Volume volume = service::toVolume(msg);
+                const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
+                const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
+                out = service::toLabelledMessage(result, std::move(msg.header));
+              }
+              const auto timing = timer.finish(out.header);
+              publisher.publish(out, timing, service::payloadBytes(out));
+              log.markDone(service::frameOf(out.header), stage.saveState());
+              order.passed(frame);
+              status.done(out.header);
+            });
+            pending.pop(Clock::now());
+          }
+          return true;
+        },
+        std::chrono::milliseconds(50));
     spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {

@@ -2,10 +2,13 @@
 // predictions (pls4d/labelled_scan). A scan is held until the predictions of the past scans of
 // its window are in, at most feedback_timeout_ms; then VolumeStage samples those past scans by
 // stand-in predictions and the window keeps its scans (see services/README.md, "The feedback loop").
+// Scans are taken in order (service::FrameOrder): one that skips ahead waits for older ones a
+// little, one that comes after its window moved on is passed on skipped.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <optional>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -14,6 +17,7 @@
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/pipeline/volume_stage.hpp"
 #include "pls4d/service/frame_log.hpp"
+#include "pls4d/service/frame_order.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
 #include "pls4d/service/options.hpp"
@@ -69,6 +73,8 @@ int main(int argc, char** argv) {
     // A restarted sampler is sent the last scans and predictions again (transient_local): the
     // scans it had sent volumes for rebuild its window instead of being sent again.
     service::FrameLog log(service::stateFile(common.state_dir, "volume_sampler", common.sensor_id));
+    service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.last());
+    std::optional<FrameIndex> gap_logged;  // the frame whose wait for older ones was logged
     spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms, max backlog {}", common.sensor_id, tau,
                  timeout.count(), max_backlog == 0 ? std::string("none (never skips)") : std::to_string(max_backlog));
     status.ready();
@@ -81,10 +87,13 @@ int main(int argc, char** argv) {
             // A skipped scan's labels are no predictions: it keeps its stand-ins.
             if (!fb.skipped) stage.setPredictions({fb.header.sequence, fb.header.frame}, service::toPredictions(fb));
           }
-          for (auto& s : scans.take(8)) pending.push(std::move(s), Clock::now());
+          // In sensor-stamp order: a restarted sampler may be sent a scan before older ones.
+          for (auto& s : scans.take(8))
+            pending.insert(std::move(s), Clock::now(), service::stampedBefore<transport::AlignedScan>);
           while (!pending.empty()) {
             const auto& msg = pending.front();
-            if (log.done(service::frameOf(msg.header))) {
+            const service::LoggedFrame frame = service::frameOf(msg.header);
+            if (log.done(frame)) {
               const FrameId id{msg.header.sequence, msg.header.frame};
               stage.remember(service::toAlignedScan(msg));
               wait.volumeSent(id.sequence, id.frame);
@@ -93,9 +102,21 @@ int main(int argc, char** argv) {
               pending.pop(Clock::now());
               continue;
             }
-            // Behind the sensor: more than max_backlog newer scans wait, so this one is skipped
-            // (it joins later windows as a past scan) and goes down the chain marked as such.
-            if (max_backlog > 0 && pending.size() > max_backlog + 1) {
+            const service::FrameTurn turn = order.turn(frame, pending.waited(Clock::now()));
+            if (turn == service::FrameTurn::kWait) {  // an older scan may still come
+              if (gap_logged != frame.frame) {
+                spdlog::info("frame {}: waiting up to {} ms for frame(s) {}-{} before it", frame.frame,
+                             stage_options.frame_gap_timeout_ms, order.last()->frame + 1, frame.frame - 1);
+                gap_logged = frame.frame;
+              }
+              status.waiting();
+              break;
+            }
+            // Late (its window is already past it), or behind the sensor: more than max_backlog
+            // newer scans wait. Either way it is skipped (it joins later windows as a past scan
+            // where it still fits) and goes down the chain marked as such.
+            const bool is_late = turn == service::FrameTurn::kLate;
+            if (is_late || (max_backlog > 0 && pending.size() > max_backlog + 1)) {
               guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
                 timer.received();
                 stage.remember(service::toAlignedScan(msg));
@@ -103,9 +124,15 @@ int main(int argc, char** argv) {
                 const auto timing = timer.finish(out.header);
                 publisher.publish(out, timing, 0);
                 log.markDone(service::frameOf(out.header));
+                order.passed(frame);
                 ++skipped;
-                spdlog::warn("frame {}: skipped, {} newer scan(s) waiting (max_backlog {})", msg.header.frame,
-                             pending.size() - 1, max_backlog);
+                if (is_late) {
+                  spdlog::warn("frame {}: arrived after frame {} was sent: skipped", msg.header.frame,
+                               order.last()->frame);
+                } else {
+                  spdlog::warn("frame {}: skipped, {} newer scan(s) waiting (max_backlog {})", msg.header.frame,
+                               pending.size() - 1, max_backlog);
+                }
                 transport::StageTiming t;
                 t.header = out.header;
                 t.stage = "volume_sampler.skipped";
@@ -139,6 +166,7 @@ int main(int argc, char** argv) {
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header));
+              order.passed(frame);
               status.idle();
               status.done(out.header);
               volume_points += volume.size();

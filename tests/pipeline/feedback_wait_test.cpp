@@ -1,6 +1,7 @@
 // The sampler service's wait for feedback, driven by hand-made time points (no sleeping).
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -112,6 +113,34 @@ TEST(HeadOfLineQueueTest, AnItemThatArrivesAfterThePopKeepsItsArrival) {
   EXPECT_EQ(q.waited(t0 + milliseconds(400)), milliseconds(100));
   q.pop(t0 + milliseconds(400));
   EXPECT_TRUE(q.empty());
+}
+
+TEST(HeadOfLineQueueTest, AnInsertedItemGoesBeforeTheFirstItCountsAsBefore) {
+  using Clock = HeadOfLineQueue<int>::Clock;
+  const Clock::time_point t0{};
+  const auto less = [](int a, int b) { return a < b; };
+  HeadOfLineQueue<int> q;
+  q.insert(18, t0, less);
+  q.insert(20, t0 + milliseconds(5), less);
+  q.insert(16, t0 + milliseconds(10), less);  // to the head: its wait starts at its arrival
+  q.insert(17, t0 + milliseconds(20), less);
+  q.insert(19, t0 + milliseconds(30), less);
+  std::vector<int> order;
+  EXPECT_EQ(q.waited(t0 + milliseconds(50)), milliseconds(40));
+  q.pop(t0 + milliseconds(50));
+  order.push_back(16);
+  while (!q.empty()) {
+    order.push_back(q.front());
+    q.pop(t0 + milliseconds(60));
+  }
+  EXPECT_EQ(order, (std::vector<int>{16, 17, 18, 19, 20}));
+  // 18 was the head before 16 came: as the head again, it waits from then on, not from its arrival.
+  HeadOfLineQueue<int> r;
+  r.insert(18, t0, less);
+  r.insert(16, t0 + milliseconds(400), less);
+  r.pop(t0 + milliseconds(450));
+  EXPECT_EQ(r.front(), 18);
+  EXPECT_EQ(r.waited(t0 + milliseconds(500)), milliseconds(50));
 }
 
 }  // namespace

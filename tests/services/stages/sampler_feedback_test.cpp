@@ -231,5 +231,55 @@ TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkipp
   EXPECT_EQ(marked, (std::set<FrameIndex>{1, 2, 3}));
 }
 
+// A restarted sampler may be sent a scan before older ones (Cyclone hands a late-joining reader
+// live samples and the transient_local history in either order; seen: 15, 18, 16, 17). A scan
+// that skips ahead waits for the older ones (stage_services.frame_gap_timeout_ms, 500 ms
+// shipped) and each gets its volume in order; one that comes after its window moved past it
+// goes down the chain marked skipped instead of clearing the window.
+TEST(SamplerFeedbackTest, AScanThatArrivesBeforeOlderOnesWaitsForThemAndALateOneGoesOnSkipped) {
+  SamplerUnderTest t("sampler_order_test", {"--feedback-timeout-ms", "50"});
+  ASSERT_TRUE(t.connected());
+  alignment::Aligner aligner;
+  std::vector<transport::AlignedScan> sent;
+  for (FrameIndex f = 0; f < 6; ++f) {
+    sent.push_back(alignedScan(aligner, f, t.sensor));
+    sent.back().header.sensor_stamp_ns = 1'000'000'000 + static_cast<std::int64_t>(f) * 100'000'000;
+  }
+  std::vector<transport::Volume4D> got;
+  auto collect = [&](std::size_t n) {
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (got.size() < n && Clock::now() < deadline) {
+      for (auto& v : t.volumes.take(8)) got.push_back(std::move(v));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  t.scans.write(sent[0]);
+  t.scans.write(sent[1]);
+  collect(2);
+  t.scans.write(sent[3]);  // 2 is still to come
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  t.scans.write(sent[2]);
+  collect(4);
+  ASSERT_EQ(got.size(), 4u);
+  for (FrameIndex f = 0; f < 4; ++f) {
+    EXPECT_EQ(got[f].header.frame, f);
+    EXPECT_FALSE(got[f].skipped) << "frame " << f;
+  }
+  EXPECT_EQ(got[3].num_scans, 4u) << "frame 3's window lost the scans before it";
+
+  // Frame 5 with 4 missing waits 500 ms, then goes; 4, arriving after that, is late.
+  t.scans.write(sent[5]);
+  collect(5);
+  ASSERT_EQ(got.size(), 5u);
+  EXPECT_EQ(got[4].header.frame, 5u);
+  EXPECT_FALSE(got[4].skipped);
+  t.scans.write(sent[4]);
+  collect(6);
+  ASSERT_EQ(got.size(), 6u);
+  EXPECT_EQ(got[5].header.frame, 4u);
+  EXPECT_TRUE(got[5].skipped) << "a late scan was given a volume after a newer one";
+  EXPECT_EQ(got[5].current_scan_size, sent[4].cloud.size());
+}
+
 }  // namespace
 }  // namespace pls4d

@@ -95,6 +95,16 @@ TEST(StageServiceOptionsTest, TheSamplerSkipsOnlyWhenAskedTo) {
   expectConfigError(text, "stage_services.volume_sampler.max_backlog");
 }
 
+TEST(StageServiceOptionsTest, AFrameThatSkipsAheadWaitsForTheOnesBeforeItAsConfigured) {
+  testing::TempDir dir;
+  EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, kValid)).frame_gap_timeout_ms, 500);  // optional
+  std::string text = kValid;
+  text.replace(text.find("wait_for_readers_s: 2.5"), 23, "wait_for_readers_s: 2.5\n  frame_gap_timeout_ms: 80");
+  EXPECT_EQ(loadStageServiceOptions(writeYaml(dir, text)).frame_gap_timeout_ms, 80);
+  text.replace(text.find("frame_gap_timeout_ms: 80"), 24, "frame_gap_timeout_ms: -1");
+  expectConfigError(text, "stage_services.frame_gap_timeout_ms");
+}
+
 TEST(StageServiceOptionsTest, MissingFileIsAnIoError) {
   try {
     loadStageServiceOptions("/nonexistent/stage.yaml");

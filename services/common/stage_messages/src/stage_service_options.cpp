@@ -11,6 +11,8 @@ StageServiceOptions loadStageServiceOptions(const std::string& path) {
   StageServiceOptions o;
   o.wait_for_readers_s = s.get<double>("wait_for_readers_s");
   s.inRange("wait_for_readers_s", o.wait_for_readers_s, 0.0, 3600.0);
+  o.frame_gap_timeout_ms = s.get<int>("frame_gap_timeout_ms", o.frame_gap_timeout_ms);  // optional
+  s.inRange("frame_gap_timeout_ms", o.frame_gap_timeout_ms, 0, 3'600'000);
   yaml::YamlSection sampler = s.section("volume_sampler");
   o.feedback_timeout_ms = sampler.get<int>("feedback_timeout_ms");
   sampler.inRange("feedback_timeout_ms", o.feedback_timeout_ms, 0, 3'600'000);

@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <utility>
@@ -14,6 +15,14 @@ class HeadOfLineQueue {
   using Clock = std::chrono::steady_clock;
 
   void push(T item, Clock::time_point now) { items_.emplace_back(std::move(item), now); }
+  // Queues `item` before the first item `q` with before(item, q), e.g. a frame that arrived after
+  // a later one goes back to its place. Put at the head, its wait starts now; the head it displaced
+  // starts waiting again when it is the head once more.
+  template <class Before>
+  void insert(T item, Clock::time_point now, Before before) {
+    auto at = std::find_if(items_.begin(), items_.end(), [&](const auto& q) { return before(item, q.first); });
+    items_.emplace(at, std::move(item), now);
+  }
   bool empty() const { return items_.empty(); }
   std::size_t size() const { return items_.size(); }
   T& front() { return items_.front().first; }

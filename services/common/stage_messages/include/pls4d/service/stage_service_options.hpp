@@ -6,6 +6,9 @@ namespace pls4d::service {
 // Options of the stage services; values in config/stage_services.yaml.
 struct StageServiceOptions {
   double wait_for_readers_s = 10.0;     // wait for a reader of the output before the first write
+  // sampler, tracker: how long a frame that skips ahead of the next one expected waits for those
+  // before it (a restarted reader may be sent them after it; service::FrameOrder). 0: never.
+  int frame_gap_timeout_ms = 500;
   int feedback_timeout_ms = 500;        // sampler: wait for past scans' predictions, then use stand-ins
   int feedback_stall_timeout_ms = 8000;  // sampler: the same wait while no prediction arrives at all
   // sampler, live sensors: when more than this many scans wait behind the one in hand, that one is
