@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <optional>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -79,7 +78,6 @@ int main(int argc, char** argv) {
     // tracker may be sent a frame before older ones.
     service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.last());
     pipeline::HeadOfLineQueue<transport::NetworkOutput> pending;
-    std::optional<FrameIndex> gap_logged;  // the frame whose wait for older ones was logged
     using Clock = std::chrono::steady_clock;
 
     const int rc = service::runMainLoop(
@@ -98,11 +96,7 @@ int main(int argc, char** argv) {
             }
             const service::FrameTurn turn = order.turn(frame, pending.waited(Clock::now()));
             if (turn == service::FrameTurn::kWait) {  // an older frame may still come
-              if (gap_logged != frame.frame) {
-                spdlog::info("frame {}: waiting up to {} ms for frame(s) {}-{} before it", frame.frame,
-                             stage_options.frame_gap_timeout_ms, order.last()->frame + 1, frame.frame - 1);
-                gap_logged = frame.frame;
-              }
+              order.reportWait(frame);
               break;
             }
             guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {

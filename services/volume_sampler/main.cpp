@@ -8,7 +8,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <optional>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -74,7 +73,6 @@ int main(int argc, char** argv) {
     // scans it had sent volumes for rebuild its window instead of being sent again.
     service::FrameLog log(service::stateFile(common.state_dir, "volume_sampler", common.sensor_id));
     service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.last());
-    std::optional<FrameIndex> gap_logged;  // the frame whose wait for older ones was logged
     spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms, max backlog {}", common.sensor_id, tau,
                  timeout.count(), max_backlog == 0 ? std::string("none (never skips)") : std::to_string(max_backlog));
     status.ready();
@@ -104,11 +102,7 @@ int main(int argc, char** argv) {
             }
             const service::FrameTurn turn = order.turn(frame, pending.waited(Clock::now()));
             if (turn == service::FrameTurn::kWait) {  // an older scan may still come
-              if (gap_logged != frame.frame) {
-                spdlog::info("frame {}: waiting up to {} ms for frame(s) {}-{} before it", frame.frame,
-                             stage_options.frame_gap_timeout_ms, order.last()->frame + 1, frame.frame - 1);
-                gap_logged = frame.frame;
-              }
+              order.reportWait(frame);
               status.waiting();
               break;
             }

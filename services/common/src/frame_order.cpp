@@ -1,5 +1,7 @@
 #include "pls4d/service/frame_order.hpp"
 
+#include <spdlog/spdlog.h>
+
 namespace pls4d::service {
 
 FrameOrder::FrameOrder(std::chrono::milliseconds gap_timeout, std::optional<LoggedFrame> last)
@@ -19,6 +21,13 @@ FrameTurn FrameOrder::turn(const LoggedFrame& f, Clock::duration waited) const {
 
 void FrameOrder::passed(const LoggedFrame& f) {
   if (!isLate(f)) last_ = f;
+}
+
+void FrameOrder::reportWait(const LoggedFrame& f) {
+  if (wait_reported_ == f || !last_) return;
+  spdlog::info("frame {}: waiting up to {} ms for frame(s) {}-{} before it", f.frame, gap_timeout_.count(),
+               last_->frame + 1, f.frame - 1);
+  wait_reported_ = f;
 }
 
 }  // namespace pls4d::service

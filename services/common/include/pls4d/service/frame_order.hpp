@@ -29,12 +29,15 @@ class FrameOrder {
   FrameTurn turn(const LoggedFrame& f, Clock::duration waited) const;
   // `f` went down the chain (processed or passed on): the stream is at `f`, unless `f` was late.
   void passed(const LoggedFrame& f);
+  // Logs, once per frame, that `f` waits for the frames before it.
+  void reportWait(const LoggedFrame& f);
   const std::optional<LoggedFrame>& last() const { return last_; }
 
  private:
   bool isLate(const LoggedFrame& f) const;
   std::chrono::milliseconds gap_timeout_;
   std::optional<LoggedFrame> last_;
+  std::optional<LoggedFrame> wait_reported_;
 };
 
 // The order of a stage's queue: by sensor stamp, which grows with the frame within a replay and
