@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
 
     // In sensor-stamp order, and each frame in its turn (service::FrameOrder): a restarted
     // tracker may be sent a frame before older ones.
-    service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.last());
+    service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.newest());
     pipeline::HeadOfLineQueue<transport::NetworkOutput> pending;
     using Clock = std::chrono::steady_clock;
 
@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
               pending.pop(Clock::now());
               continue;
             }
-            const service::FrameTurn turn = order.turn(frame, pending.waited(Clock::now()));
+            // The volume's window names the missing frames the sampler sent at all.
+            const service::FrameTurn turn = order.turn(frame, pending.waited(Clock::now()), &msg.scan_frames);
             if (turn == service::FrameTurn::kWait) {  // an older frame may still come
               order.reportWait(frame);
               break;
@@ -117,9 +118,9 @@ int main(int argc, char** argv) {
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header), stage.saveState());
-              order.passed(frame);
               status.done(out.header);
             });
+            order.passed(frame);  // tracked, passed on, or dropped as bad input: not waited for
             pending.pop(Clock::now());
           }
           return true;

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     // A restarted sampler is sent the last scans and predictions again (transient_local): the
     // scans it had sent volumes for rebuild its window instead of being sent again.
     service::FrameLog log(service::stateFile(common.state_dir, "volume_sampler", common.sensor_id));
-    service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.last());
+    service::FrameOrder order(std::chrono::milliseconds(stage_options.frame_gap_timeout_ms), log.newest());
     spdlog::info("ready: sensor {}, tau {}, feedback timeout {} ms, max backlog {}", common.sensor_id, tau,
                  timeout.count(), max_backlog == 0 ? std::string("none (never skips)") : std::to_string(max_backlog));
     status.ready();
@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
               wait.volumeSent(id.sequence, id.frame);
               if (stage.hasPredictions(id)) wait.predictionArrived(id.sequence, id.frame);
               spdlog::info("frame {}: sent before the restart, back in the window", id.frame);
+              order.passed(frame);
               pending.pop(Clock::now());
               continue;
             }
@@ -167,6 +168,7 @@ int main(int argc, char** argv) {
               spdlog::debug("frame {}: volume of {} scans, {} points", msg.header.frame, out.num_scans, volume.size());
             } catch (const Error& e) {  // a bad scan is dropped; the service goes on
               guard.drop(scans.topicName(), msg.header.sequence, msg.header.frame, e);
+              order.passed(frame);  // not waited for by the next one
             }
             pending.pop(Clock::now());
           }

@@ -89,6 +89,23 @@ TEST(FeedbackWaitTest, AStalledChainIsWaitedForLongerThanASlowOne) {
   EXPECT_FALSE(plain.holds("00", 2, milliseconds(600), t0 + milliseconds(5000)));
 }
 
+TEST(FeedbackWaitTest, PredictionsThatCameBeforeTheirVolumeWasCountedAreNotAwaited) {
+  // A restarted sampler takes the tracker's resent feedback of frame 16 (a skipped scan: no
+  // predictions to keep) before its scan, which it then counts as sent before the restart.
+  FeedbackWait wait(4, milliseconds(500));
+  wait.volumeSent("00", 15);
+  wait.predictionArrived("00", 15);
+  wait.predictionArrived("00", 16);
+  wait.volumeSent("00", 16);
+  EXPECT_EQ(wait.missing("00", 17), 0u) << "frame 17 would wait for feedback that already came";
+  wait.volumeSent("00", 17);
+  EXPECT_EQ(wait.missing("00", 18), 1u);  // 17's own is still to come
+  // Early feedback of frame 18 of another sequence does not count for this one's frame 18.
+  wait.predictionArrived("01", 18);
+  wait.volumeSent("00", 18);
+  EXPECT_EQ(wait.missing("00", 19), 2u);
+}
+
 TEST(HeadOfLineQueueTest, AnItemsWaitStartsWhenItReachesTheHead) {
   using Clock = HeadOfLineQueue<int>::Clock;
   const Clock::time_point t0{};
@@ -126,12 +143,11 @@ TEST(HeadOfLineQueueTest, AnInsertedItemGoesBeforeTheFirstItCountsAsBefore) {
   q.insert(17, t0 + milliseconds(20), less);
   q.insert(19, t0 + milliseconds(30), less);
   std::vector<int> order;
+  EXPECT_EQ(q.front(), 16);
   EXPECT_EQ(q.waited(t0 + milliseconds(50)), milliseconds(40));
-  q.pop(t0 + milliseconds(50));
-  order.push_back(16);
   while (!q.empty()) {
     order.push_back(q.front());
-    q.pop(t0 + milliseconds(60));
+    q.pop(t0 + milliseconds(50));
   }
   EXPECT_EQ(order, (std::vector<int>{16, 17, 18, 19, 20}));
   // 18 was the head before 16 came: as the head again, it waits from then on, not from its arrival.

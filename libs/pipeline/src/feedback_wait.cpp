@@ -1,6 +1,7 @@
 #include "pls4d/pipeline/feedback_wait.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 namespace pls4d::pipeline {
 
@@ -24,7 +25,9 @@ bool FeedbackWait::holds(const SequenceId& sequence, FrameIndex frame, Clock::du
 }
 
 void FeedbackWait::predictionArrived(const SequenceId& sequence, FrameIndex frame) {
-  if (sequence == sequence_) awaiting_.erase(frame);
+  // Before its volume was (re)counted as sent: a restarted sampler is sent the feedback of the
+  // frames it had sent and their scans again, in any order.
+  if (sequence != sequence_ || awaiting_.erase(frame) == 0) early_.insert({sequence, frame});
 }
 
 std::size_t FeedbackWait::missing(const SequenceId& sequence, FrameIndex frame) const {
@@ -42,8 +45,12 @@ bool FeedbackWait::holds(const SequenceId& sequence, FrameIndex frame,
 void FeedbackWait::volumeSent(const SequenceId& sequence, FrameIndex frame) {
   if (sequence != sequence_) awaiting_.clear();
   sequence_ = sequence;
-  awaiting_.insert(frame);
+  if (early_.erase({sequence, frame}) == 0) awaiting_.insert(frame);
   while (!awaiting_.empty() && *awaiting_.begin() + tau_ <= frame) awaiting_.erase(awaiting_.begin());
+  // Early arrivals no later window reaches, and those of other sequences, are forgotten.
+  for (auto it = early_.begin(); it != early_.end();) {
+    it = (it->first != sequence || it->second + tau_ <= frame) ? early_.erase(it) : std::next(it);
+  }
 }
 
 }  // namespace pls4d::pipeline

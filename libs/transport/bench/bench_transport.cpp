@@ -1,5 +1,6 @@
 // bench_transport: latency and throughput of 2 MB scans between two processes on loopback,
-// through pls4d::transport with the shipped config (config/cyclonedds.xml, lossless QoS).
+// through pls4d::transport with the shipped config (config/cyclonedds.xml, or CYCLONEDDS_URI) and
+// a QoS profile (default: lossless from config/qos.yaml; --qos, --profile to compare others).
 // The process forks: the child subscribes, the parent publishes. Phase 1 publishes at a fixed
 // rate (the LiDAR's 10 Hz) and measures stamp-to-received latency (conversion into the C++
 // message included); phase 2 publishes a burst as fast as backpressure lets it: throughput.
@@ -50,11 +51,10 @@ struct ChildResult {
 constexpr std::uint32_t kDomain = 23;  // not the pipeline's domain
 
 // Receives rate_frames + burst_frames scans and writes the figures to fd.
-int runSubscriber(const std::string& topic_name, int rate_frames, int burst_frames, int fd) {
+int runSubscriber(const std::string& topic_name, const QosProfile& qos, int rate_frames, int burst_frames, int fd) {
   Participant participant(kDomain);
-  const auto config = loadDefaultTransportConfig();
   Topic<RawScan> topic(participant, topic_name);
-  Reader<RawScan> reader(topic, config.profile("lossless"));
+  Reader<RawScan> reader(topic, qos);
   WaitSet ws(participant);
   ws.attach(reader);
   ChildResult r;
@@ -104,30 +104,33 @@ int main(int argc, char** argv) {
   double rate_hz = 10.0;
   int rate_frames = 50;
   int burst_frames = 100;
-  std::string json_path;
+  std::string json_path, qos_file, profile = "lossless";
   app.add_option("--points", points, "points per scan (16 bytes each)")->check(CLI::PositiveNumber);
   app.add_option("--rate", rate_hz, "publish rate of the latency phase, Hz")->check(CLI::PositiveNumber);
   app.add_option("--frames", rate_frames, "scans in the latency phase")->check(CLI::PositiveNumber);
   app.add_option("--burst", burst_frames, "scans in the throughput phase")->check(CLI::PositiveNumber);
   app.add_option("--json", json_path, "also write the figures as JSON to this file");
+  app.add_option("--qos", qos_file, "QoS YAML (default: config/qos.yaml)");
+  app.add_option("--profile", profile, "QoS profile of that file for both ends")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
     prepareTransport();
+    const auto config = qos_file.empty() ? loadDefaultTransportConfig() : loadTransportConfig(qos_file);
+    const QosProfile qos = config.profile(profile);
     const std::string topic_name = "pls4d_bench/raw_scan/" + std::to_string(getpid());
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
     const pid_t child = fork();
     if (child == 0) {
       close(fds[0]);
-      _exit(runSubscriber(topic_name, rate_frames, burst_frames, fds[1]));
+      _exit(runSubscriber(topic_name, qos, rate_frames, burst_frames, fds[1]));
     }
     close(fds[1]);
 
     Participant participant(kDomain);
-    const auto config = loadDefaultTransportConfig();
     Topic<RawScan> topic(participant, topic_name);
-    Writer<RawScan> writer(topic, config.profile("lossless"));
+    Writer<RawScan> writer(topic, qos);
     if (!writer.waitForReaders(1, std::chrono::seconds(20))) throw std::runtime_error("subscriber not discovered");
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the reader finish matching
 
@@ -173,6 +176,7 @@ int main(int argc, char** argv) {
     const double mb = bytes / (1024.0 * 1024.0);
     nlohmann::json j = {
         {"scan_bytes", bytes},
+        {"qos_profile", profile},
         {"rate_hz", rate_hz},
         {"rate_frames_sent", rate_frames},
         {"rate_frames_received", n},
@@ -186,7 +190,7 @@ int main(int argc, char** argv) {
         {"burst_scans_per_s", r.burst_seconds > 0 ? r.burst_received / r.burst_seconds : 0.0},
         {"burst_send_seconds", send_seconds},
     };
-    std::printf("bench_transport: %.2f MiB scans, 2 processes, loopback, lossless QoS\n", mb);
+    std::printf("bench_transport: %.2f MiB scans, 2 processes, loopback, QoS profile %s\n", mb, profile.c_str());
     std::printf("  %-34s %10s\n", "figure", "value");
     std::printf("  %-34s %7u/%-3d\n", "scans received at rate", n, rate_frames);
     std::printf("  %-34s %10.2f\n", "latency p50 (ms)", j["latency_p50_ms"].get<double>());

@@ -76,6 +76,12 @@ FrameLog::FrameLog(std::string state_file) : file_(std::move(state_file)) {
   restored_ = true;
 }
 
+std::optional<LoggedFrame> FrameLog::newest() const {
+  if (frames_.empty()) return std::nullopt;
+  return *std::max_element(frames_.begin(), frames_.end(),
+                           [](const LoggedFrame& a, const LoggedFrame& b) { return a.stamp_ns < b.stamp_ns; });
+}
+
 bool FrameLog::done(const LoggedFrame& f) const {
   return std::find(frames_.rbegin(), frames_.rend(), f) != frames_.rend();
 }

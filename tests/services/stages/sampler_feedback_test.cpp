@@ -268,9 +268,12 @@ TEST(SamplerFeedbackTest, AScanThatArrivesBeforeOlderOnesWaitsForThemAndALateOne
   EXPECT_EQ(got[3].num_scans, 4u) << "frame 3's window lost the scans before it";
 
   // Frame 5 with 4 missing waits 500 ms, then goes; 4, arriving after that, is late.
+  const auto t5 = Clock::now();
   t.scans.write(sent[5]);
   collect(5);
   ASSERT_EQ(got.size(), 5u);
+  const double waited_ms = std::chrono::duration<double, std::milli>(Clock::now() - t5).count();
+  EXPECT_GE(waited_ms, 450.0) << "frame 5 did not wait for frame 4";
   EXPECT_EQ(got[4].header.frame, 5u);
   EXPECT_FALSE(got[4].skipped);
   t.scans.write(sent[4]);

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <optional>
 #include <set>
+#include <utility>
 
 #include "pls4d/core/ids.hpp"
 
@@ -33,7 +34,8 @@ class FeedbackWait {
   bool holds(const SequenceId& sequence, FrameIndex frame, Clock::duration waited, Clock::time_point now) const;
   // Whether the last prediction is older than the timeout (at `now`).
   bool stalled(Clock::time_point now) const;
-  // The volume of (sequence, frame) was sent: its predictions are now awaited. A new sequence
+  // The volume of (sequence, frame) was sent: its predictions are now awaited, unless they came
+  // first (a restarted sampler is sent scans and feedback again in any order). A new sequence
   // forgets the old one's; frames that no later window reaches are forgotten.
   void volumeSent(const SequenceId& sequence, FrameIndex frame);
 
@@ -45,6 +47,7 @@ class FeedbackWait {
   std::optional<Clock::time_point> last_prediction_;
   SequenceId sequence_;
   std::set<FrameIndex> awaiting_;
+  std::set<std::pair<SequenceId, FrameIndex>> early_;  // predictions that came before volumeSent
 };
 
 }  // namespace pls4d::pipeline

@@ -36,6 +36,9 @@ class FrameLog {
   // Throws pls4d::Error (kIo) naming the file when it cannot be written.
   void markDone(const LoggedFrame& f, std::string state = {});
   std::optional<LoggedFrame> last() const;
+  // The frame with the newest stamp: where the stream stands (a late frame logged after it is
+  // older), what a restarted service takes its next frame's turn from.
+  std::optional<LoggedFrame> newest() const;
   // The service state saved with the last frame ("" when none).
   const std::string& state() const { return state_; }
   bool restored() const { return restored_; }
