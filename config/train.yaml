@@ -18,6 +18,7 @@ train:
   scale_max: 1.2
   flip_x: true
   noise_sigma: 0.001        # m
+  point_dropout: 0.3        # per crop, each point dropped with a probability drawn in [0, 0.3]
   log_every: 10
   validate_every: 1000
   checkpoint_every: 500
@@ -30,3 +31,5 @@ losses:
   variance_weight: 0.01
   objectness_positive_weight: 100.0
   seed_objectness: 0.9
+  class_weighting: inverse_sqrt_frequency  # cross-entropy weights from the training labels' class shares (none | inverse_sqrt_frequency)
+  max_class_weight: 10.0

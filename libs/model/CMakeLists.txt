@@ -9,14 +9,15 @@ target_include_directories(pls4d_model_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/
 
 # Architecture and training configuration files (YAML), and the training log read back.
 pls4d_add_library(model_config
-  SOURCES src/architecture.cpp src/train_config.cpp src/training_log.cpp
+  SOURCES src/architecture.cpp src/train_config.cpp src/training_log.cpp src/class_weights.cpp
   DEPS pls4d::core
   PRIVATE_DEPS pls4d::model_io yaml-cpp nlohmann_json::nlohmann_json)
 
-# Kernel points and the point pyramid (subsampling, neighbourhoods, pools) of every layer.
+# Kernel points, the point pyramid (subsampling, neighbourhoods, pools) of every layer, and the
+# training crops' augmentation.
 pls4d_add_library(model_geometry
-  SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp
-  DEPS pls4d::core Eigen3::Eigen
+  SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp src/augmentation.cpp
+  DEPS pls4d::core pls4d::model_config Eigen3::Eigen
   PRIVATE_DEPS pls4d::volume nanoflann::nanoflann Threads::Threads)
 
 find_package(Torch REQUIRED)

@@ -8,6 +8,7 @@
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/model/architecture.hpp"
+#include "pls4d/model/class_weights.hpp"
 #include "pls4d/model/train_config.hpp"
 
 namespace pls4d::model {
@@ -167,6 +168,50 @@ TEST(TrainConfigTest, RejectsUnknownAndMissingLossFields) {
 
 TEST(TrainConfigTest, RejectsInvertedScaleRange) {
   expectTrainError(replaced(shippedTrainText(), "scale_max: 1.2", "scale_max: 0.5"), "train.scale_max");
+}
+
+TEST(TrainConfigTest, ClassWeightingAndPointDropoutAreReadAndChecked) {
+  const auto shipped = parseTrainConfig(shippedTrainText(), "train.yaml");
+  EXPECT_EQ(shipped.losses.class_weighting, ClassWeighting::kInverseSqrtFrequency);
+  EXPECT_GT(shipped.point_dropout, 0.0);
+  // Configurations written before these keys keep the old behaviour.
+  auto old = replaced(shippedTrainText(), "  class_weighting: ", "  # ");
+  old = replaced(old, "  point_dropout: ", "  # ");
+  const auto c = parseTrainConfig(old, "old.yaml");
+  EXPECT_EQ(c.losses.class_weighting, ClassWeighting::kNone);
+  EXPECT_EQ(c.point_dropout, 0.0);
+  expectTrainError(replaced(shippedTrainText(), "class_weighting: inverse_sqrt_frequency", "class_weighting: focal"),
+                   "losses.class_weighting");
+  expectTrainError(replaced(shippedTrainText(), "point_dropout: ", "point_dropout: 1.5 #"), "train.point_dropout");
+  expectTrainError(replaced(shippedTrainText(), "max_class_weight: ", "max_class_weight: 0.5 #"),
+                   "losses.max_class_weight");
+}
+
+TEST(ClassWeightsTest, RareClassesWeighMoreAndALabelledPointWeighsOneOnAverage) {
+  // Class 1: 100 points, class 2: 10000, class 3: none.
+  const std::vector<std::uint64_t> counts{5000, 100, 10000, 0};
+  const auto w = classWeights(counts, ClassWeighting::kInverseSqrtFrequency, 50.0);
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_EQ(w[0], 0.0);
+  EXPECT_NEAR(w[1] / w[2], 10.0, 1e-9);  // sqrt(10000 / 100)
+  EXPECT_NEAR((100 * w[1] + 10000 * w[2]) / 10100, 1.0, 1e-9);
+  EXPECT_EQ(w[3], 50.0);
+  // The cap.
+  const auto capped = classWeights(counts, ClassWeighting::kInverseSqrtFrequency, 2.0);
+  EXPECT_EQ(capped[1], 2.0);
+  EXPECT_NEAR(capped[2], w[2], 1e-12);
+  EXPECT_TRUE(classWeights(counts, ClassWeighting::kNone, 50.0).empty());
+}
+
+TEST(ClassWeightsTest, UnknownWeightingIsAConfigErrorNamingTheField) {
+  EXPECT_EQ(parseClassWeighting("none", "x"), ClassWeighting::kNone);
+  try {
+    parseClassWeighting("inverse", "train.yaml: losses.class_weighting");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("losses.class_weighting"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

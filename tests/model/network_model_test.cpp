@@ -104,6 +104,24 @@ TEST(LossesTest, CrossEntropyIgnoresClassZero) {
   EXPECT_NEAR(semanticLoss(logits, labels).item<float>(), expected.item<float>(), 1e-5);
 }
 
+TEST(LossesTest, ClassWeightsMakeTheWeightedMeanOverLabelledPoints) {
+  torch::manual_seed(3);
+  const auto logits = torch::randn({5, 19});
+  const auto labels = torch::tensor({0, 3, 3, 9, 19}, torch::kLong);
+  std::vector<double> w(20, 1.0);
+  w[3] = 4.0;
+  w[9] = 0.0;  // class 9's point no longer counts
+  const auto per_point = torch::nn::functional::cross_entropy(
+      logits, labels - 1,
+      torch::nn::functional::CrossEntropyFuncOptions().ignore_index(-1).reduction(torch::kNone));
+  const float expected = (4 * per_point[1].item<float>() + 4 * per_point[2].item<float>() + per_point[4].item<float>()) / 9;
+  EXPECT_NEAR(semanticLoss(logits, labels, w).item<float>(), expected, 1e-5);
+  // All-ones weights are the unweighted loss.
+  EXPECT_NEAR(semanticLoss(logits, labels, std::vector<double>(20, 1.0)).item<float>(),
+              semanticLoss(logits, labels).item<float>(), 1e-6);
+  EXPECT_THROW(semanticLoss(logits, labels, std::vector<double>(19, 1.0)), std::invalid_argument);
+}
+
 TEST(LossesTest, ObjectnessWeighsPositiveTargetsAHundredTimes) {
   const auto target = torch::tensor({0.0f, 0.5f});
   const auto pred = torch::tensor({0.2f, 0.3f});

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +9,9 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/model/architecture.hpp"
 #include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/network.hpp"
 #include "pls4d/model/trainer.hpp"
 #include "pls4d/testing/test_paths.hpp"
 
@@ -76,6 +79,46 @@ TEST(TrainerTest, TrainsValidatesCheckpointsAndResumesOnRealFrames) {
   EXPECT_EQ(second.iterations, 8);
   const auto meta = nlohmann::json::parse(readCheckpointInfo(second.checkpoint).metadata);
   EXPECT_EQ(meta.at("iteration").get<int>(), 8);
+}
+
+// Largest absolute difference between the trainable parameters of two checkpoints.
+double parameterDistance(const std::string& a, const std::string& b) {
+  const auto arch = loadArchitecture(configPath("model/tiny_test.yaml"));
+  PanopticNet na(arch), nb(arch);
+  loadCheckpointInto(a, na);
+  loadCheckpointInto(b, nb);
+  const auto pa = na->parameters(), pb = nb->parameters();
+  double d = 0.0;
+  for (std::size_t i = 0; i < pa.size(); ++i) d = std::max(d, (pa[i] - pb[i]).abs().max().item<double>());
+  return d;
+}
+
+TEST(TrainerTest, InitStartsFromAnotherRunsWeightsWithClassWeightsAndDropout) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  pls4d::testing::TempDir pre("pls4d-pretrain"), tuned("pls4d-finetune"), fresh("pls4d-fresh");
+  TrainRequest req;
+  req.train.push_back({root.string(), {"04"}, {}});
+  auto c = quickConfig();
+  c.validation_volumes = 0;
+  c.point_dropout = 0.5;
+  c.losses.class_weighting = ClassWeighting::kInverseSqrtFrequency;
+  req.out_dir = pre.path().string();
+  const auto first = train(c, req);
+  ASSERT_TRUE(std::isfinite(first.last_loss));
+  // A learning rate too small to move anything: the run keeps the weights it starts from.
+  c.learning_rate = 1e-30;
+  c.weight_decay = 0.0;
+  c.iterations = 2;
+  c.pretrain_iterations = 1;
+  req.out_dir = tuned.path().string();
+  req.init_checkpoint = first.checkpoint;
+  const auto init = train(c, req);
+  EXPECT_LT(parameterDistance(init.checkpoint, first.checkpoint), 1e-6);
+  // Without --init it keeps the random initialisation instead, far from the trained weights.
+  req.out_dir = fresh.path().string();
+  req.init_checkpoint.clear();
+  const auto scratch = train(c, req);
+  EXPECT_GT(parameterDistance(scratch.checkpoint, first.checkpoint), 1e-4);
 }
 
 }  // namespace

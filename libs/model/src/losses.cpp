@@ -1,15 +1,27 @@
 #include "pls4d/model/losses.hpp"
 
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace pls4d::model {
 
-torch::Tensor semanticLoss(const torch::Tensor& logits, const torch::Tensor& labels) {
+torch::Tensor semanticLoss(const torch::Tensor& logits, const torch::Tensor& labels,
+                           const std::vector<double>& class_weights) {
   // Logits index class c at c - 1; class 0 becomes -1 and is ignored.
   const auto target = labels.to(torch::kLong) - 1;
   if ((target >= 0).sum().item<int64_t>() == 0) return logits.sum() * 0.0;
-  return torch::nn::functional::cross_entropy(
-      logits, target, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(-1));
+  auto options = torch::nn::functional::CrossEntropyFuncOptions().ignore_index(-1);
+  if (!class_weights.empty()) {
+    if (static_cast<int64_t>(class_weights.size()) != logits.size(1) + 1)
+      throw std::invalid_argument("semanticLoss: " + std::to_string(class_weights.size()) + " class weights for " +
+                                  std::to_string(logits.size(1)) + " classes + the ignored one");
+    // Weighted mean over the labelled points (torch divides by the sum of their weights).
+    options.weight(torch::tensor(std::vector<double>(class_weights.begin() + 1, class_weights.end()),
+                                 logits.options().dtype(torch::kDouble))
+                       .to(logits.dtype()));
+  }
+  return torch::nn::functional::cross_entropy(logits, target, options);
 }
 
 torch::Tensor objectnessLoss(const torch::Tensor& objectness, const torch::Tensor& target, double positive_weight) {
@@ -63,7 +75,7 @@ torch::Tensor varianceLoss(const torch::Tensor& variance, const torch::Tensor& i
 Losses computeLosses(const NetworkTensors& out, const LossTargets& targets, const LossOptions& options,
                      bool pretrain, std::uint64_t seed) {
   Losses l;
-  l.cross_entropy = semanticLoss(out.semantic_logits, targets.labels);
+  l.cross_entropy = semanticLoss(out.semantic_logits, targets.labels, options.class_weights);
   l.objectness = objectnessLoss(out.objectness, targets.objectness, options.objectness_positive_weight);
   l.total = l.cross_entropy + options.objectness_weight * l.objectness;
   if (pretrain) {

@@ -37,6 +37,7 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   c.scale_max = f.get<double>("scale_max");
   c.flip_x = f.get<bool>("flip_x");
   c.noise_sigma = f.get<double>("noise_sigma");
+  c.point_dropout = f.get<double>("point_dropout", 0.0);
   c.log_every = f.get<int>("log_every");
   c.validate_every = f.get<int>("validate_every");
   c.checkpoint_every = f.get<int>("checkpoint_every");
@@ -49,6 +50,9 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   c.losses.variance_weight = l.get<double>("variance_weight");
   c.losses.objectness_positive_weight = l.get<double>("objectness_positive_weight");
   c.losses.seed_objectness = l.get<double>("seed_objectness");
+  c.losses.class_weighting =
+      parseClassWeighting(l.get<std::string>("class_weighting", "none"), l.where("class_weighting"));
+  c.losses.max_class_weight = l.get<double>("max_class_weight", c.losses.max_class_weight);
   l.rejectUnknown();
 
   f.positive("learning_rate", c.learning_rate);
@@ -65,6 +69,7 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   f.positive("scale_min", c.scale_min);
   f.inRange("scale_max", c.scale_max, c.scale_min, 10.0);
   f.inRange("noise_sigma", c.noise_sigma, 0.0, 1.0);
+  f.inRange("point_dropout", c.point_dropout, 0.0, 0.95);
   f.positive("log_every", c.log_every);
   f.positive("validate_every", c.validate_every);
   f.positive("checkpoint_every", c.checkpoint_every);
@@ -75,6 +80,7 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   l.inRange("variance_weight", c.losses.variance_weight, 0.0, 1e6);
   l.inRange("objectness_positive_weight", c.losses.objectness_positive_weight, 0.0, 1e6);
   l.inRange("seed_objectness", c.losses.seed_objectness, 0.0, 1.0);
+  l.inRange("max_class_weight", c.losses.max_class_weight, 1.0, 1e6);
   return c;
 }
 

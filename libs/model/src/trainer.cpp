@@ -17,7 +17,9 @@
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/metrics/evaluator.hpp"
+#include "pls4d/model/augmentation.hpp"
 #include "pls4d/model/checkpoint.hpp"
+#include "pls4d/model/class_weights.hpp"
 #include "pls4d/model/losses.hpp"
 #include "pls4d/model/point_pyramid.hpp"
 #include "pls4d/model/runtime.hpp"
@@ -42,8 +44,9 @@ struct LoadedSequence {
   std::vector<LoadedScan> frames;
 };
 
+// `purpose` ("training", "validation") goes into the log line of each sequence loaded.
 std::vector<LoadedSequence> loadSources(const std::vector<DataSource>& sources, const LabelConfig& labels,
-                                        float sigma) {
+                                        float sigma, const char* purpose) {
   std::vector<LoadedSequence> out;
   for (const auto& src : sources) {
     const kitti::Dataset ds(src.root);
@@ -66,7 +69,7 @@ std::vector<LoadedSequence> loadSources(const std::vector<DataSource>& sources, 
         s.truth = volume::groundTruthPredictions(s.scan.world_points, s.labels, labels, sigma);
         ls.frames.push_back(std::move(s));
       }
-      spdlog::info("train: loaded {} ({} frames)", ls.name, ls.frames.size());
+      spdlog::info("train: loaded {} ({} frames) for {}", ls.name, ls.frames.size(), purpose);
       out.push_back(std::move(ls));
     }
   }
@@ -195,15 +198,17 @@ std::vector<std::size_t> spatiallyOrdered(const Voxels& v, const std::vector<std
   return ordered;
 }
 
-// Rotation about z, anisotropic scale, x flip (the 4D-PLS reference code's augmentation).
-Eigen::Matrix3f augmentation(const TrainConfig& c, std::mt19937_64& rng) {
-  std::uniform_real_distribution<float> angle(0.0f, 6.2831853f);
-  std::uniform_real_distribution<float> scale(static_cast<float>(c.scale_min), static_cast<float>(c.scale_max));
-  Eigen::Matrix3f r = Eigen::Matrix3f::Identity();
-  if (c.rotate_z) r = Eigen::AngleAxisf(angle(rng), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  Eigen::Vector3f s(scale(rng), scale(rng), scale(rng));
-  if (c.flip_x && std::bernoulli_distribution(0.5)(rng)) s.x() = -s.x();
-  return s.asDiagonal() * r;
+// Labelled points per learning class over the training frames: the class frequencies of the
+// cross-entropy weights.
+std::vector<std::uint64_t> classCounts(const std::vector<LoadedSequence>& seqs, const LabelConfig& labels) {
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(labels.numClasses()), 0);
+  for (const auto& s : seqs)
+    for (const auto& f : s.frames)
+      for (const auto raw : f.labels) {
+        const int c = labels.toLearning(semanticOf(raw));
+        if (c > 0 && c < static_cast<int>(counts.size())) ++counts[static_cast<std::size_t>(c)];
+      }
+  return counts;
 }
 
 struct Validation {
@@ -311,12 +316,20 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   const volume::VolumeBuilder builder(vo);
 
   const clustering::Clusterer clusterer(clustering::loadDefaultClusteringOptions());
-  const auto train_seqs = loadSources(req.train, labels, vo.objectness_sigma);
-  const auto val_seqs = loadSources(req.validation, labels, vo.objectness_sigma);
+  const auto train_seqs = loadSources(req.train, labels, vo.objectness_sigma, "training");
+  const auto val_seqs = loadSources(req.validation, labels, vo.objectness_sigma, "validation");
   std::vector<std::pair<std::size_t, std::size_t>> frames;  // (sequence, frame)
   for (std::size_t s = 0; s < train_seqs.size(); ++s)
     for (std::size_t f = 0; f < train_seqs[s].frames.size(); ++f) frames.emplace_back(s, f);
   if (frames.empty()) throw Error(ErrorCode::kInvalidArgument, "train sequences", "no training frames");
+  LossOptions losses = c.losses;
+  losses.class_weights = classWeights(classCounts(train_seqs, labels), c.losses.class_weighting, c.losses.max_class_weight);
+  if (!losses.class_weights.empty()) {
+    std::string list;
+    for (std::size_t k = 1; k < losses.class_weights.size(); ++k)
+      list += fmt::format("{}{} {:.2f}", k > 1 ? ", " : "", labels.className(static_cast<int>(k)), losses.class_weights[k]);
+    spdlog::info("train: cross-entropy weights ({}): {}", toString(c.losses.class_weighting), list);
+  }
 
   torch::manual_seed(c.seed);
   PanopticNet net(arch);
@@ -338,6 +351,11 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
     }
     if (fs::exists(opt_path)) torch::load(opt, opt_path);
     spdlog::info("train: resumed from {} at iteration {}", model_path, start);
+  } else if (!req.init_checkpoint.empty()) {
+    // Fine-tuning (the curriculum's second stage): the weights of another run, a fresh optimiser
+    // and schedule.
+    loadCheckpointInto(req.init_checkpoint, net);
+    spdlog::info("train: weights initialised from {}", req.init_checkpoint);
   }
   std::ofstream log((fs::path(req.out_dir) / "train_log.jsonl").string(), std::ios::app);
   std::mt19937_64 rng(c.seed + static_cast<std::uint64_t>(start));
@@ -358,14 +376,15 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
     Eigen::Vector3f centre;
     auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
     if (keep.size() < 16) continue;  // an unlabelled volume: nothing to learn from
+    keep = dropPoints(keep, c.point_dropout, 16, rng);
     keep = spatiallyOrdered(v, keep, static_cast<float>(arch.first_grid));
-    const auto b = toBatch(v, keep, arch, c.threads, augmentation(c, rng), centre,
+    const auto b = toBatch(v, keep, arch, c.threads, randomTransform(c, rng), centre,
                            static_cast<float>(c.noise_sigma), &rng);
     for (auto& g : opt.param_groups())
       static_cast<torch::optim::SGDOptions&>(g.options()).lr(c.learning_rate * std::pow(c.lr_decay_per_1000, it / 1000.0));
     opt.zero_grad();
     const auto out = net->forward(b.pyramid, b.features);
-    const auto l = computeLosses(out, b.targets, c.losses, it < c.pretrain_iterations, rng());
+    const auto l = computeLosses(out, b.targets, losses, it < c.pretrain_iterations, rng());
     l.total.backward();
     torch::nn::utils::clip_grad_value_(net->parameters(), c.gradient_clip);
     opt.step();

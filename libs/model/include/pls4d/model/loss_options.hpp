@@ -1,5 +1,8 @@
 #pragma once
 // Weights of the training losses (torch-free: part of the training configuration).
+#include <vector>
+
+#include "pls4d/model/class_weights.hpp"
 
 namespace pls4d::model {
 
@@ -12,6 +15,11 @@ struct LossOptions {
   double objectness_positive_weight = 100.0;
   // Seeds of the instance loss are drawn among the instance's points with target above this.
   double seed_objectness = 0.9;
+  // Cross-entropy weight per class from the training data's class frequencies (class_weights.hpp).
+  ClassWeighting class_weighting = ClassWeighting::kNone;
+  double max_class_weight = 10.0;
+  // Filled by the trainer from class_weighting (index = learning class, 0 unused); empty = all 1.
+  std::vector<double> class_weights;
 };
 
 }  // namespace pls4d::model

@@ -2,6 +2,7 @@
 // Training losses of the paper (Sec. 3.1) as the 4D-PLS reference code computes them. Model
 // code only: includes torch.
 #include <cstdint>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -26,8 +27,10 @@ struct Losses {
   torch::Tensor variance;
 };
 
-// Cross-entropy over classes 1..C ignoring class 0.
-torch::Tensor semanticLoss(const torch::Tensor& logits, const torch::Tensor& labels);
+// Cross-entropy over classes 1..C ignoring class 0; with class_weights (C + 1 entries, index =
+// class) the weighted mean. Throws std::invalid_argument when the count does not fit the logits.
+torch::Tensor semanticLoss(const torch::Tensor& logits, const torch::Tensor& labels,
+                           const std::vector<double>& class_weights = {});
 // mean(w (c - g)^2), w = positive_weight where g > 0, else 1.
 torch::Tensor objectnessLoss(const torch::Tensor& objectness, const torch::Tensor& target, double positive_weight);
 // Membership of every point under the Gaussian of a seed (Eq. 1, unnormalised, diagonal

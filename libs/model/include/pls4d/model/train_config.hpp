@@ -39,6 +39,8 @@ struct TrainConfig {
   double scale_max = 1.2;
   bool flip_x = true;
   double noise_sigma = 0.001;  // m
+  // Per crop, each point is dropped with a probability drawn in [0, point_dropout].
+  double point_dropout = 0.0;
 
   LossOptions losses;
 

@@ -23,6 +23,8 @@ struct TrainRequest {
   std::vector<DataSource> validation;  // may be empty (no validation then)
   std::string out_dir;                 // model.pt, best.pt, optimizer.pt, train_log.jsonl
   bool resume = true;                  // continue from out_dir/model.pt when present
+  // Weights to start from when not resuming (fine-tuning a pre-trained model); empty = random.
+  std::string init_checkpoint;
 };
 
 struct TrainSummary {

@@ -1,0 +1,27 @@
+# Leave-sequences-out cross-validation of the training recipe (scripts/crossval, issue 13).
+# Paths are relative to the repository root.
+crossval:
+  dataset: ../shared/data/semantickitti-mini   # the 8 real sequences
+  train_config: config/train.yaml
+  model: cpu_small
+  # Stage 1, shared by every fold: synthetic pre-training (no real frame, so no fold leaks).
+  synthetic:
+    sequences: 4          # seeds seed .. seed + 3
+    frames: 40
+    seed: 0
+  pretrain_iterations: 4000
+  # Held-out synthetic data, never trained on: the pre-training's validation and one target.
+  synthetic_test:
+    sequences: 1
+    frames: 20
+    seed: 100
+  # Stage 2, per fold: fine-tuning on the fold's real training sequences from the stage-1 weights.
+  finetune_iterations: 2000
+  finetune_pretrain_iterations: 0   # the instance losses are on from the start: stage 1 did the warm-up
+  # Each fold holds out two sequences: one of the city sequences the earlier models trained on and
+  # one of the highway / country ones, so every fold sees both kinds in training.
+  folds:
+    - {name: a, held_out: ["00", "01"]}
+    - {name: b, held_out: ["02", "07"]}
+    - {name: c, held_out: ["04", "09"]}
+    - {name: d, held_out: ["06", "10"]}

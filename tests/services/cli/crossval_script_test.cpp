@@ -1,0 +1,94 @@
+// scripts/crossval on a small synthetic stand-in for the real sequences (tiny model, a few
+// iterations): every held-out frame is scored once by a model that never trained on its
+// sequence, the trainings resume, and a bad fold list is refused by name.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pls4d/testing/process.hpp"
+#include "pls4d/testing/test_paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pls4d {
+namespace {
+
+class CrossvalScriptTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto pls4d = (testing::binaryDir() / "services" / "pls4d" / "pls4d").string();
+    ASSERT_EQ(testing::runLogged(pls4d + " synth --out " + data().string() + " --sequences 3 --frames 3 --seed 7",
+                                 tmp_.path() / "synth.log")
+                  .rc,
+              0);
+  }
+  fs::path data() const { return tmp_.path() / "data"; }
+  fs::path out() const { return tmp_.path() / "out"; }
+  fs::path config(const std::string& folds) const {
+    const auto path = tmp_.path() / "crossval.yaml";
+    std::ofstream(path) << "crossval:\n  dataset: " << data().string()
+                        << "\n  train_config: config/train.yaml\n  model: tiny_test\n"
+                           "  synthetic: {sequences: 1, frames: 3, seed: 50}\n  pretrain_iterations: 3\n"
+                           "  synthetic_test: {sequences: 1, frames: 2, seed: 60}\n"
+                           "  finetune_iterations: 2\n  finetune_pretrain_iterations: 0\n  folds:\n"
+                        << folds;
+    return path;
+  }
+  testing::CommandResult crossval(const std::string& args, const std::string& log) const {
+    return testing::runLogged(std::string(PLS4D_SOURCE_DIR) + "/scripts/crossval --build " +
+                                  testing::binaryDir().string() + " --out " + out().string() + " " + args,
+                              tmp_.path() / log);
+  }
+
+  testing::TempDir tmp_{"pls4d-crossval"};
+};
+
+TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSequenceAndResumes) {
+  const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n    - {name: b, held_out: [\"01\", \"02\"]}\n");
+  const auto r = crossval("--config " + cfg.string(), "crossval.log");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  // No fold trained on a sequence it holds out.
+  for (const auto& [fold, held] : {std::pair<std::string, std::vector<std::string>>{"a", {"00"}}, {"b", {"01", "02"}}}) {
+    const auto log = testing::readFile(out() / ("fold_" + fold + ".log"));
+    EXPECT_NE(log.find("weights initialised from " + (out() / "pretrain" / "model.pt").string()), std::string::npos)
+        << log;
+    for (const std::string s : {"00", "01", "02"}) {
+      const bool loaded = log.find(data().string() + ":" + s + " (3 frames) for training") != std::string::npos;
+      const bool held_out = std::find(held.begin(), held.end(), s) != held.end();
+      EXPECT_NE(loaded, held_out) << "fold " << fold << ", sequence " << s << "\n" << log;
+    }
+  }
+  const auto j = nlohmann::json::parse(testing::readFile(out() / "crossval.json"));
+  for (const char* row : {"tau4", "single"}) {
+    EXPECT_EQ(j.at("pooled").at(row).at("frames").get<int>(), 9) << row;  // 3 sequences x 3 frames, once each
+    const double lstq = j.at("pooled").at(row).at("lstq").get<double>();
+    EXPECT_GE(lstq, 0.0);
+    EXPECT_LE(lstq, 1.0);
+  }
+  EXPECT_EQ(j.at("folds").size(), 4u);           // 2 folds x 2 rows
+  EXPECT_EQ(j.at("synthetic_test").size(), 3u);  // pre-training + 2 folds
+  EXPECT_NE(r.out.find("| **tau 4, importance** | **pooled** |"), std::string::npos) << r.out;
+  // A second run trains no further: each training resumes at its last iteration.
+  const auto again = crossval("--config " + cfg.string() + " --stage train", "again.log");
+  ASSERT_EQ(again.rc, 0) << again.out;
+  const auto resumed = testing::readFile(out() / "fold_b.log");
+  EXPECT_NE(resumed.find("resumed from " + (out() / "fold_b" / "model.pt").string() + " at iteration 2"),
+            std::string::npos)
+      << resumed;
+}
+
+TEST_F(CrossvalScriptTest, AFoldHoldingOutAMissingSequenceIsRefusedByName) {
+  const auto r = crossval("--config " + config("    - {name: a, held_out: [\"00\", \"42\"]}\n").string(), "bad.log");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("fold a holds out sequence 42"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out() / "pretrain"));
+}
+
+}  // namespace
+}  // namespace pls4d
