@@ -10,6 +10,8 @@ crossval:
     frames: 40
     seed: 0
   pretrain_iterations: 4000
+  # Synthetic scenes have instances enough; copy-paste is for the instance-poor real sequences.
+  pretrain_copy_paste_instances: 0
   # Held-out synthetic data, never trained on: the pre-training's validation and one target.
   synthetic_test:
     sequences: 1
@@ -18,6 +20,9 @@ crossval:
   # Stage 2, per fold: fine-tuning on the fold's real training sequences from the stage-1 weights.
   finetune_iterations: 2000
   finetune_pretrain_iterations: 0   # the instance losses are on from the start: stage 1 did the warm-up
+  # Instances of the synthetic training sequences are pasted into the real volumes too (with the
+  # fold's own real ones; config/train.yaml copy_paste_instances sets how many).
+  finetune_paste_synthetic: true
   # Each fold holds out two sequences: one of the city sequences the earlier models trained on and
   # one of the highway / country ones, so every fold sees both kinds in training.
   folds:

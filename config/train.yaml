@@ -19,6 +19,7 @@ train:
   flip_x: true
   noise_sigma: 0.001        # m
   point_dropout: 0.3        # per crop, each point dropped with a probability drawn in [0, 0.3]
+  copy_paste_instances: 4   # per volume, up to 4 thing instances of other scans pasted in (LiDAR-aware, occlusion both ways)
   log_every: 10
   validate_every: 1000
   checkpoint_every: 500

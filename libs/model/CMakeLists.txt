@@ -16,7 +16,7 @@ pls4d_add_library(model_config
 # Kernel points, the point pyramid (subsampling, neighbourhoods, pools) of every layer, and the
 # training crops' augmentation.
 pls4d_add_library(model_geometry
-  SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp src/augmentation.cpp
+  SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp src/augmentation.cpp src/copy_paste.cpp
   DEPS pls4d::core pls4d::model_config Eigen3::Eigen
   PRIVATE_DEPS pls4d::volume nanoflann::nanoflann Threads::Threads)
 

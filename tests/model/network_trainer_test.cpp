@@ -102,9 +102,13 @@ TEST(TrainerTest, InitStartsFromAnotherRunsWeightsWithClassWeightsAndDropout) {
   c.validation_volumes = 0;
   c.point_dropout = 0.5;
   c.losses.class_weighting = ClassWeighting::kInverseSqrtFrequency;
+  c.copy_paste_instances = 4;
   req.out_dir = pre.path().string();
   const auto first = train(c, req);
   ASSERT_TRUE(std::isfinite(first.last_loss));
+  EXPECT_GT(first.paste_bank, 10u);  // 04 has parked cars
+  EXPECT_GT(first.pasted, 0);
+  c.copy_paste_instances = 0;
   // A learning rate too small to move anything: the run keeps the weights it starts from.
   c.learning_rate = 1e-30;
   c.weight_decay = 0.0;
@@ -113,6 +117,7 @@ TEST(TrainerTest, InitStartsFromAnotherRunsWeightsWithClassWeightsAndDropout) {
   req.out_dir = tuned.path().string();
   req.init_checkpoint = first.checkpoint;
   const auto init = train(c, req);
+  EXPECT_EQ(init.pasted, 0);
   EXPECT_LT(parameterDistance(init.checkpoint, first.checkpoint), 1e-6);
   // Without --init it keeps the random initialisation instead, far from the trained weights.
   req.out_dir = fresh.path().string();

@@ -38,6 +38,7 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   c.flip_x = f.get<bool>("flip_x");
   c.noise_sigma = f.get<double>("noise_sigma");
   c.point_dropout = f.get<double>("point_dropout", 0.0);
+  c.copy_paste_instances = f.get<int>("copy_paste_instances", 0);
   c.log_every = f.get<int>("log_every");
   c.validate_every = f.get<int>("validate_every");
   c.checkpoint_every = f.get<int>("checkpoint_every");
@@ -70,6 +71,7 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   f.inRange("scale_max", c.scale_max, c.scale_min, 10.0);
   f.inRange("noise_sigma", c.noise_sigma, 0.0, 1.0);
   f.inRange("point_dropout", c.point_dropout, 0.0, 0.95);
+  f.inRange("copy_paste_instances", c.copy_paste_instances, 0, 64);
   f.positive("log_every", c.log_every);
   f.positive("validate_every", c.validate_every);
   f.positive("checkpoint_every", c.checkpoint_every);

@@ -20,6 +20,7 @@
 #include "pls4d/model/augmentation.hpp"
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/class_weights.hpp"
+#include "pls4d/model/copy_paste.hpp"
 #include "pls4d/model/losses.hpp"
 #include "pls4d/model/point_pyramid.hpp"
 #include "pls4d/model/runtime.hpp"
@@ -84,29 +85,46 @@ struct Voxels {
   std::vector<std::int64_t> instance;
 };
 
+// Copy-paste for one training volume: the bank to draw from and how many instances to try.
+struct Paste {
+  const InstanceBank* bank = nullptr;
+  CopyPasteOptions options;
+  int count = 0;
+  std::mt19937_64* rng = nullptr;
+  long* pasted = nullptr;  // running total
+};
+
 Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::VolumeBuilder& builder,
-                const LabelConfig& labels) {
+                const LabelConfig& labels, const Paste& paste = {}) {
   std::vector<volume::WindowScan> window;
+  VolumeSensors sensors;
   const auto tau = static_cast<std::size_t>(builder.options().tau);
   for (std::size_t o = 0; o < tau && o <= frame; ++o) {
     const auto& s = seq.frames[frame - o];
     window.push_back({&s.scan, &s.truth, &s.labels});
+    sensors.positions.push_back(s.scan.sensorPosition().cast<float>());
   }
+  sensors.z_axis = seq.frames[frame].scan.pose_in_origin.linear().col(2).cast<float>();
   Voxels v;
   v.volume = builder.build(window);
   const auto n = v.volume.size();
-  std::vector<float> features(3 * n);
+  VolumePoints points;
+  points.xyz = v.volume.xyz;
+  points.labels = v.volume.labels;
+  points.features.resize(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
-    features[3 * i] = v.volume.z_sensor[i];
-    features[3 * i + 1] = v.volume.t[i];
-    features[3 * i + 2] = seq.frames[v.volume.source_frame[i]].truth.objectness[v.volume.source_index[i]];
+    points.features[3 * i] = v.volume.z_sensor[i];
+    points.features[3 * i + 1] = v.volume.t[i];
+    points.features[3 * i + 2] = seq.frames[v.volume.source_frame[i]].truth.objectness[v.volume.source_index[i]];
   }
+  if (paste.bank && paste.count > 0)
+    *paste.pasted += pasteInstances(points, sensors, *paste.bank, labels, paste.options, paste.count, *paste.rng);
   volume::GridInput in;
-  in.xyz = v.volume.xyz.data();
-  in.count = n;
-  in.features = features.data();
+  in.xyz = points.xyz.data();
+  in.count = points.size();
+  in.features = points.features.data();
   in.num_features = 3;
-  in.labels = v.volume.labels.data();
+  in.labels = points.labels.data();
   v.grid = volume::gridSubsample(in, builder.options().voxel_size);
   std::unordered_map<std::uint32_t, std::int64_t> ids;
   for (const auto raw : v.grid.labels) {
@@ -322,6 +340,24 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   for (std::size_t s = 0; s < train_seqs.size(); ++s)
     for (std::size_t f = 0; f < train_seqs[s].frames.size(); ++f) frames.emplace_back(s, f);
   if (frames.empty()) throw Error(ErrorCode::kInvalidArgument, "train sequences", "no training frames");
+  // Instances to paste: the training frames' own and those of the paste-only sources.
+  InstanceBank bank;
+  Paste paste;
+  paste.options.max_instances = c.copy_paste_instances;
+  if (c.copy_paste_instances > 0) {
+    const auto extra = loadSources(req.paste, labels, vo.objectness_sigma, "copy-paste");
+    for (const auto* list : {&train_seqs, &extra})
+      for (const auto& s : *list)
+        for (const auto& f : s.frames)
+          bank.addScan(f.scan.world_points.data(), PointCloud::kStride, f.scan.size(), f.labels.data(),
+                       f.truth.objectness.data(), f.scan.sensorPosition().cast<float>(), labels, paste.options);
+    spdlog::info("train: copy-paste of up to {} instance(s) per volume from a bank of {}", c.copy_paste_instances,
+                 bank.size());
+    paste.bank = &bank;
+  }
+  TrainSummary summary;
+  summary.paste_bank = bank.size();
+  paste.pasted = &summary.pasted;
   LossOptions losses = c.losses;
   losses.class_weights = classWeights(classCounts(train_seqs, labels), c.losses.class_weighting, c.losses.max_class_weight);
   if (!losses.class_weights.empty()) {
@@ -360,7 +396,6 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   std::ofstream log((fs::path(req.out_dir) / "train_log.jsonl").string(), std::ios::app);
   std::mt19937_64 rng(c.seed + static_cast<std::uint64_t>(start));
   net->train();
-  TrainSummary summary;
   summary.checkpoint = model_path;
   auto save = [&](int it, double loss) {
     const nlohmann::json meta{{"iteration", it}, {"loss", loss}, {"best_s_cls", best}, {"train_config", c.source}};
@@ -372,7 +407,11 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   int window = 0;
   for (int it = start; it < c.iterations; ++it) {
     const auto [si, fi] = frames[std::uniform_int_distribution<std::size_t>(0, frames.size() - 1)(rng)];
-    const auto v = voxelize(train_seqs[si], fi, builder, labels);
+    if (paste.bank) {
+      paste.count = std::uniform_int_distribution<int>(0, c.copy_paste_instances)(rng);
+      paste.rng = &rng;
+    }
+    const auto v = voxelize(train_seqs[si], fi, builder, labels, paste);
     Eigen::Vector3f centre;
     auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
     if (keep.size() < 16) continue;  // an unlabelled volume: nothing to learn from

@@ -35,6 +35,7 @@ class CrossvalScriptTest : public ::testing::Test {
     std::ofstream(path) << "crossval:\n  dataset: " << data().string()
                         << "\n  train_config: config/train.yaml\n  model: tiny_test\n"
                            "  synthetic: {sequences: 1, frames: 3, seed: 50}\n  pretrain_iterations: 3\n"
+                           "  pretrain_copy_paste_instances: 0\n  finetune_paste_synthetic: true\n"
                            "  synthetic_test: {sequences: 1, frames: 2, seed: 60}\n"
                            "  finetune_iterations: 2\n  finetune_pretrain_iterations: 0\n  folds:\n"
                         << folds;
@@ -58,12 +59,21 @@ TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSeque
     const auto log = testing::readFile(out() / ("fold_" + fold + ".log"));
     EXPECT_NE(log.find("weights initialised from " + (out() / "pretrain" / "model.pt").string()), std::string::npos)
         << log;
+    // Fine-tuning pastes instances of the synthetic training data too; it does not train on it.
+    EXPECT_NE(log.find((out() / "synth").string() + ":00 (3 frames) for copy-paste"), std::string::npos) << log;
+    EXPECT_EQ(log.find((out() / "synth").string() + ":00 (3 frames) for training"), std::string::npos) << log;
+    EXPECT_NE(log.find("copy-paste of up to"), std::string::npos) << log;
     for (const std::string s : {"00", "01", "02"}) {
       const bool loaded = log.find(data().string() + ":" + s + " (3 frames) for training") != std::string::npos;
       const bool held_out = std::find(held.begin(), held.end(), s) != held.end();
       EXPECT_NE(loaded, held_out) << "fold " << fold << ", sequence " << s << "\n" << log;
     }
   }
+  // Pre-training validates on another root (--val-dataset) without holding its 00 out of training.
+  const auto pre = testing::readFile(out() / "pretrain.log");
+  EXPECT_EQ(pre.find("copy-paste of up to"), std::string::npos) << pre;
+  EXPECT_NE(pre.find((out() / "synth").string() + ":00 (3 frames) for training"), std::string::npos) << pre;
+  EXPECT_NE(pre.find((out() / "synth_test").string() + ":00 (2 frames) for validation"), std::string::npos) << pre;
   const auto j = nlohmann::json::parse(testing::readFile(out() / "crossval.json"));
   for (const char* row : {"tau4", "single"}) {
     EXPECT_EQ(j.at("pooled").at(row).at("frames").get<int>(), 9) << row;  // 3 sequences x 3 frames, once each

@@ -41,6 +41,9 @@ struct TrainConfig {
   double noise_sigma = 0.001;  // m
   // Per crop, each point is dropped with a probability drawn in [0, point_dropout].
   double point_dropout = 0.0;
+  // LiDAR-aware copy-paste (copy_paste.hpp): per volume, up to this many thing instances of
+  // other training scans pasted in; 0 = off.
+  int copy_paste_instances = 0;
 
   LossOptions losses;
 
