@@ -9,7 +9,7 @@ crossval:
     sequences: 4          # seeds seed .. seed + 3
     frames: 40
     seed: 0
-  pretrain_iterations: 4000
+  pretrain_iterations: 8000
   # Synthetic scenes have instances enough; copy-paste is for the instance-poor real sequences.
   pretrain_copy_paste_instances: 0
   # Held-out synthetic data, never trained on: the pre-training's validation and one target.
@@ -18,7 +18,7 @@ crossval:
     frames: 20
     seed: 100
   # Stage 2, per fold: fine-tuning on the fold's real training sequences from the stage-1 weights.
-  finetune_iterations: 2000
+  finetune_iterations: 4000
   finetune_pretrain_iterations: 0   # the instance losses are on from the start: stage 1 did the warm-up
   # Instances of the synthetic training sequences are pasted into the real volumes too (with the
   # fold's own real ones; config/train.yaml copy_paste_instances sets how many).
