@@ -52,7 +52,7 @@ class CrossvalScriptTest : public ::testing::Test {
 
 TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSequenceAndResumes) {
   const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n    - {name: b, held_out: [\"01\", \"02\"]}\n");
-  const auto r = crossval("--config " + cfg.string(), "crossval.log");
+  const auto r = crossval("--config " + cfg.string() + " --rows oracle", "crossval.log");
   ASSERT_EQ(r.rc, 0) << r.out;
   // No fold trained on a sequence it holds out.
   for (const auto& [fold, held] : {std::pair<std::string, std::vector<std::string>>{"a", {"00"}}, {"b", {"01", "02"}}}) {
@@ -81,7 +81,11 @@ TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSeque
     EXPECT_GE(lstq, 0.0);
     EXPECT_LE(lstq, 1.0);
   }
-  EXPECT_EQ(j.at("folds").size(), 4u);           // 2 folds x 2 rows
+  EXPECT_EQ(j.at("folds").size(), 6u);  // 2 folds x 3 rows: single scan, tau 4 and the oracle
+  // The oracle row bounds the chain: ground truth in the network's place scores far above it.
+  EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), 0.5);
+  EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), j.at("pooled").at("tau4").at("lstq").get<double>());
+  EXPECT_NE(r.out.find("| `oracle` | oracle, tau 4 (bound) |"), std::string::npos) << r.out;
   EXPECT_EQ(j.at("synthetic_test").size(), 3u);  // pre-training + 2 folds
   EXPECT_NE(r.out.find("| **tau 4, importance** | **pooled** |"), std::string::npos) << r.out;
   // A second run trains no further: each training resumes at its last iteration.
