@@ -1,11 +1,12 @@
 // pls4d train: trains the panoptic network (libs/model trainer) on SemanticKITTI-layout data.
-#include <algorithm>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/model/trainer.hpp"
 

@@ -4,6 +4,7 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "pls4d/core/ids.hpp"
@@ -42,7 +43,8 @@ InstanceBank carBank(const LabelConfig& classes, const CopyPasteOptions& o) {
   for (int i = 0; i < 10; ++i) s.add(20.0f, 0.1f * i, 1.0f, kCar | (4u << 16));  // too few points
   for (int i = 0; i < 10; ++i) s.add(1.0f, 1.0f, 1.0f, kCar);  // no instance id
   InstanceBank bank;
-  bank.addScan(s.xyz.data(), 4, s.labels.size(), s.labels.data(), s.objectness.data(), kSensor, classes, o);
+  bank.addScan(s.xyz.data(), 4, s.labels.size(), s.labels.data(), s.objectness.data(), Eigen::Matrix3f::Identity(),
+               kSensor, classes, o);
   return bank;
 }
 
@@ -95,30 +97,58 @@ TEST(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWith
   addRoad(v, 20.0f, 1.0f);
   const std::size_t before = v.size();
   VolumeSensors sensors;
-  sensors.positions = {kSensor, kSensor + Eigen::Vector3f(-1.0f, 0, 0)};
+  // The current sensor pitched 2 degrees; the past one a metre back and 5 cm lower, where the
+  // volume kept half of that scan's things.
+  const float pitch = 0.0349f;
+  sensors.current_rotation = Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()).toRotationMatrix();
+  sensors.positions = {kSensor, kSensor + Eigen::Vector3f(-1.0f, 0, -0.05f)};
+  sensors.thing_keep_rate = {1.0f, 0.5f};
   std::mt19937_64 rng(5);
   ASSERT_EQ(pasteInstances(v, sensors, bank, classes, o, 1, rng), 1);
   const auto pasted = withId(v, 0xF000);
-  ASSERT_GT(pasted.size(), static_cast<std::size_t>(2 * kAcross * kUp * 3 / 4));  // in both scans (a few face points may hide behind the road)
   int per_offset[2] = {0, 0};
   float lowest = 1e9f;
+  const Eigen::Vector3f z_axis = sensors.current_rotation.col(2);
   for (const auto i : pasted) {
     EXPECT_EQ(semanticOf(v.labels[i]), kCar);
     EXPECT_FLOAT_EQ(v.features[3 * i + 2], 0.5f);
     const Eigen::Map<const Eigen::Vector3f> p(&v.xyz[3 * i]);
-    EXPECT_NEAR(v.features[3 * i], p.z() - 1.73f, 1e-5f);  // z in the current sensor frame
-    const float range = (p.head<2>() - kSensor.head<2>()).norm();
-    EXPECT_GE(range, 10.0f - 1e-3f);  // the face was 10 to 10.05 m away, and stays so
-    EXPECT_LE(range, std::hypot(10.0f, 1.0f) + 0.01f);
+    EXPECT_NEAR(v.features[3 * i], z_axis.dot(p - kSensor), 1e-5f);  // z in the current sensor frame
+    const float range = (p - kSensor).norm();
+    EXPECT_GE(range, 10.0f - 0.3f);  // the face was 10 to 10.2 m away, and stays so (up to the ground shift)
+    EXPECT_LE(range, 10.2f + 0.3f);
     ++per_offset[static_cast<int>(v.features[3 * i + 1])];
     lowest = std::min(lowest, p.z());
   }
-  EXPECT_GT(per_offset[0], 0);
-  EXPECT_GT(per_offset[1], 0);
-  EXPECT_NEAR(lowest, 0.0f, 1e-4f);  // moved down 0.2 m onto the road
+  EXPECT_GT(per_offset[0], kAcross * kUp * 3 / 4);  // a few face points may hide behind the road
+  EXPECT_NEAR(per_offset[1], per_offset[0] / 2, per_offset[0] / 8);  // thinned as the volume thinned that scan
+  EXPECT_NEAR(lowest, 0.0f, 1e-4f);  // moved onto the road
   // The road behind the car, seen from each sensor, is gone; elsewhere the road is kept.
   EXPECT_LT(v.size() - pasted.size(), before);
   EXPECT_GT(v.size() - pasted.size(), before * 9 / 10);
+}
+
+TEST(CopyPasteTest, PastedInstancesNeverOverlap) {
+  const auto classes = LabelConfig::loadDefault();
+  CopyPasteOptions o;
+  const auto bank = carBank(classes, o);
+  VolumePoints v;
+  addRoad(v, 14.0f, 0.0f);
+  VolumeSensors sensors;
+  sensors.positions = {kSensor};
+  std::mt19937_64 rng(21);
+  const int n = pasteInstances(v, sensors, bank, classes, o, 12, rng);
+  ASSERT_GE(n, 3);
+  // All at 10 m: boxes apart, so no two instances share a point's neighbourhood.
+  std::vector<std::vector<std::size_t>> members;
+  for (int k = 0; k < n; ++k) members.push_back(withId(v, 0xF000 + static_cast<std::uint32_t>(k)));
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      for (const auto i : members[a])
+        for (const auto j : members[b]) {
+          const float d = (Eigen::Map<const Eigen::Vector3f>(&v.xyz[3 * i]) - Eigen::Map<const Eigen::Vector3f>(&v.xyz[3 * j])).norm();
+          ASSERT_GT(d, 0.2f) << a << " and " << b;
+        }
 }
 
 TEST(CopyPasteTest, ReturnsBehindAPastedInstanceAreRemovedAndOnlyThose) {
@@ -184,11 +214,13 @@ TEST(CopyPasteTest, AnInstanceBehindAFullOccluderLeavesNoPointAndTheOccluderStay
   VolumeSensors sensors;
   sensors.positions = {kSensor};
   std::mt19937_64 rng(2);
+  std::size_t fence_before = 0;
+  for (const auto l : v.labels) fence_before += l == kFence;
   EXPECT_EQ(pasteInstances(v, sensors, bank, classes, o, 1, rng), 1);
   EXPECT_TRUE(withId(v, 0xF000).empty());
   std::size_t fence_after = 0;
   for (const auto l : v.labels) fence_after += l == kFence;
-  EXPECT_GT(fence_after, 0u);
+  EXPECT_EQ(fence_after, fence_before);  // nothing pasted in front of it
   EXPECT_LE(withId(v, 0).size(), fence);
 }
 

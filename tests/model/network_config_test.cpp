@@ -195,7 +195,7 @@ TEST(ClassWeightsTest, RareClassesWeighMoreAndALabelledPointWeighsOneOnAverage) 
   EXPECT_EQ(w[0], 0.0);
   EXPECT_NEAR(w[1] / w[2], 10.0, 1e-9);  // sqrt(10000 / 100)
   EXPECT_NEAR((100 * w[1] + 10000 * w[2]) / 10100, 1.0, 1e-9);
-  EXPECT_EQ(w[3], 50.0);
+  EXPECT_EQ(w[3], 1.0);  // absent: neutral
   // The cap.
   const auto capped = classWeights(counts, ClassWeighting::kInverseSqrtFrequency, 2.0);
   EXPECT_EQ(capped[1], 2.0);

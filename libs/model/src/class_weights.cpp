@@ -20,7 +20,7 @@ const char* toString(ClassWeighting weighting) {
 std::vector<double> classWeights(const std::vector<std::uint64_t>& counts, ClassWeighting weighting,
                                  double max_weight) {
   if (weighting == ClassWeighting::kNone || counts.empty()) return {};
-  std::vector<double> w(counts.size(), max_weight);
+  std::vector<double> w(counts.size(), 1.0);
   w[0] = 0.0;
   double total = 0.0, weighted = 0.0;
   for (std::size_t c = 1; c < counts.size(); ++c) {
@@ -31,7 +31,8 @@ std::vector<double> classWeights(const std::vector<std::uint64_t>& counts, Class
     weighted += n * w[c];
   }
   if (total == 0.0) return std::vector<double>(counts.size(), 1.0);
-  // Mean weight per labelled point = 1: sum_c n_c w_c / sum_c n_c.
+  // Mean weight per labelled point = 1 (sum_c n_c w_c / sum_c n_c): torch's weighted mean divides
+  // by the weights anyway, so this only fixes what max_weight means (relative to that mean).
   const double scale = total / weighted;
   for (std::size_t c = 1; c < counts.size(); ++c)
     if (counts[c] > 0) w[c] = std::min(max_weight, w[c] * scale);

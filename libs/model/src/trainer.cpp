@@ -104,10 +104,24 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
     window.push_back({&s.scan, &s.truth, &s.labels});
     sensors.positions.push_back(s.scan.sensorPosition().cast<float>());
   }
-  sensors.z_axis = seq.frames[frame].scan.pose_in_origin.linear().col(2).cast<float>();
+  sensors.current_rotation = seq.frames[frame].scan.pose_in_origin.linear().cast<float>();
   Voxels v;
   v.volume = builder.build(window);
   const auto n = v.volume.size();
+  if (paste.bank && paste.count > 0) {
+    // The share of each past scan's thing points the volume kept: pasted points are kept alike.
+    const auto& lut = labels.learningLut();
+    const auto thing = [&](std::uint32_t raw) { return labels.isThing(lut[semanticOf(raw)]); };
+    std::vector<std::size_t> kept(window.size(), 0), all(window.size(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (thing(v.volume.labels[i])) ++kept[static_cast<std::size_t>(v.volume.t[i])];
+    sensors.thing_keep_rate.assign(window.size(), 1.0f);
+    for (std::size_t o = 1; o < window.size(); ++o) {
+      for (std::size_t i = 0; i < window[o].labels->size(); ++i)
+        if (window[o].scan->valid(i) && thing((*window[o].labels)[i])) ++all[o];
+      if (all[o] > 0) sensors.thing_keep_rate[o] = static_cast<float>(kept[o]) / static_cast<float>(all[o]);
+    }
+  }
   VolumePoints points;
   points.xyz = v.volume.xyz;
   points.labels = v.volume.labels;
@@ -325,6 +339,10 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   if (ec || !fs::is_directory(req.out_dir)) throw Error(ErrorCode::kIo, req.out_dir, "cannot create output folder");
   const auto labels = LabelConfig::loadDefault();
   const auto arch = loadArchitecture(modelConfigPath(c));
+  if (arch.num_classes + 1 != labels.numClasses())
+    throw Error(ErrorCode::kMismatch, modelConfigPath(c) + ": architecture.num_classes",
+                std::to_string(arch.num_classes) + " classes, but the label configuration " + labels.source() + " has " +
+                    std::to_string(labels.numClasses() - 1) + " learning classes besides the ignored one");
   volume::VolumeOptions vo;
   vo.mode = volume::Mode::kTraining;
   vo.tau = c.tau;
@@ -350,7 +368,8 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
       for (const auto& s : *list)
         for (const auto& f : s.frames)
           bank.addScan(f.scan.world_points.data(), PointCloud::kStride, f.scan.size(), f.labels.data(),
-                       f.truth.objectness.data(), f.scan.sensorPosition().cast<float>(), labels, paste.options);
+                       f.truth.objectness.data(), f.scan.pose_in_origin.linear().cast<float>(),
+                       f.scan.sensorPosition().cast<float>(), labels, paste.options);
     spdlog::info("train: copy-paste of up to {} instance(s) per volume from a bank of {}", c.copy_paste_instances,
                  bank.size());
     paste.bank = &bank;

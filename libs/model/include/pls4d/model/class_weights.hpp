@@ -18,9 +18,9 @@ const char* toString(ClassWeighting weighting);
 
 // counts[c]: labelled points of learning class c (index 0, the ignored class, is not weighted).
 // Returns one weight per entry, weight[0] = 0. With kInverseSqrtFrequency the weights of the
-// classes present are scaled so that the mean weight of a labelled point is 1 (the loss keeps its
-// scale, so the learning rate still fits), then capped at max_weight; an absent class gets
-// max_weight (it has no points, so it changes nothing). Empty for kNone.
+// classes present are scaled so that the mean weight of a labelled point is 1, then capped at
+// max_weight; a class absent from the counts gets 1 (its only points may be pasted instances of
+// other data, whose frequency the counts do not know). Empty for kNone.
 std::vector<double> classWeights(const std::vector<std::uint64_t>& counts, ClassWeighting weighting, double max_weight);
 
 }  // namespace pls4d::model

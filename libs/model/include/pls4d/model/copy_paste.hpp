@@ -3,7 +3,8 @@
 // out of one training scan is pasted into another volume at the range and height its sensor saw
 // it, turned about the sensor's vertical axis, so its visible side and point density stay those of
 // a real return. It stands on ground, never inside another object, and stays put over the
-// volume's scans; occlusion is applied both ways in each scan, from that scan's sensor.
+// volume's scans, thinned in the past scans as the volume sampled their things; occlusion is
+// applied both ways in each scan, from that scan's sensor, pasted instances included.
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -27,18 +28,19 @@ struct CopyPasteOptions {
 
 // One thing instance as its sensor saw it.
 struct InstanceSample {
-  std::vector<Eigen::Vector3f> points;  // minus that sensor's position, world axes
+  std::vector<Eigen::Vector3f> points;  // in the frame of the sensor that saw it
   std::vector<float> objectness;        // ground-truth objectness per point
   std::uint32_t semantic = 0;           // raw semantic id
 };
 
 class InstanceBank {
  public:
-  // Cuts out every thing instance of one scan (`n` points of `stride` floats, x y z first, NaN =
-  // no position) with at least min_points points within max_range of `sensor`.
+  // Cuts out every thing instance of one scan (`n` world points of `stride` floats, x y z first,
+  // NaN = no position) with at least min_points points within max_range of the sensor, whose
+  // pose (sensor to world) is `sensor_rotation`, `sensor_position`.
   void addScan(const float* xyz, std::size_t stride, std::size_t n, const std::uint32_t* labels,
-               const float* objectness, const Eigen::Vector3f& sensor, const LabelConfig& classes,
-               const CopyPasteOptions& options);
+               const float* objectness, const Eigen::Matrix3f& sensor_rotation, const Eigen::Vector3f& sensor_position,
+               const LabelConfig& classes, const CopyPasteOptions& options);
   std::size_t size() const { return samples_.size(); }
   const InstanceSample& operator[](std::size_t i) const { return samples_[i]; }
 
@@ -54,10 +56,13 @@ struct VolumePoints {
   std::size_t size() const { return labels.size(); }
 };
 
-// Where the volume's scans were taken.
+// Where the volume's scans were taken, and how densely their things were sampled.
 struct VolumeSensors {
   std::vector<Eigen::Vector3f> positions;  // by scan offset t
-  Eigen::Vector3f z_axis = Eigen::Vector3f::UnitZ();  // the current sensor's z axis in the world
+  // Share of each scan's thing points the volume kept, by offset (1 for the current scan; the
+  // training volume keeps only some of a past scan's points): pasted points are kept at that rate.
+  std::vector<float> thing_keep_rate;
+  Eigen::Matrix3f current_rotation = Eigen::Matrix3f::Identity();  // current sensor to world
 };
 
 // Tries to paste `count` random instances of `bank` into `volume` (new instance ids from 0xF000
