@@ -77,10 +77,15 @@ std::vector<std::size_t> withId(const VolumePoints& v, std::uint32_t id) {
   return out;
 }
 
-TEST(CopyPasteTest, TheBankKeepsThingInstancesWithEnoughPointsRelativeToTheirSensor) {
-  const auto classes = LabelConfig::loadDefault();
-  CopyPasteOptions o;
-  const auto bank = carBank(classes, o);
+// Every test pastes from the bank of one car face into a scene it builds.
+class CopyPasteTest : public ::testing::Test {
+ protected:
+  const LabelConfig classes = LabelConfig::loadDefault();
+  const CopyPasteOptions o;
+  const InstanceBank bank = carBank(classes, o);
+};
+
+TEST_F(CopyPasteTest, TheBankKeepsThingInstancesWithEnoughPointsRelativeToTheirSensor) {
   ASSERT_EQ(bank.size(), 1u);
   EXPECT_EQ(bank[0].semantic, kCar);
   EXPECT_EQ(bank[0].points.size(), static_cast<std::size_t>(kAcross * kUp));
@@ -88,10 +93,7 @@ TEST(CopyPasteTest, TheBankKeepsThingInstancesWithEnoughPointsRelativeToTheirSen
   EXPECT_FLOAT_EQ(bank[0].objectness[0], 0.5f);
 }
 
-TEST(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWithANewId) {
-  const auto classes = LabelConfig::loadDefault();
-  CopyPasteOptions o;
-  const auto bank = carBank(classes, o);
+TEST_F(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWithANewId) {
   VolumePoints v;
   addRoad(v, 20.0f, 0.0f);
   addRoad(v, 20.0f, 1.0f);
@@ -128,10 +130,7 @@ TEST(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWith
   EXPECT_GT(v.size() - pasted.size(), before * 9 / 10);
 }
 
-TEST(CopyPasteTest, PastedInstancesNeverOverlap) {
-  const auto classes = LabelConfig::loadDefault();
-  CopyPasteOptions o;
-  const auto bank = carBank(classes, o);
+TEST_F(CopyPasteTest, PastedInstancesNeverOverlap) {
   VolumePoints v;
   addRoad(v, 14.0f, 0.0f);
   VolumeSensors sensors;
@@ -151,10 +150,7 @@ TEST(CopyPasteTest, PastedInstancesNeverOverlap) {
         }
 }
 
-TEST(CopyPasteTest, ReturnsBehindAPastedInstanceAreRemovedAndOnlyThose) {
-  const auto classes = LabelConfig::loadDefault();
-  CopyPasteOptions o;
-  const auto bank = carBank(classes, o);
+TEST_F(CopyPasteTest, ReturnsBehindAPastedInstanceAreRemovedAndOnlyThose) {
   VolumePoints v;
   addRoad(v, 12.0f, 0.0f);
   addRing(v, 25.0f, 3.0f, kBuilding);
@@ -203,10 +199,7 @@ TEST(CopyPasteTest, ReturnsBehindAPastedInstanceAreRemovedAndOnlyThose) {
   EXPECT_LT(kept_behind, behind / 10) << kept_behind << " of " << behind;
 }
 
-TEST(CopyPasteTest, AnInstanceBehindAFullOccluderLeavesNoPointAndTheOccluderStays) {
-  const auto classes = LabelConfig::loadDefault();
-  CopyPasteOptions o;
-  const auto bank = carBank(classes, o);
+TEST_F(CopyPasteTest, AnInstanceBehindAFullOccluderLeavesNoPointAndTheOccluderStays) {
   VolumePoints v;
   addRoad(v, 12.0f, 0.0f);
   addRing(v, 5.0f, 2.5f, kFence);
@@ -224,10 +217,7 @@ TEST(CopyPasteTest, AnInstanceBehindAFullOccluderLeavesNoPointAndTheOccluderStay
   EXPECT_LE(withId(v, 0).size(), fence);
 }
 
-TEST(CopyPasteTest, NoPlaceWithoutGroundOrWhereSomethingStands) {
-  const auto classes = LabelConfig::loadDefault();
-  CopyPasteOptions o;
-  const auto bank = carBank(classes, o);
+TEST_F(CopyPasteTest, NoPlaceWithoutGroundOrWhereSomethingStands) {
   VolumeSensors sensors;
   sensors.positions = {kSensor};
   std::mt19937_64 rng(9);
