@@ -8,8 +8,10 @@ clustering:
   use_embedding: true
   use_xyz: true
   use_time: true
-  # Stop seeding when the best remaining objectness is below this.
-  seed_min_objectness: 0.7
+  # Stop seeding when the best remaining objectness is below this. 0.3 was chosen on the
+  # cross-validation folds (README, "Settings chosen on the folds"): the small CPU model's
+  # objectness is low on real instances, and 0.7 left most of them unseeded (LSTQ 24.7 vs 28.0).
+  seed_min_objectness: 0.3
   # Candidates with p >= this join the seed's cluster and leave the pool.
   membership_threshold: 0.5
   # Spatial gate around the seed, metres (sqrt(20) as in the reference).

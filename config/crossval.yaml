@@ -10,8 +10,9 @@ crossval:
     frames: 40
     seed: 0
   pretrain_iterations: 8000
-  # Committed stage-1 milestone (model, optimiser, log) that a run without OUT/pretrain resumes from.
-  pretrain_checkpoint: config/model/checkpoints/synthetic-pretrain
+  # Committed stage-1 milestones (model, optimiser, log) that a run without OUT/pretrain resumes
+  # from; {model} is the architecture (a model without one starts from scratch).
+  pretrain_checkpoint: config/model/checkpoints/synthetic-pretrain-{model}
   # Synthetic scenes have instances enough; copy-paste is for the instance-poor real sequences.
   pretrain_copy_paste_instances: 0
   # Held-out synthetic data, never trained on: the pre-training's validation and one target.

@@ -10,13 +10,13 @@ tracking:
   # of 20 are instances) and `pls4d eval --metrics mots` count every track.
   first_track_id: 21
   association:
-    min_iou: 0.5              # a match needs IoU > this
+    min_iou: 0.3              # a match needs IoU > this (0.3 chosen on the cross-validation folds; 0.5 in the reference)
     min_previous_points: 25   # previous instance needs > this many shared points
     min_current_points: 50    # current instance needs > this many shared points
     max_age: 5                # steps a track survives without a match
   kalman:
-    gate_m: 2.0               # max centroid distance (m) prediction -> detection
-    min_hits: 2               # updates before a track is confirmed (birth)
+    gate_m: 3.0               # max centroid distance (m) prediction -> detection (3 chosen on the cross-validation folds)
+    min_hits: 1               # updates before a track is confirmed (birth; 1 chosen on the cross-validation folds)
     max_age: 5                # steps without a match before a track ends (death)
     min_detection_points: 25  # current-scan points an instance needs to be a detection
     process_noise_position: 0.1

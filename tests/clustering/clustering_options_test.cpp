@@ -42,11 +42,11 @@ void expectConfigError(const std::string& yaml, const std::string& fragment) {
 
 }  // namespace
 
-TEST(ClusteringOptionsTest, ShippedConfigLoadsWithPaperValues) {
+TEST(ClusteringOptionsTest, ShippedConfigLoadsWithPaperValuesAndTheSeedThresholdOfTheFolds) {
   const auto o = loadDefaultClusteringOptions();
   EXPECT_EQ(o.membership, Membership::kGaussian);
   EXPECT_TRUE(o.use_embedding && o.use_xyz && o.use_time);
-  EXPECT_FLOAT_EQ(o.seed_min_objectness, 0.7f);
+  EXPECT_FLOAT_EQ(o.seed_min_objectness, 0.3f);  // chosen on the cross-validation folds (README)
   EXPECT_FLOAT_EQ(o.membership_threshold, 0.5f);
   EXPECT_NEAR(o.gate_radius_m, 4.47f, 1e-6);
   EXPECT_EQ(o.min_cluster_size, 2);

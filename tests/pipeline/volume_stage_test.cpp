@@ -24,6 +24,7 @@ volume::ScanPredictions predictions(std::size_t n, float objectness) {
 
 volume::VolumeOptions options(int tau) {
   volume::VolumeOptions o;
+  o.strategy = volume::Strategy::kImportance;
   o.tau = tau;
   o.ratio = 0.5;
   return o;

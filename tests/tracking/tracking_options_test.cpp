@@ -47,11 +47,14 @@ void expectConfigError(const std::string& yaml, const std::string& fragment) {
 
 }  // namespace
 
-TEST(TrackingOptionsTest, ShippedConfigLoadsWithReferenceValues) {
+TEST(TrackingOptionsTest, ShippedConfigLoadsWithReferenceValuesAndThoseOfTheFolds) {
   const auto o = loadDefaultTrackerOptions();
   EXPECT_EQ(o.tracker, TrackerKind::kAssociation);
   EXPECT_EQ(o.min_output_points, 25);
-  EXPECT_DOUBLE_EQ(o.association.min_iou, 0.5);
+  // Chosen on the cross-validation folds (README); the reference's are 0.5, 2 m and 2 hits.
+  EXPECT_DOUBLE_EQ(o.association.min_iou, 0.3);
+  EXPECT_DOUBLE_EQ(o.kalman.gate_m, 3.0);
+  EXPECT_EQ(o.kalman.min_hits, 1);
   EXPECT_EQ(o.association.min_previous_points, 25);
   EXPECT_EQ(o.association.min_current_points, 50);
   EXPECT_EQ(o.association.max_age, 5);

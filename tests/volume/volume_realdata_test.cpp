@@ -27,6 +27,7 @@ TEST(VolumeRealDataTest, FourScanImportanceVolumeOfRealFramesMapsBackAndShrinksB
   std::vector<WindowScan> window;
   for (int o = 0; o < 4; ++o) window.push_back({&scans[3 - o], &preds[3 - o], &labels[3 - o]});
   VolumeOptions opt;
+  opt.strategy = Strategy::kImportance;
   const Volume v = VolumeBuilder(opt).build(window);
   const double mem = static_cast<double>(v.size()) / static_cast<double>(v.currentSize());
   EXPECT_GT(mem, 1.2);  // the paper's 1.3x for tau = 4, less the points beyond 51 m

@@ -345,6 +345,9 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
                     std::to_string(labels.numClasses() - 1) + " learning classes besides the ignored one");
   volume::VolumeOptions vo;
   vo.mode = volume::Mode::kTraining;
+  // Training volumes sample past scans by ground-truth objectness (the paper's importance
+  // sampling), whatever the inference chain's strategy.
+  vo.strategy = volume::Strategy::kImportance;
   vo.tau = c.tau;
   vo.voxel_size = static_cast<float>(arch.first_grid);
   vo.objectness_sigma = static_cast<float>(c.objectness_sigma);

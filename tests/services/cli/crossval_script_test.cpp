@@ -75,19 +75,19 @@ TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSeque
   EXPECT_NE(pre.find((out() / "synth").string() + ":00 (3 frames) for training"), std::string::npos) << pre;
   EXPECT_NE(pre.find((out() / "synth_test").string() + ":00 (2 frames) for validation"), std::string::npos) << pre;
   const auto j = nlohmann::json::parse(testing::readFile(out() / "crossval.json"));
-  for (const char* row : {"tau4", "single"}) {
+  for (const char* row : {"thing", "single"}) {
     EXPECT_EQ(j.at("pooled").at(row).at("frames").get<int>(), 9) << row;  // 3 sequences x 3 frames, once each
     const double lstq = j.at("pooled").at(row).at("lstq").get<double>();
     EXPECT_GE(lstq, 0.0);
     EXPECT_LE(lstq, 1.0);
   }
-  EXPECT_EQ(j.at("folds").size(), 6u);  // 2 folds x 3 rows: single scan, tau 4 and the oracle
+  EXPECT_EQ(j.at("folds").size(), 6u);  // 2 folds x 3 rows: single scan, tau 4 (thing) and the oracle
   // The oracle row bounds the chain: ground truth in the network's place scores far above it.
   EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), 0.5);
-  EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), j.at("pooled").at("tau4").at("lstq").get<double>());
+  EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), j.at("pooled").at("thing").at("lstq").get<double>());
   EXPECT_NE(r.out.find("| `oracle` | oracle, tau 4 (bound) |"), std::string::npos) << r.out;
   EXPECT_EQ(j.at("synthetic_test").size(), 3u);  // pre-training + 2 folds
-  EXPECT_NE(r.out.find("| **tau 4, importance** | **pooled** |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| **tau 4, thing** | **pooled** |"), std::string::npos) << r.out;
   // A second run trains no further: each training resumes at its last iteration.
   const auto again = crossval("--config " + cfg.string() + " --stage train", "again.log");
   ASSERT_EQ(again.rc, 0) << again.out;
@@ -95,6 +95,63 @@ TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSeque
   EXPECT_NE(resumed.find("resumed from " + (out() / "fold_b" / "model.pt").string() + " at iteration 2"),
             std::string::npos)
       << resumed;
+  // A variant scores other settings with the same fold models, apart from the shipped settings' results.
+  const auto shipped_json = testing::readFile(out() / "crossval.json");
+  const auto v = crossval("--config " + cfg.string() +
+                              " --stage evaluate --rows single --variant strict --set clustering.yaml:seed_min_objectness:0.99"
+                              " --set tracking.yaml:kalman/max_age:2",
+                          "variant.log");
+  ASSERT_EQ(v.rc, 0) << v.out;
+  EXPECT_EQ(testing::readFile(out() / "crossval.json"), shipped_json);
+  const auto vj = nlohmann::json::parse(testing::readFile(out() / "variants" / "strict" / "crossval.json"));
+  EXPECT_EQ(vj.at("pooled").at("thing").at("frames").get<int>(), 9);
+  EXPECT_EQ(vj.at("folds").size(), 4u);  // 2 folds x (single scan, tau 4 thing)
+  const auto clustering = testing::readFile(out() / "variants" / "strict" / "config_thing" / "clustering.yaml");
+  EXPECT_NE(clustering.find("  seed_min_objectness: 0.99"), std::string::npos) << clustering;
+  const auto tracking = testing::readFile(out() / "variants" / "strict" / "config_single" / "tracking.yaml");
+  EXPECT_NE(tracking.find("    max_age: 2\n    min_detection_points"), std::string::npos) << tracking;  // kalman's, not association's
+  EXPECT_NE(v.out.find("Variant strict"), std::string::npos) << v.out;
+  // The report lists it under the shipped settings.
+  const auto rep = crossval("--config " + cfg.string() + " --stage report", "report.log");
+  ASSERT_EQ(rep.rc, 0) << rep.out;
+  EXPECT_NE(rep.out.find("| shipped | config/ as committed |"), std::string::npos) << rep.out;
+  EXPECT_NE(rep.out.find("| strict | `clustering.yaml:seed_min_objectness:0.99`, `tracking.yaml:kalman/max_age:2` |"),
+            std::string::npos)
+      << rep.out;
+}
+
+TEST_F(CrossvalScriptTest, EachModelStartsFromItsOwnCommittedPretrainingOrFromScratch) {
+  const auto committed = tmp_.path() / "pretrain-tiny_test";
+  fs::create_directories(committed);
+  std::ofstream(committed / "model.pt") << "a tiny_test checkpoint";
+  const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n");
+  std::ofstream(cfg, std::ios::app) << "  pretrain_checkpoint: " << (tmp_.path() / "pretrain-{model}").string() << "\n";
+  // cpu_small has no committed pre-training here: tiny_test's is not used for it.
+  const auto r = crossval("--config " + cfg.string() + " --model cpu_small --stage train --dry-run", "other.log");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("no committed pre-training of cpu_small (" + (tmp_.path() / "pretrain-cpu_small").string() +
+                       "), so it starts from scratch"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("--model cpu_small"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out() / "pretrain" / "model.pt"));
+  const auto same = crossval("--config " + cfg.string() + " --stage train --dry-run", "same.log");
+  ASSERT_EQ(same.rc, 0) << same.out;
+  EXPECT_EQ(same.out.find("starts from scratch"), std::string::npos) << same.out;
+}
+
+TEST_F(CrossvalScriptTest, ASettingThatIsMalformedOrNamesNoKeyIsRefused) {
+  const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n");
+  const auto bad = crossval("--config " + cfg.string() + " --stage evaluate --variant v --set seed_min_objectness=0.5", "bad.log");
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--set seed_min_objectness=0.5: expected FILE:[SECTION/]KEY:VALUE"), std::string::npos) << bad.out;
+  const auto loose = crossval("--config " + cfg.string() + " --stage evaluate --set clustering.yaml:gate_radius_m:3", "loose.log");
+  EXPECT_EQ(loose.rc, 2) << loose.out;
+  EXPECT_NE(loose.out.find("--set needs --variant"), std::string::npos) << loose.out;
+  const auto none = crossval("--config " + cfg.string() + " --stage evaluate --variant v --set clustering.yaml:no_such_key:1",
+                             "none.log");
+  EXPECT_EQ(none.rc, 2) << none.out;
+  EXPECT_NE(none.out.find("clustering.yaml: expected one 'no_such_key:' line, found 0"), std::string::npos) << none.out;
 }
 
 TEST_F(CrossvalScriptTest, AFoldHoldingOutAMissingSequenceIsRefusedByName) {
