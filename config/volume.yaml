@@ -10,10 +10,10 @@ alignment:
   max_range: 120.0
 
 volume:
-  # Which past points join the current scan: thing | importance | decay | stride. thing (every
-  # past point predicted as a thing class) associates better than the paper's importance sampling
-  # with the small CPU model, on the cross-validation folds (README, "Settings chosen on the folds").
-  strategy: thing
+  # Which past points join the current scan: thing | importance | decay | stride. thing scores
+  # higher with the small CPU model on the cross-validation folds, but makes larger volumes and
+  # takes nothing from past scans without predictions (README, "Settings chosen on the folds").
+  strategy: importance
   # Scans per volume, current one included (1..8; the paper's best is 4).
   tau: 4
   # Share of each past scan's points (within radius) that importance sampling keeps.

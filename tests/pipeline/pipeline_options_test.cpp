@@ -30,7 +30,7 @@ TEST(PipelineOptionsTest, ShippedConfigLoadsEveryStage) {
   const auto o = loadDefaultPipelineOptions();
   EXPECT_EQ(o.backend, BackendKind::kNetwork);
   EXPECT_EQ(o.volume.tau, 4);
-  EXPECT_EQ(o.volume.strategy, volume::Strategy::kThing);
+  EXPECT_EQ(o.volume.strategy, volume::Strategy::kImportance);
   EXPECT_FLOAT_EQ(o.clustering.seed_min_objectness, 0.3f);
   EXPECT_EQ(o.tracking.tracker, tracking::TrackerKind::kAssociation);
   EXPECT_NE(o.checkpoint.find("model/"), std::string::npos);

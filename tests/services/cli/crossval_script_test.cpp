@@ -75,19 +75,19 @@ TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSeque
   EXPECT_NE(pre.find((out() / "synth").string() + ":00 (3 frames) for training"), std::string::npos) << pre;
   EXPECT_NE(pre.find((out() / "synth_test").string() + ":00 (2 frames) for validation"), std::string::npos) << pre;
   const auto j = nlohmann::json::parse(testing::readFile(out() / "crossval.json"));
-  for (const char* row : {"thing", "single"}) {
+  for (const char* row : {"tau4", "single"}) {
     EXPECT_EQ(j.at("pooled").at(row).at("frames").get<int>(), 9) << row;  // 3 sequences x 3 frames, once each
     const double lstq = j.at("pooled").at(row).at("lstq").get<double>();
     EXPECT_GE(lstq, 0.0);
     EXPECT_LE(lstq, 1.0);
   }
-  EXPECT_EQ(j.at("folds").size(), 6u);  // 2 folds x 3 rows: single scan, tau 4 (thing) and the oracle
+  EXPECT_EQ(j.at("folds").size(), 6u);  // 2 folds x 3 rows: single scan, tau 4 and the oracle
   // The oracle row bounds the chain: ground truth in the network's place scores far above it.
   EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), 0.5);
-  EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), j.at("pooled").at("thing").at("lstq").get<double>());
+  EXPECT_GT(j.at("pooled").at("oracle").at("lstq").get<double>(), j.at("pooled").at("tau4").at("lstq").get<double>());
   EXPECT_NE(r.out.find("| `oracle` | oracle, tau 4 (bound) |"), std::string::npos) << r.out;
   EXPECT_EQ(j.at("synthetic_test").size(), 3u);  // pre-training + 2 folds
-  EXPECT_NE(r.out.find("| **tau 4, thing** | **pooled** |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| **tau 4, importance** | **pooled** |"), std::string::npos) << r.out;
   // A second run trains no further: each training resumes at its last iteration.
   const auto again = crossval("--config " + cfg.string() + " --stage train", "again.log");
   ASSERT_EQ(again.rc, 0) << again.out;
@@ -104,9 +104,9 @@ TEST_F(CrossvalScriptTest, ScoresEveryHeldOutFrameWithAModelThatNeverSawItsSeque
   ASSERT_EQ(v.rc, 0) << v.out;
   EXPECT_EQ(testing::readFile(out() / "crossval.json"), shipped_json);
   const auto vj = nlohmann::json::parse(testing::readFile(out() / "variants" / "strict" / "crossval.json"));
-  EXPECT_EQ(vj.at("pooled").at("thing").at("frames").get<int>(), 9);
-  EXPECT_EQ(vj.at("folds").size(), 4u);  // 2 folds x (single scan, tau 4 thing)
-  const auto clustering = testing::readFile(out() / "variants" / "strict" / "config_thing" / "clustering.yaml");
+  EXPECT_EQ(vj.at("pooled").at("tau4").at("frames").get<int>(), 9);
+  EXPECT_EQ(vj.at("folds").size(), 4u);  // 2 folds x (single scan, tau 4)
+  const auto clustering = testing::readFile(out() / "variants" / "strict" / "config_tau4" / "clustering.yaml");
   EXPECT_NE(clustering.find("  seed_min_objectness: 0.99"), std::string::npos) << clustering;
   const auto tracking = testing::readFile(out() / "variants" / "strict" / "config_single" / "tracking.yaml");
   EXPECT_NE(tracking.find("    max_age: 2\n    min_detection_points"), std::string::npos) << tracking;  // kalman's, not association's

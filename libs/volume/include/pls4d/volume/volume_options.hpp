@@ -30,7 +30,7 @@ inline constexpr int kMaxTau = 8;
 
 // Options of VolumeBuilder; values live in config/volume.yaml, section `volume`.
 struct VolumeOptions {
-  Strategy strategy = Strategy::kThing;  // as shipped (chosen on the cross-validation folds)
+  Strategy strategy = Strategy::kImportance;
   int tau = 4;                // scans per volume, current included, 1..kMaxTau
   double ratio = 0.1;         // importance: share of each past scan's points within radius
   double offset = 0.1;        // sampling weight = objectness + offset (stuff keeps a chance)
