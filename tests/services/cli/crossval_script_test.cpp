@@ -152,6 +152,12 @@ TEST_F(CrossvalScriptTest, ASettingThatIsMalformedOrNamesNoKeyIsRefused) {
                              "none.log");
   EXPECT_EQ(none.rc, 2) << none.out;
   EXPECT_NE(none.out.find("clustering.yaml: expected one 'no_such_key:' line, found 0"), std::string::npos) << none.out;
+  // A key of another section is not taken for the named one's (gate_m is kalman's, not association's).
+  const auto other = crossval("--config " + cfg.string() + " --stage evaluate --variant v --set tracking.yaml:association/gate_m:9",
+                              "other.log");
+  EXPECT_EQ(other.rc, 2) << other.out;
+  EXPECT_NE(other.out.find("tracking.yaml: expected one 'gate_m:' line in association, found 0"), std::string::npos)
+      << other.out;
 }
 
 TEST_F(CrossvalScriptTest, AFoldHoldingOutAMissingSequenceIsRefusedByName) {
