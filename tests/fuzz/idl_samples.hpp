@@ -98,17 +98,16 @@ inline std::size_t pointCount(ByteReader& in) {
   return b < 224 ? b % 16 : (static_cast<std::size_t>(b - 224) << 7) | (in.u8() & 0x7f);
 }
 
-// `values` floats as x, y, z, t per point: raw coordinates, t mostly a small scan offset
-// (what the volume conversions index with), now and then any float at all.
-inline std::vector<float> xyztValues(ByteReader& in, std::size_t values) {
-  std::vector<float> v(values);
-  for (std::size_t i = 0; i < values; ++i) {
-    if (i % 4 != 3) {
-      v[i] = in.take<float>();
-      continue;
-    }
-    const std::uint8_t b = in.u8();
-    v[i] = b < 240 ? static_cast<float>(b % 10) : in.take<float>();
+// A current scan's invalid raw indices: `count` values, mostly ascending below `below` (what a
+// sampler sends), now and then any values.
+inline std::vector<std::uint32_t> ascendingIndices(ByteReader& in, std::size_t count, std::uint32_t below) {
+  if (in.flag()) return in.values<std::uint32_t>(count);
+  std::vector<std::uint32_t> v(count);
+  std::uint32_t next = 0;
+  for (auto& x : v) {
+    next += in.u8() % 4;
+    x = below > 0 ? next % below : next;
+    ++next;
   }
   return v;
 }

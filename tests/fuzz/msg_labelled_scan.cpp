@@ -21,7 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.set(s.semantic_class, std::move(classes));
   storage.fill<std::uint32_t>(s.instance_id, in, in.lengthNear(n));
   storage.fill<float>(s.objectness, in, in.lengthNear(n));
-  storage.fill<float>(s.confidence, in, in.lengthNear(n));
   s.invalid_points = in.u32();
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {

@@ -16,9 +16,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto dim = [](std::uint32_t d) -> std::size_t { return d < 8 ? d : 1; };
   storage.set(s.scan_frames, scanFrames(in, s.header.frame, in.lengthNear(4)));
   storage.set(s.scan_points, scanCounts(in, n, s.scan_frames._length));
-  storage.fill<std::uint32_t>(s.source_index, in, in.lengthNear(n));
+  const std::uint32_t current = s.scan_points._length > 0 ? s.scan_points._buffer[0] : 0;
+  const std::size_t invalid = in.u8() % 8;
+  s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(current + invalid));
+  storage.set(s.current_invalid, ascendingIndices(in, in.lengthNear(invalid), s.current_scan_size));
+  storage.fill<std::uint32_t>(s.past_source_index, in, in.lengthNear(n - (current < n ? current : n)));
   storage.fill<std::uint8_t>(s.semantic_class, in, in.lengthNear(n));
-  storage.fill<float>(s.class_probability, in, in.lengthNear(n));
   storage.fill<float>(s.objectness, in, in.lengthNear(n));
   // Positions, embedding and variance rows come for the thing points only (classes 1..8).
   std::size_t things = 0;
@@ -27,7 +30,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.fill<float>(s.xyz, in, in.lengthNear(things * 3));
   storage.fill<float>(s.embedding, in, in.lengthNear(things * dim(s.embedding_dim)));
   storage.fill<float>(s.variance, in, in.lengthNear(things * dim(s.variance_dim)));
-  s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(n));
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::NetworkOutput>(s, "pls4d/network_output");

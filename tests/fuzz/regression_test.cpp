@@ -20,16 +20,20 @@
 namespace pls4d::service {
 namespace {
 
-transport::Volume4D volumeMessage(std::vector<float> xyzt, std::uint32_t num_scans) {
+// `points` points at the window's last offset, in a window of as many frames as num_scans says,
+// up to one more than a window has.
+transport::Volume4D volumeMessage(std::size_t points, std::uint32_t num_scans) {
   transport::Volume4D m;
-  const std::size_t n = xyzt.size() / 4;
   m.num_scans = num_scans;
-  // As many frames as num_scans says, up to one more than a window has.
-  m.scan_frames.assign(std::min<std::uint32_t>(num_scans, volume::kMaxTau + 1), 0);
-  m.xyzt = std::move(xyzt);
-  m.source_index.assign(n, 0);
+  const std::size_t frames = std::min<std::uint32_t>(num_scans, volume::kMaxTau + 1);
+  m.scan_frames.assign(frames, 0);
+  m.scan_points.assign(frames, 0);
+  if (frames > 0) m.scan_points.back() = static_cast<std::uint32_t>(points);
+  if (frames > 1) m.past_source_index.assign(points, 0);
+  else m.current_scan_size = static_cast<std::uint32_t>(points);
+  m.xyz.assign(points * 3, 0.f);
   m.feature_dim = 1;
-  m.features.assign(n, 0.f);
+  m.features.assign(points, 0.f);
   return m;
 }
 
@@ -39,9 +43,9 @@ transport::NetworkOutput outputMessage(std::size_t scans, std::size_t frames) {
   m.scan_frames.assign(frames, 0);
   m.scan_points.assign(scans, 0);
   if (scans > 0) m.scan_points.back() = 1;
-  m.source_index = {0};
+  if (scans > 1) m.past_source_index = {0};
+  else m.current_scan_size = 1;
   m.semantic_class = {1};
-  m.class_probability = {1.f};
   m.objectness = {1.f};
   m.xyz = {1.f, 2.f, 3.f};
   return m;
@@ -50,10 +54,9 @@ transport::NetworkOutput outputMessage(std::size_t scans, std::size_t frames) {
 // fuzz_msg_volume: num_scans sized two arrays, so one sample asked for gigabytes (libFuzzer:
 // out-of-memory, malloc(9395240960)); a window has at most volume::kMaxTau scans.
 TEST(FuzzRegressionTest, VolumeMessageWithMoreScansThanAWindowIsAnError) {
-  EXPECT_THROW(toVolume(volumeMessage({}, std::numeric_limits<std::uint32_t>::max())), Error);
-  EXPECT_THROW(toVolume(volumeMessage({0.f, 0.f, 0.f, 0.f}, volume::kMaxTau + 1)), Error);
-  EXPECT_EQ(toVolume(volumeMessage({0.f, 0.f, 0.f, 1.f}, volume::kMaxTau)).frames.size(),
-            static_cast<std::size_t>(volume::kMaxTau));
+  EXPECT_THROW(toVolume(volumeMessage(0, std::numeric_limits<std::uint32_t>::max())), Error);
+  EXPECT_THROW(toVolume(volumeMessage(1, volume::kMaxTau + 1)), Error);
+  EXPECT_EQ(toVolume(volumeMessage(1, volume::kMaxTau)).frames.size(), static_cast<std::size_t>(volume::kMaxTau));
 }
 
 // fuzz_msg_network_output: t was cast to an integer unchecked (UBSan: -nan is outside the range
@@ -86,7 +89,6 @@ TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
 TEST(FuzzRegressionTest, NetworkOutputDimsAreBoundedAndAgree) {
   transport::NetworkOutput m = outputMessage(1, 1);
   m.semantic_class = {9};  // road: not a thing, so no embedding or variance row comes
-  m.class_probability = {1.f};
   m.objectness = {0.f};
   m.embedding_dim = model::kMaxEmbeddingDim + 1;
   m.variance_dim = m.embedding_dim + 4;
@@ -121,11 +123,18 @@ TEST(FuzzRegressionTest, BoundedStringsWithoutATerminatorKeepTheirBound) {
   EXPECT_EQ(m.header.sensor_id, std::string(64, 'l'));
 }
 
-// The same check on the volume message: an offset must lie in [0, num_scans).
-TEST(FuzzRegressionTest, VolumeMessageWithAnOffsetOutsideItsWindowIsAnError) {
-  for (float t : {std::nanf(""), -1.f, -0.5f, 2.f, std::numeric_limits<float>::infinity()}) {
-    EXPECT_THROW(toVolume(volumeMessage({0.f, 0.f, 0.f, t}, 2)), Error) << "t = " << t;
+// The same on the volume message, which carried a t per point too (schema 4): the window's
+// point counts replace it, and counts that disagree with the points are errors.
+TEST(FuzzRegressionTest, VolumeMessageWhosePointCountsDisagreeWithItsPointsIsAnError) {
+  EXPECT_NO_THROW(toVolume(volumeMessage(3, 2)));
+  for (std::uint32_t last : {0u, 2u, 4u, std::numeric_limits<std::uint32_t>::max()}) {
+    auto m = volumeMessage(3, 2);
+    m.scan_points.back() = last;
+    EXPECT_THROW(toVolume(m), Error) << "count " << last;
   }
+  auto m = volumeMessage(3, 2);
+  m.scan_points.push_back(0);  // a count for a scan the window does not have
+  EXPECT_THROW(toVolume(m), Error);
 }
 
 // fuzz_yaml_label_config: a null key ("? : outlier") or a complex one made the duplicate-key

@@ -69,8 +69,10 @@ TEST_F(RoundTripTest, Volume4DArrivesBitExact) {
   m.num_scans = 4;
   m.scan_frames = seededUints(rng_, 4);
   const std::size_t n = 5000;
-  m.xyzt = seededFloats(rng_, n * 4);
-  m.source_index = seededUints(rng_, n);
+  m.scan_points = seededUints(rng_, 4);
+  m.xyz = seededFloats(rng_, n * 3);
+  m.current_invalid = seededUints(rng_, 300);
+  m.past_source_index = seededUints(rng_, n / 2);
   m.feature_dim = 2;
   m.features = seededFloats(rng_, n * 2);
   EXPECT_EQ(roundTrip(m, "volume"), m);
@@ -82,9 +84,9 @@ TEST_F(RoundTripTest, NetworkOutputArrivesBitExact) {
   const std::size_t n = 3000;
   m.scan_frames = seededUints(rng_, 4);
   m.scan_points = seededUints(rng_, 4);
-  m.source_index = seededUints(rng_, n);
+  m.current_invalid = seededUints(rng_, 200);
+  m.past_source_index = seededUints(rng_, n / 2);
   m.semantic_class = seededBytes(rng_, n);
-  m.class_probability = seededFloats(rng_, n);
   m.objectness = seededFloats(rng_, n);
   // Positions, embedding and variance rows come for the thing points (classes 1..8) only.
   std::size_t things = 0;
@@ -104,7 +106,6 @@ TEST_F(RoundTripTest, LabelledScanArrivesBitExact) {
   m.semantic_class = seededBytes(rng_, n);
   m.instance_id = seededUints(rng_, n);
   m.objectness = seededFloats(rng_, n);
-  m.confidence = seededFloats(rng_, n);
   EXPECT_EQ(roundTrip(m, "labelled"), m);
 }
 
@@ -125,7 +126,6 @@ TEST_F(RoundTripTest, TheSkippedMarkArrives) {
   l.semantic_class.assign(3, 0);
   l.instance_id.assign(3, 0);
   l.objectness.assign(3, 0.0f);
-  l.confidence.assign(3, 0.0f);
   l.skipped = true;
   EXPECT_TRUE(roundTrip(l, "labelled_skip").skipped);
   l.skipped = false;

@@ -55,7 +55,6 @@ TrackOutput TrackStage::process(const volume::Volume& volume, const model::Netwo
   out.scan.invalid_points = m - volume.currentSize();
   out.scan.labels = tracking::scanLabels(tin, tracks, tin.current_frame, m);
   out.scan.objectness.assign(m, 0.0f);
-  out.scan.confidence.assign(m, 0.0f);
   out.feedback.objectness.assign(m, 0.0f);
   out.feedback.learning_class.assign(m, 0);
   for (std::size_t i = 0; i < volume.currentSize(); ++i) {
@@ -66,7 +65,6 @@ TrackOutput TrackStage::process(const volume::Volume& volume, const model::Netwo
                       std::to_string(m));
     }
     out.scan.objectness[raw] = outputs.objectness[i];
-    out.scan.confidence[raw] = outputs.semantic_probability.empty() ? 1.0f : outputs.semantic_probability[i];
     out.feedback.objectness[raw] = outputs.objectness[i];
     out.feedback.learning_class[raw] = outputs.semantic[i];
   }

@@ -127,8 +127,10 @@ void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
   toIdl(m.header, out.header, out.sensor_id, scratch);
   out.num_scans = m.num_scans;
   borrow(out.scan_frames, m.scan_frames, "scan_frames");
-  borrow(out.xyzt, m.xyzt, "xyzt");
-  borrow(out.source_index, m.source_index, "source_index");
+  borrow(out.scan_points, m.scan_points, "scan_points");
+  borrow(out.xyz, m.xyz, "xyz");
+  borrow(out.current_invalid, m.current_invalid, "current_invalid");
+  borrow(out.past_source_index, m.past_source_index, "past_source_index");
   out.feature_dim = m.feature_dim;
   borrow(out.features, m.features, "features");
   out.current_scan_size = m.current_scan_size;
@@ -138,13 +140,14 @@ void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
 void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
   out.num_scans = in.num_scans;
-  if (in.xyzt._length % 4 != 0) throw Error(ErrorCode::kFormat, where + ".xyzt", "not a multiple of 4 values");
-  const std::size_t n = in.xyzt._length / 4;
-  checkSize(in.source_index._length, n, where, "source_index");
+  if (in.xyz._length % 3 != 0) throw Error(ErrorCode::kFormat, where + ".xyz", "not a multiple of 3 values");
+  const std::size_t n = in.xyz._length / 3;
   checkSize(in.features._length, n * in.feature_dim, where, "features");
   out.scan_frames = copyOut<std::uint32_t>(in.scan_frames);
-  out.xyzt = copyOut<float>(in.xyzt);
-  out.source_index = copyOut<std::uint32_t>(in.source_index);
+  out.scan_points = copyOut<std::uint32_t>(in.scan_points);
+  out.xyz = copyOut<float>(in.xyz);
+  out.current_invalid = copyOut<std::uint32_t>(in.current_invalid);
+  out.past_source_index = copyOut<std::uint32_t>(in.past_source_index);
   out.feature_dim = in.feature_dim;
   out.features = copyOut<float>(in.features);
   out.current_scan_size = in.current_scan_size;
@@ -155,9 +158,9 @@ void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratc
   toIdl(m.header, out.header, out.sensor_id, scratch);
   borrow(out.scan_frames, m.scan_frames, "scan_frames");
   borrow(out.scan_points, m.scan_points, "scan_points");
-  borrow(out.source_index, m.source_index, "source_index");
+  borrow(out.current_invalid, m.current_invalid, "current_invalid");
+  borrow(out.past_source_index, m.past_source_index, "past_source_index");
   borrow(out.semantic_class, m.semantic_class, "semantic_class");
-  borrow(out.class_probability, m.class_probability, "class_probability");
   borrow(out.objectness, m.objectness, "objectness");
   borrow(out.xyz, m.xyz, "xyz");
   out.embedding_dim = m.embedding_dim;
@@ -170,9 +173,7 @@ void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratc
 
 void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
-  const std::size_t n = in.source_index._length;
-  checkSize(in.semantic_class._length, n, where, "semantic_class");
-  checkSize(in.class_probability._length, n, where, "class_probability");
+  const std::size_t n = in.semantic_class._length;
   checkSize(in.objectness._length, n, where, "objectness");
   // Positions, embedding and variance rows come for the thing points only (idl/pls4d.idl).
   std::size_t things = 0;
@@ -185,10 +186,10 @@ void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::s
   checkSize(in.variance._length, things * in.variance_dim, where, "variance");
   out.scan_frames = copyOut<std::uint32_t>(in.scan_frames);
   out.scan_points = copyOut<std::uint32_t>(in.scan_points);
+  out.current_invalid = copyOut<std::uint32_t>(in.current_invalid);
+  out.past_source_index = copyOut<std::uint32_t>(in.past_source_index);
   out.xyz = copyOut<float>(in.xyz);
-  out.source_index = copyOut<std::uint32_t>(in.source_index);
   out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
-  out.class_probability = copyOut<float>(in.class_probability);
   out.objectness = copyOut<float>(in.objectness);
   out.embedding_dim = in.embedding_dim;
   out.embedding = copyOut<float>(in.embedding);
@@ -203,7 +204,6 @@ void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch)
   borrow(out.semantic_class, m.semantic_class, "semantic_class");
   borrow(out.instance_id, m.instance_id, "instance_id");
   borrow(out.objectness, m.objectness, "objectness");
-  borrow(out.confidence, m.confidence, "confidence");
   out.invalid_points = m.invalid_points;
   out.skipped = m.skipped;
 }
@@ -213,11 +213,9 @@ void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::str
   const std::size_t n = in.semantic_class._length;
   checkSize(in.instance_id._length, n, where, "instance_id");
   checkSize(in.objectness._length, n, where, "objectness");
-  checkSize(in.confidence._length, n, where, "confidence");
   out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
   out.instance_id = copyOut<std::uint32_t>(in.instance_id);
   out.objectness = copyOut<float>(in.objectness);
-  out.confidence = copyOut<float>(in.confidence);
   out.invalid_points = in.invalid_points;
   out.skipped = in.skipped;
 }

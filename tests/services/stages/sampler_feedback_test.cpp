@@ -77,7 +77,6 @@ transport::LabelledScan feedbackFor(const transport::AlignedScan& scan) {
   fb.semantic_class.assign(n, 1);  // car: a thing
   fb.instance_id.assign(n, 0);
   fb.objectness.assign(n, 0.5f);
-  fb.confidence.assign(n, 1.f);
   return fb;
 }
 
@@ -160,7 +159,7 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
   const auto waited_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   EXPECT_EQ(v1->header.frame, 1u);
   EXPECT_EQ(v1->num_scans, 2u) << "the late past scan left the window";
-  EXPECT_GT(v1->source_index.size(), sent[1].cloud.size()) << "no past points sampled";
+  EXPECT_GT(v1->past_source_index.size(), 0u) << "no past points sampled";
   EXPECT_GE(waited_ms, kTimeoutMs * 0.9) << "published before the feedback timeout";
   bool late_reported = false;
   for (int i = 0; i < 40 && !late_reported; ++i) {
@@ -178,7 +177,7 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
   const auto v2 = next();
   ASSERT_TRUE(v2);
   EXPECT_EQ(v2->num_scans, 3u);
-  EXPECT_GT(v2->source_index.size(), sent[2].cloud.size()) << "no past points sampled";
+  EXPECT_GT(v2->past_source_index.size(), 0u) << "no past points sampled";
 }
 
 // Behind the sensor (max_backlog 1): scans queue while the one in hand waits for feedback; the
@@ -214,13 +213,13 @@ TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkipp
   for (FrameIndex f = 1; f <= 3; ++f) {  // 4, 3, 2 newer scans waiting > max_backlog 1
     EXPECT_TRUE(got[f].skipped) << "frame " << f;
     EXPECT_EQ(got[f].num_scans, 0u) << "frame " << f;
-    EXPECT_TRUE(got[f].xyzt.empty()) << "frame " << f;
+    EXPECT_TRUE(got[f].xyz.empty()) << "frame " << f;
     EXPECT_EQ(got[f].current_scan_size, sent[f].cloud.size()) << "frame " << f;
   }
   for (FrameIndex f = 4; f <= 5; ++f) {
     EXPECT_FALSE(got[f].skipped) << "frame " << f;
     EXPECT_EQ(got[f].num_scans, 4u) << "frame " << f << ": the skipped scans are past scans of its window";
-    EXPECT_GT(got[f].source_index.size(), sent[f].cloud.size()) << "frame " << f << ": no past points sampled";
+    EXPECT_GT(got[f].past_source_index.size(), 0u) << "frame " << f << ": no past points sampled";
   }
   std::set<FrameIndex> marked;
   for (int i = 0; i < 40 && marked.size() < 3; ++i) {

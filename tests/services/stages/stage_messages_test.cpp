@@ -11,7 +11,8 @@
 namespace pls4d::service {
 namespace {
 
-// A seeded volume of three scans (offsets 0, 1, 2) of frames 7, 6, 5.
+// A seeded volume of three scans (offsets 0, 1, 2) of frames 7, 6, 5; the current scan has 150
+// raw points, of which every third is valid (in the volume).
 volume::Volume randomVolume(std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-30.f, 30.f);
@@ -30,6 +31,7 @@ volume::Volume randomVolume(std::uint32_t seed) {
     }
     v.scan_begin.push_back(v.t.size());
   }
+  v.current_scan_size = 150;
   return v;
 }
 
@@ -43,7 +45,13 @@ transport::Header header() {
 
 TEST(StageMessagesTest, VolumeSurvivesTheVolumeMessageExactly) {
   const auto v = randomVolume(1);
-  const auto back = toVolume(toVolumeMessage(v, header()));
+  const auto msg = toVolumeMessage(v, header());
+  // Per point only what cannot be derived: no offset t, no index for the current scan's points.
+  EXPECT_EQ(msg.xyz.size(), v.size() * 3);
+  EXPECT_EQ(msg.scan_points, (std::vector<std::uint32_t>{50, 60, 70}));
+  EXPECT_EQ(msg.current_invalid.size(), 100u);
+  EXPECT_EQ(msg.past_source_index.size(), 130u);
+  const auto back = toVolume(msg);
   EXPECT_EQ(back.sequence, v.sequence);
   EXPECT_EQ(back.xyz, v.xyz);
   EXPECT_EQ(back.t, v.t);
@@ -53,6 +61,23 @@ TEST(StageMessagesTest, VolumeSurvivesTheVolumeMessageExactly) {
   EXPECT_EQ(back.frames, v.frames);
   EXPECT_EQ(back.scan_begin, v.scan_begin);
   EXPECT_EQ(back.currentSize(), v.currentSize());
+  EXPECT_EQ(back.currentScanSize(), 150u);
+}
+
+// The index-free layout needs the current scan's points in raw order, as the builder makes them.
+TEST(StageMessagesTest, AVolumeWhoseCurrentPointsAreOutOfRawOrderIsRefusedBySending) {
+  auto v = randomVolume(1);
+  std::swap(v.source_index[3], v.source_index[4]);
+  try {
+    toVolumeMessage(v, header());
+    FAIL() << "sent";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_EQ(e.where(), "Volume.source_index[4]") << e.what();
+  }
+  v = randomVolume(1);
+  v.current_scan_size = 100;  // its last current point is raw point 147
+  EXPECT_THROW(toVolumeMessage(v, header()), Error);
 }
 
 bool isThing(std::uint8_t c) { return c >= 1 && c <= 8; }
@@ -85,7 +110,6 @@ TEST(StageMessagesTest, NetworkOutputCarriesEveryOutputAndTheThingPointsGeometry
 
   const auto back = toNetworkOutput(msg);
   EXPECT_EQ(back.semantic, out.semantic);
-  EXPECT_EQ(back.semantic_probability, out.semantic_probability);
   EXPECT_EQ(back.objectness, out.objectness);
   const auto geometry = toVolume(msg);
   EXPECT_EQ(geometry.frames, v.frames);
@@ -174,7 +198,6 @@ TEST(StageMessagesTest, TheTrackerLabelsTheLeanMessageAsTheWholeVolume) {
     const auto b = lean.process(toVolume(msg), toNetworkOutput(msg));
     EXPECT_EQ(a.scan.labels, b.scan.labels) << frame;
     EXPECT_EQ(a.scan.objectness, b.scan.objectness) << frame;
-    EXPECT_EQ(a.scan.confidence, b.scan.confidence) << frame;
     EXPECT_EQ(a.scan.invalid_points, b.scan.invalid_points) << frame;
     EXPECT_EQ(a.feedback.learning_class, b.feedback.learning_class) << frame;
     for (auto l : a.scan.labels) instances += instanceOf(l) != 0;
@@ -212,8 +235,21 @@ TEST(StageMessagesTest, RejectsNetworkOutputsThatBreakTheLeanLayout) {
   m = good;
   m.scan_frames.assign(9, 7);  // more scans than a volume has
   m.scan_points.assign(9, 0);
-  m.scan_points[0] = static_cast<std::uint32_t>(m.source_index.size());
+  m.scan_points[0] = static_cast<std::uint32_t>(m.semantic_class.size());
   expectField(m, "NetworkOutput.scan_frames");
+  m = good;
+  m.past_source_index.pop_back();  // one past point without its index
+  expectField(m, "NetworkOutput.past_source_index");
+  m = good;
+  m.current_scan_size += 1;  // disagrees with the current points and the invalid ones
+  expectField(m, "NetworkOutput.current_scan_size");
+  m = good;
+  ASSERT_EQ(m.current_invalid.size(), 30u);
+  std::swap(m.current_invalid[0], m.current_invalid[1]);  // not ascending
+  expectField(m, "NetworkOutput.current_invalid[1]");
+  m = good;
+  m.current_invalid.back() = m.current_scan_size;  // beyond the scan
+  expectField(m, "NetworkOutput.current_invalid[29]");
 }
 
 TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
@@ -225,7 +261,6 @@ TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
     const std::uint32_t inst = labels.isThing(c) ? rng() % 5 : 0;
     out.scan.labels.push_back(encodeLabel(labels.toRaw(c), inst));
     out.scan.objectness.push_back(static_cast<float>(rng() % 100) / 100.f);
-    out.scan.confidence.push_back(1.f);
     out.feedback.learning_class.push_back(static_cast<std::uint8_t>(c));
     out.feedback.objectness.push_back(out.scan.objectness.back());
   }
@@ -264,7 +299,6 @@ TEST(StageMessagesTest, TheCurrentScanSizeAndInvalidCountSurviveTheMessages) {
   pipeline::TrackOutput labelled;
   labelled.scan.labels.assign(4, 0);
   labelled.scan.objectness.assign(4, 0.f);
-  labelled.scan.confidence.assign(4, 0.f);
   labelled.feedback.learning_class.assign(4, 0);
   labelled.feedback.objectness.assign(4, 0.f);
   labelled.scan.invalid_points = 3;
@@ -273,7 +307,13 @@ TEST(StageMessagesTest, TheCurrentScanSizeAndInvalidCountSurviveTheMessages) {
 
 TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
   auto msg = toVolumeMessage(randomVolume(5), header());
-  msg.source_index.pop_back();
+  msg.past_source_index.pop_back();
+  EXPECT_THROW(toVolume(msg), Error);
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.xyz.pop_back();  // not 3 values per point
+  EXPECT_THROW(toVolume(msg), Error);
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.current_invalid[5] = msg.current_invalid[4];  // twice the same invalid point
   EXPECT_THROW(toVolume(msg), Error);
   msg = toVolumeMessage(randomVolume(5), header());
   msg.feature_dim = 2;
@@ -294,7 +334,7 @@ TEST(StageMessagesTest, RejectsOutputAndLabelMessagesWithMismatchedArrays) {
   out.semantic_probability.assign(v.size(), 1.f);
   out.objectness.assign(v.size(), 0.5f);
   auto msg = toOutputMessage(v, out, header());
-  msg.class_probability.pop_back();
+  msg.objectness.pop_back();
   EXPECT_THROW(toNetworkOutput(msg), Error);
   out.objectness.pop_back();
   EXPECT_THROW(toOutputMessage(v, out, header()), Error);
@@ -344,11 +384,12 @@ TEST(StageMessagesTest, ASkippedScanStaysMarkedAndKeepsItsSizeDownTheChain) {
   const auto v = skippedVolumeMessage(h, 7);
   EXPECT_TRUE(v.skipped);
   EXPECT_EQ(v.num_scans, 0u);
-  EXPECT_TRUE(v.xyzt.empty());
+  EXPECT_TRUE(v.xyz.empty());
   EXPECT_EQ(v.current_scan_size, 7u);
   const auto o = skippedOutputMessage(v);
   EXPECT_TRUE(o.skipped);
-  EXPECT_TRUE(o.source_index.empty());
+  EXPECT_TRUE(o.past_source_index.empty());
+  EXPECT_TRUE(o.current_invalid.empty());
   EXPECT_EQ(o.header.frame, 5u);
   EXPECT_EQ(o.current_scan_size, 7u);
   const auto l = skippedLabelledMessage(o);

@@ -15,16 +15,6 @@ void expectSize(std::size_t got, std::size_t want, const std::string& where) {
   }
 }
 
-// A point's offset t as an index into a window of `scans`. Checked as a float: converting NaN,
-// a negative or a too large float to an integer is undefined behaviour.
-std::size_t scanOffset(float t, std::size_t scans, const char* field) {
-  if (!(t >= 0.0f && t < static_cast<float>(scans)))
-    throw Error(ErrorCode::kMismatch, field,
-                "offset " + std::to_string(t) + " outside a window of " + std::to_string(scans) + " scans");
-  return static_cast<std::size_t>(t);
-}
-
-// frames[o] and scan_begin from the per-point offsets t (points are ordered by offset).
 bool isThingClass(std::uint8_t learning) {
   return learning >= LabelConfig::kFirstThing && learning <= LabelConfig::kLastThing;
 }
@@ -46,9 +36,10 @@ std::vector<float> denseRows(const std::vector<float>& rows, const std::vector<s
   return dense;
 }
 
-// frames and scan_begin of a volume whose points are in window order (by offset t), from the
-// message's frame of each scan. `field` names the message for errors.
-void rebuildWindow(volume::Volume& v, const std::vector<std::uint32_t>& scan_frames, FrameIndex current,
+// frames, scan_begin and each point's offset t of a volume of `n` points in window order, from
+// the message's frame and point count of each scan. `field` names the message for errors.
+void rebuildWindow(volume::Volume& v, const std::vector<std::uint32_t>& scan_frames,
+                   const std::vector<std::uint32_t>& scan_points, std::size_t n, FrameIndex current,
                    const std::string& field) {
   // The count sizes the arrays below: a message must not make them gigabytes.
   if (scan_frames.size() > static_cast<std::size_t>(volume::kMaxTau))
@@ -57,57 +48,71 @@ void rebuildWindow(volume::Volume& v, const std::vector<std::uint32_t>& scan_fra
   if (!scan_frames.empty() && scan_frames[0] != current)
     throw Error(ErrorCode::kMismatch, field + ".scan_frames",
                 "offset 0 is frame " + std::to_string(scan_frames[0]) + ", the header's frame is " + std::to_string(current));
-  const std::size_t scans = std::max<std::size_t>(scan_frames.size(), 1);
+  expectSize(scan_points.size(), scan_frames.size(), field + ".scan_points");
+  std::size_t total = 0;  // summed in 64 bits: the counts are any 32-bit values
+  for (std::uint32_t c : scan_points) total += c;
+  expectSize(total, n, field + ".scan_points");
   v.frames.assign(scan_frames.begin(), scan_frames.end());
   if (v.frames.empty()) v.frames.push_back(current);
-  v.scan_begin.assign(scans + 1, 0);
-  std::vector<std::size_t> counts(scans, 0);
-  std::size_t previous = 0;
-  for (float t : v.t) {
-    const std::size_t o = scanOffset(t, scans, (field + ".xyzt").c_str());
-    if (o < previous) throw Error(ErrorCode::kMismatch, field + ".xyzt", "points are not in window order (by offset t)");
-    previous = o;
-    ++counts[o];
-  }
-  v.source_frame.resize(v.t.size());
-  for (std::size_t i = 0; i < v.t.size(); ++i) v.source_frame[i] = v.frames[static_cast<std::size_t>(v.t[i])];
-  for (std::size_t o = 0; o < scans; ++o) {
-    v.scan_begin[o + 1] = v.scan_begin[o] + counts[o];
-    if (o > 0 && counts[o] == 0) v.skipped_offsets.push_back(static_cast<int>(o));
+  v.scan_begin.assign(v.frames.size() + 1, 0);
+  v.t.clear();
+  v.t.reserve(n);
+  v.source_frame.clear();
+  v.source_frame.reserve(n);
+  for (std::size_t o = 0; o < scan_points.size(); ++o) {
+    v.t.insert(v.t.end(), scan_points[o], static_cast<float>(o));
+    v.source_frame.insert(v.source_frame.end(), scan_points[o], v.frames[o]);
+    v.scan_begin[o + 1] = v.scan_begin[o] + scan_points[o];
+    if (o > 0 && scan_points[o] == 0) v.skipped_offsets.push_back(static_cast<int>(o));
   }
 }
 
-void splitXyzt(const std::vector<float>& xyzt, volume::Volume& v) {
-  const std::size_t n = xyzt.size() / 4;
-  v.xyz.resize(n * 3);
-  v.t.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    v.xyz[i * 3 + 0] = xyzt[i * 4 + 0];
-    v.xyz[i * 3 + 1] = xyzt[i * 4 + 1];
-    v.xyz[i * 3 + 2] = xyzt[i * 4 + 2];
-    v.t[i] = xyzt[i * 4 + 3];
+// The current scan's raw indices that are not in the volume (its invalid points), ascending: the
+// volume holds the others in raw order (volume::VolumeBuilder), so they need no index each.
+std::vector<std::uint32_t> currentInvalid(const volume::Volume& v) {
+  const std::size_t scan = v.currentScanSize();
+  std::vector<std::uint32_t> invalid;
+  invalid.reserve(scan - std::min(scan, v.currentSize()));
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < v.currentSize(); ++i) {
+    const std::size_t raw = v.source_index[i];
+    if (raw < next || raw >= scan)
+      throw Error(ErrorCode::kInvalidArgument, "Volume.source_index[" + std::to_string(i) + "]",
+                  "current-scan point " + std::to_string(raw) + " out of raw order (scan of " + std::to_string(scan) +
+                      " points)");
+    for (; next < raw; ++next) invalid.push_back(static_cast<std::uint32_t>(next));
+    next = raw + 1;
   }
+  for (; next < scan; ++next) invalid.push_back(static_cast<std::uint32_t>(next));
+  return invalid;
 }
 
-// A current scan smaller than its points in the volume cannot be (0 = the whole scan is there).
-std::size_t checkedScanSize(std::uint32_t size, const volume::Volume& v, const char* field) {
-  if (size != 0 && size < v.currentSize()) {
-    throw Error(ErrorCode::kMismatch, field,
-                std::to_string(size) + " is less than the " + std::to_string(v.currentSize()) + " current points");
-  }
-  return size;
+std::vector<std::uint32_t> pastSourceIndex(const volume::Volume& v) {
+  return {v.source_index.begin() + static_cast<std::ptrdiff_t>(v.currentSize()), v.source_index.end()};
 }
 
-std::vector<float> joinXyzt(const volume::Volume& v) {
-  const std::size_t n = v.size();
-  std::vector<float> xyzt(n * 4);
-  for (std::size_t i = 0; i < n; ++i) {
-    xyzt[i * 4 + 0] = v.xyz[i * 3 + 0];
-    xyzt[i * 4 + 1] = v.xyz[i * 3 + 1];
-    xyzt[i * 4 + 2] = v.xyz[i * 3 + 2];
-    xyzt[i * 4 + 3] = v.t[i];
+// Every point's index within its scan from the two message fields; checks the current scan's
+// size against them (`field` names the message).
+void rebuildSourceIndex(volume::Volume& v, const std::vector<std::uint32_t>& current_invalid,
+                        const std::vector<std::uint32_t>& past, std::uint32_t current_scan_size, const std::string& field) {
+  const std::size_t current = v.currentSize();
+  expectSize(past.size(), v.size() - current, field + ".past_source_index");
+  expectSize(current_scan_size, current + current_invalid.size(), field + ".current_scan_size");
+  v.source_index.clear();
+  v.source_index.reserve(v.size());
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < current_invalid.size(); ++k) {
+    const std::uint32_t skip = current_invalid[k];
+    if (skip < next || skip >= current_scan_size)
+      throw Error(ErrorCode::kMismatch, field + ".current_invalid[" + std::to_string(k) + "]",
+                  std::to_string(skip) + " is not ascending within a scan of " + std::to_string(current_scan_size) +
+                      " points");
+    for (; next < skip; ++next) v.source_index.push_back(static_cast<std::uint32_t>(next));
+    next = static_cast<std::size_t>(skip) + 1;
   }
-  return xyzt;
+  for (; next < current_scan_size; ++next) v.source_index.push_back(static_cast<std::uint32_t>(next));
+  v.source_index.insert(v.source_index.end(), past.begin(), past.end());
+  v.current_scan_size = current_scan_size;
 }
 
 }  // namespace
@@ -127,13 +132,26 @@ alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg) {
   return s;
 }
 
+namespace {
+
+std::vector<std::uint32_t> scanPoints(const volume::Volume& v) {
+  std::vector<std::uint32_t> counts;
+  for (std::size_t o = 0; o + 1 < v.scan_begin.size(); ++o)
+    counts.push_back(static_cast<std::uint32_t>(v.scan_begin[o + 1] - v.scan_begin[o]));
+  return counts;
+}
+
+}  // namespace
+
 transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Header header) {
   transport::Volume4D m;
   m.header = std::move(header);
   m.num_scans = static_cast<std::uint32_t>(volume.frames.size());
   m.scan_frames.assign(volume.frames.begin(), volume.frames.end());
-  m.xyzt = joinXyzt(volume);
-  m.source_index = volume.source_index;
+  m.scan_points = scanPoints(volume);
+  m.xyz = volume.xyz;
+  m.current_invalid = currentInvalid(volume);
+  m.past_source_index = pastSourceIndex(volume);
   m.feature_dim = 1;
   m.features = volume.z_sensor;
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
@@ -141,19 +159,17 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
 }
 
 volume::Volume toVolume(const transport::Volume4D& msg) {
-  const std::size_t n = msg.xyzt.size() / 4;
-  expectSize(msg.xyzt.size(), n * 4, "Volume4D.xyzt");
-  expectSize(msg.source_index.size(), n, "Volume4D.source_index");
+  const std::size_t n = msg.xyz.size() / 3;
+  expectSize(msg.xyz.size(), n * 3, "Volume4D.xyz");
   if (!msg.scan_frames.empty() || msg.num_scans != 0) expectSize(msg.scan_frames.size(), msg.num_scans, "Volume4D.scan_frames");
   if (msg.feature_dim != 1) throw Error(ErrorCode::kMismatch, "Volume4D.feature_dim", "expected 1 (z_sensor)");
   expectSize(msg.features.size(), n, "Volume4D.features");
   volume::Volume v;
   v.sequence = msg.header.sequence;
-  splitXyzt(msg.xyzt, v);
+  v.xyz = msg.xyz;
   v.z_sensor = msg.features;
-  v.source_index = msg.source_index;
-  rebuildWindow(v, msg.scan_frames, msg.header.frame, "Volume4D");
-  v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "Volume4D.current_scan_size");
+  rebuildWindow(v, msg.scan_frames, msg.scan_points, n, msg.header.frame, "Volume4D");
+  rebuildSourceIndex(v, msg.current_invalid, msg.past_source_index, msg.current_scan_size, "Volume4D");
   return v;
 }
 
@@ -180,11 +196,10 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
   transport::NetworkOutput m;
   m.header = std::move(header);
   m.scan_frames.assign(volume.frames.begin(), volume.frames.end());
-  for (std::size_t o = 0; o + 1 < volume.scan_begin.size(); ++o)
-    m.scan_points.push_back(static_cast<std::uint32_t>(volume.scan_begin[o + 1] - volume.scan_begin[o]));
-  m.source_index = volume.source_index;
+  m.scan_points = scanPoints(volume);
+  m.current_invalid = currentInvalid(volume);
+  m.past_source_index = pastSourceIndex(volume);
   m.semantic_class = out.semantic;
-  m.class_probability = out.semantic_probability;
   m.objectness = out.objectness;
   m.embedding_dim = static_cast<std::uint32_t>(dim);
   m.variance_dim = static_cast<std::uint32_t>(variance_dim);
@@ -203,34 +218,25 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
 }
 
 volume::Volume toVolume(const transport::NetworkOutput& msg) {
-  const std::size_t n = msg.source_index.size();
-  expectSize(msg.semantic_class.size(), n, "NetworkOutput.semantic_class");
+  const std::size_t n = msg.semantic_class.size();
   expectSize(msg.xyz.size(), thingCount(msg.semantic_class) * 3, "NetworkOutput.xyz");
-  expectSize(msg.scan_points.size(), msg.scan_frames.size(), "NetworkOutput.scan_points");
-  std::size_t total = 0;  // summed in 64 bits: the counts are any 32-bit values
-  for (std::uint32_t c : msg.scan_points) total += c;
-  if (!msg.scan_points.empty() || n > 0) expectSize(total, n, "NetworkOutput.scan_points");
   volume::Volume v;
   v.sequence = msg.header.sequence;
+  rebuildWindow(v, msg.scan_frames, msg.scan_points, n, msg.header.frame, "NetworkOutput");
+  rebuildSourceIndex(v, msg.current_invalid, msg.past_source_index, msg.current_scan_size, "NetworkOutput");
   v.xyz.assign(n * 3, 0.0f);  // the other points are never clustered
-  v.t.reserve(n);
-  for (std::size_t o = 0; o < msg.scan_points.size(); ++o) v.t.insert(v.t.end(), msg.scan_points[o], static_cast<float>(o));
   std::size_t row = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!isThingClass(msg.semantic_class[i])) continue;
     std::copy_n(msg.xyz.begin() + static_cast<std::ptrdiff_t>(row * 3), 3, v.xyz.begin() + static_cast<std::ptrdiff_t>(i * 3));
     ++row;
   }
-  v.source_index = msg.source_index;
-  rebuildWindow(v, msg.scan_frames, msg.header.frame, "NetworkOutput");
-  v.current_scan_size = checkedScanSize(msg.current_scan_size, v, "NetworkOutput.current_scan_size");
   return v;
 }
 
 model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   const std::size_t n = msg.objectness.size();
   expectSize(msg.semantic_class.size(), n, "NetworkOutput.semantic_class");
-  expectSize(msg.class_probability.size(), n, "NetworkOutput.class_probability");
   const std::size_t things = thingCount(msg.semantic_class);
   expectSize(msg.embedding.size(), things * msg.embedding_dim, "NetworkOutput.embedding");
   expectSize(msg.variance.size(), things * msg.variance_dim, "NetworkOutput.variance");
@@ -247,7 +253,6 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   model::NetworkOutput out;
   out.embedding_dim = static_cast<int>(msg.embedding_dim);
   out.semantic = msg.semantic_class;
-  out.semantic_probability = msg.class_probability;
   out.objectness = msg.objectness;
   out.embedding = denseRows(msg.embedding, msg.semantic_class, msg.embedding_dim);
   out.variance = denseRows(msg.variance, msg.semantic_class, msg.variance_dim);
@@ -262,7 +267,6 @@ transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, tran
   msg.instance_id.resize(m);
   for (std::size_t i = 0; i < m; ++i) msg.instance_id[i] = instanceOf(out.scan.labels[i]);
   msg.objectness = out.scan.objectness;
-  msg.confidence = out.scan.confidence;
   msg.invalid_points = static_cast<std::uint32_t>(out.scan.invalid_points);
   return msg;
 }
@@ -285,16 +289,17 @@ static std::size_t bytes(const std::vector<T>& v) {
 }
 
 std::size_t payloadBytes(const transport::Volume4D& m) {
-  return bytes(m.scan_frames) + bytes(m.xyzt) + bytes(m.source_index) + bytes(m.features);
+  return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.xyz) + bytes(m.current_invalid) +
+         bytes(m.past_source_index) + bytes(m.features);
 }
 
 std::size_t payloadBytes(const transport::NetworkOutput& m) {
-  return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.xyz) + bytes(m.source_index) + bytes(m.semantic_class) +
-         bytes(m.class_probability) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance);
+  return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.current_invalid) + bytes(m.past_source_index) +
+         bytes(m.xyz) + bytes(m.semantic_class) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance);
 }
 
 std::size_t payloadBytes(const transport::LabelledScan& m) {
-  return bytes(m.semantic_class) + bytes(m.instance_id) + bytes(m.objectness) + bytes(m.confidence);
+  return bytes(m.semantic_class) + bytes(m.instance_id) + bytes(m.objectness);
 }
 
 transport::Volume4D skippedVolumeMessage(transport::Header header, std::uint32_t scan_size) {
@@ -320,7 +325,6 @@ transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& s
   m.semantic_class.assign(n, 0);
   m.instance_id.assign(n, 0);
   m.objectness.assign(n, 0.0f);
-  m.confidence.assign(n, 0.0f);
   m.skipped = true;
   return m;
 }

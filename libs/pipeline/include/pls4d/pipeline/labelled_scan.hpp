@@ -23,7 +23,6 @@ struct LabelledScan {
   double stamp = 0.0;
   std::vector<std::uint32_t> labels;  // encodeLabel(raw semantic id, persistent instance id)
   std::vector<float> objectness;      // predicted objectness
-  std::vector<float> confidence;      // probability of the predicted class
   std::size_t invalid_points = 0;     // outside the validity range: no prediction, label 0
   StageTimings timings;
 };

@@ -13,7 +13,7 @@
 namespace pls4d::transport {
 
 // Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
-inline constexpr std::uint32_t kSchemaVersion = 4;
+inline constexpr std::uint32_t kSchemaVersion = 5;
 
 // One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
 struct StageStamp {
@@ -64,19 +64,23 @@ struct GroundTruthLabels {
   bool operator==(const GroundTruthLabels& o) const { return header == o.header && labels == o.labels; }
 };
 
+// Window fields once per message, an index only for the past-scan points (idl/pls4d.idl).
 struct Volume4D {
   Header header;
   std::uint32_t num_scans = 0;
-  std::vector<std::uint32_t> scan_frames;   // frame of each scan of the window, by offset t
-  std::vector<float> xyzt;                  // 4 per point
-  std::vector<std::uint32_t> source_index;  // 1 per point
+  std::vector<std::uint32_t> scan_frames;        // frame of each scan of the window, by offset t
+  std::vector<std::uint32_t> scan_points;        // points of each scan, by offset t
+  std::vector<float> xyz;                        // 3 per point
+  std::vector<std::uint32_t> current_invalid;    // current-scan raw indices not in the volume, ascending
+  std::vector<std::uint32_t> past_source_index;  // 1 per past-scan point
   std::uint32_t feature_dim = 0;
   std::vector<float> features;  // feature_dim per point
   std::uint32_t current_scan_size = 0;  // raw points of the current scan, invalid ones included
   bool skipped = false;  // the sampler skipped the scan (the chain was behind): no points, no window
   bool operator==(const Volume4D& o) const {
-    return header == o.header && num_scans == o.num_scans && scan_frames == o.scan_frames && xyzt == o.xyzt &&
-           source_index == o.source_index && feature_dim == o.feature_dim && features == o.features &&
+    return header == o.header && num_scans == o.num_scans && scan_frames == o.scan_frames &&
+           scan_points == o.scan_points && xyz == o.xyz && current_invalid == o.current_invalid &&
+           past_source_index == o.past_source_index && feature_dim == o.feature_dim && features == o.features &&
            current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };
@@ -84,11 +88,11 @@ struct Volume4D {
 // Positions and embedding rows for the thing points only (idl/pls4d.idl).
 struct NetworkOutput {
   Header header;
-  std::vector<std::uint32_t> scan_frames;  // as Volume4D
-  std::vector<std::uint32_t> scan_points;  // points of each scan, by offset
-  std::vector<std::uint32_t> source_index;  // 1 per point
+  std::vector<std::uint32_t> scan_frames;        // as Volume4D
+  std::vector<std::uint32_t> scan_points;        // as Volume4D
+  std::vector<std::uint32_t> current_invalid;    // as Volume4D
+  std::vector<std::uint32_t> past_source_index;  // as Volume4D
   std::vector<std::uint8_t> semantic_class;
-  std::vector<float> class_probability;
   std::vector<float> objectness;
   std::vector<float> xyz;  // 3 per thing point
   std::uint32_t embedding_dim = 0;
@@ -98,11 +102,11 @@ struct NetworkOutput {
   std::uint32_t current_scan_size = 0;
   bool skipped = false;  // as Volume4D: no network pass, no points
   bool operator==(const NetworkOutput& o) const {
-    return header == o.header && scan_frames == o.scan_frames && scan_points == o.scan_points && xyz == o.xyz &&
-           source_index == o.source_index && semantic_class == o.semantic_class &&
-           class_probability == o.class_probability && objectness == o.objectness &&
-           embedding_dim == o.embedding_dim && embedding == o.embedding && variance_dim == o.variance_dim &&
-           variance == o.variance && current_scan_size == o.current_scan_size && skipped == o.skipped;
+    return header == o.header && scan_frames == o.scan_frames && scan_points == o.scan_points &&
+           current_invalid == o.current_invalid && past_source_index == o.past_source_index && xyz == o.xyz &&
+           semantic_class == o.semantic_class && objectness == o.objectness && embedding_dim == o.embedding_dim &&
+           embedding == o.embedding && variance_dim == o.variance_dim && variance == o.variance &&
+           current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };
 
@@ -111,13 +115,11 @@ struct LabelledScan {
   std::vector<std::uint8_t> semantic_class;
   std::vector<std::uint32_t> instance_id;
   std::vector<float> objectness;
-  std::vector<float> confidence;
   std::uint32_t invalid_points = 0;  // points outside the validity range, labelled 0
   bool skipped = false;  // skipped by the sampler (the chain was behind): every point labelled 0
   bool operator==(const LabelledScan& o) const {
     return header == o.header && semantic_class == o.semantic_class && instance_id == o.instance_id &&
-           objectness == o.objectness && confidence == o.confidence && invalid_points == o.invalid_points &&
-           skipped == o.skipped;
+           objectness == o.objectness && invalid_points == o.invalid_points && skipped == o.skipped;
   }
 };
 

@@ -21,15 +21,17 @@ namespace pls4d::service {
 // (translation minus origin, in double), the stamp is the header's sensor stamp.
 alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg);
 
-// Volume <-> Volume4D. The message carries xyz + t, the window's frames, each point's index in
-// its scan and z_sensor as the single feature; scan_begin and source_frame are rebuilt from t.
-// Labels are not carried (the oracle reads pls4d/ground_truth).
+// Volume <-> Volume4D. The message carries xyz, the window's frames and point counts per scan,
+// the current scan's raw indices that are not in the volume, the past-scan points' indices and
+// z_sensor as the single feature; t, scan_begin, source_frame and source_index are rebuilt.
+// Labels are not carried (the oracle reads pls4d/ground_truth). toVolumeMessage throws
+// pls4d::Error (kInvalidArgument) for a volume whose current-scan points are out of raw order.
 transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Header header);
 // Throws pls4d::Error (kMismatch) naming the field when array sizes disagree.
 volume::Volume toVolume(const transport::Volume4D& msg);
 
 // Network outputs with the geometry the tracker reads, so that it needs only this one message:
-// every point's class, scores and source; positions and embedding rows for the predicted things
+// every point's class and objectness; positions and embedding rows for the predicted things
 // only (TrackStage clusters nothing else). Its predictions are the same as from the volume.
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
                                          transport::Header header);
@@ -39,8 +41,8 @@ volume::Volume toVolume(const transport::NetworkOutput& msg);
 model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
 
 // The tracker's answer: semantic_class = the predicted learning class of each raw point (which
-// the labels encode as learning_map_inv of it), instance_id = the persistent id, objectness and
-// confidence. It is also the sampler's feedback (objectness, class).
+// the labels encode as learning_map_inv of it), instance_id = the persistent id and objectness.
+// It is also the sampler's feedback (objectness, class).
 transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, transport::Header header);
 volume::ScanPredictions toPredictions(const transport::LabelledScan& msg);
 // SemanticKITTI labels (raw semantic | instance << 16) of a LabelledScan message.
