@@ -70,6 +70,7 @@ topics:
   volume:         {name: pls4d/volume,         profile: lossless}
   network_output: {name: pls4d/network_output, profile: lossless}
   labelled_scan:  {name: pls4d/labelled_scan,  profile: lossless}
+  feedback:       {name: pls4d/feedback,       profile: lossless}
   metrics:        {name: pls4d/metrics,        profile: report}
   stage_timing:   {name: pls4d/stage_timing,   profile: report}
   # Every sensor's workers in one place (the key names the sensor), so pls4d status sees all.

@@ -14,7 +14,7 @@ stage_services:
   frame_gap_timeout_ms: 500
   volume_sampler:
     # How long the sampler holds a new scan for the predictions of the past scans of its window
-    # (from pls4d/labelled_scan). When they are late it builds the volume anyway, sampling those
+    # (from pls4d/feedback). When they are late it builds the volume anyway, sampling those
     # past scans by stand-ins (volume.yaml missing_predictions; pipeline::VolumeStage), logs it
     # and publishes a StageTiming "volume_sampler.feedback_late".
     feedback_timeout_ms: 500

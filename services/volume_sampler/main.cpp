@@ -1,5 +1,5 @@
 // volume_sampler: AlignedScan -> Volume4D through pipeline::VolumeStage, fed back the tracker's
-// predictions (pls4d/labelled_scan). A scan is held until the predictions of the past scans of
+// predictions (pls4d/feedback). A scan is held until the predictions of the past scans of
 // its window are in, at most feedback_timeout_ms; then VolumeStage samples those past scans by
 // stand-in predictions and the window keeps its scans (see services/README.md, "The feedback loop").
 // Scans are taken in order (service::FrameOrder): one that skips ahead waits for older ones a
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
 
     service::ServiceNode node(common);
     auto& scans = node.reader<transport::AlignedScan>("aligned_scan");
-    auto& feedback = node.reader<transport::LabelledScan>("labelled_scan");
+    auto& feedback = node.reader<transport::ScanFeedback>("feedback");
     auto& volumes = node.writer<transport::Volume4D>("volume");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("volume_sampler");

@@ -1,5 +1,5 @@
-// pls4d/labelled_scan sample -> transport::LabelledScan -> the sampler's feedback
-// (toPredictions) and the prediction files' labels (toRawLabels).
+// pls4d/labelled_scan sample -> transport::LabelledScan -> the prediction files' labels
+// (toRawLabels).
 #include "idl_samples.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/service/stage_messages.hpp"
@@ -20,15 +20,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   storage.set(s.semantic_class, std::move(classes));
   storage.fill<std::uint32_t>(s.instance_id, in, in.lengthNear(n));
-  storage.fill<float>(s.objectness, in, in.lengthNear(n));
   s.invalid_points = in.u32();
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::LabelledScan>(s, "pls4d/labelled_scan");
-    expectOnlyPls4dErrors([&] {
-      const auto p = pls4d::service::toPredictions(m);
-      PLS4D_FUZZ_CHECK(p.objectness.size() == p.learning_class.size());
-    });
     expectOnlyPls4dErrors([&] {
       const auto raw = pls4d::service::toRawLabels(m, labels);
       PLS4D_FUZZ_CHECK(raw.size() == m.semantic_class.size());

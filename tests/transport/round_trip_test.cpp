@@ -105,8 +105,21 @@ TEST_F(RoundTripTest, LabelledScanArrivesBitExact) {
   const std::size_t n = 10000;
   m.semantic_class = seededBytes(rng_, n);
   m.instance_id = seededUints(rng_, n);
-  m.objectness = seededFloats(rng_, n);
+  m.invalid_points = 17;
   EXPECT_EQ(roundTrip(m, "labelled"), m);
+}
+
+TEST_F(RoundTripTest, ScanFeedbackArrivesBitExact) {
+  ScanFeedback m;
+  m.header = seededHeader(rng_, "s", 9);
+  const std::size_t n = 10000;
+  m.semantic_class = seededBytes(rng_, n);
+  m.objectness = seededFloats(rng_, n);
+  EXPECT_EQ(roundTrip(m, "feedback"), m);
+  m.skipped = true;
+  m.semantic_class.clear();
+  m.objectness.clear();
+  EXPECT_EQ(roundTrip(m, "feedback_skip"), m);
 }
 
 // The skip mark crosses DDS on the three messages that carry it (and an unmarked one stays so).
@@ -125,7 +138,6 @@ TEST_F(RoundTripTest, TheSkippedMarkArrives) {
   l.header = v.header;
   l.semantic_class.assign(3, 0);
   l.instance_id.assign(3, 0);
-  l.objectness.assign(3, 0.0f);
   l.skipped = true;
   EXPECT_TRUE(roundTrip(l, "labelled_skip").skipped);
   l.skipped = false;

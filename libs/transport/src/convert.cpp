@@ -203,20 +203,31 @@ void toIdl(const LabelledScan& m, pls4d_msg_LabelledScan& out, Scratch& scratch)
   toIdl(m.header, out.header, out.sensor_id, scratch);
   borrow(out.semantic_class, m.semantic_class, "semantic_class");
   borrow(out.instance_id, m.instance_id, "instance_id");
-  borrow(out.objectness, m.objectness, "objectness");
   out.invalid_points = m.invalid_points;
   out.skipped = m.skipped;
 }
 
 void fromIdl(const pls4d_msg_LabelledScan& in, LabelledScan& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
-  const std::size_t n = in.semantic_class._length;
-  checkSize(in.instance_id._length, n, where, "instance_id");
-  checkSize(in.objectness._length, n, where, "objectness");
+  checkSize(in.instance_id._length, in.semantic_class._length, where, "instance_id");
   out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
   out.instance_id = copyOut<std::uint32_t>(in.instance_id);
-  out.objectness = copyOut<float>(in.objectness);
   out.invalid_points = in.invalid_points;
+  out.skipped = in.skipped;
+}
+
+void toIdl(const ScanFeedback& m, pls4d_msg_ScanFeedback& out, Scratch& scratch) {
+  toIdl(m.header, out.header, out.sensor_id, scratch);
+  borrow(out.semantic_class, m.semantic_class, "semantic_class");
+  borrow(out.objectness, m.objectness, "objectness");
+  out.skipped = m.skipped;
+}
+
+void fromIdl(const pls4d_msg_ScanFeedback& in, ScanFeedback& out, const std::string& where) {
+  out.header = fromIdl(in.header, in.sensor_id);
+  checkSize(in.objectness._length, in.semantic_class._length, where, "objectness");
+  out.semantic_class = copyOut<std::uint8_t>(in.semantic_class);
+  out.objectness = copyOut<float>(in.objectness);
   out.skipped = in.skipped;
 }
 

@@ -7,6 +7,7 @@
   X(Volume4D)                               \
   X(NetworkOutput)                          \
   X(LabelledScan)                           \
+  X(ScanFeedback)                           \
   X(MetricsReport)                          \
   X(StageTiming)                            \
   X(ServiceStatus)                          \

@@ -70,12 +70,11 @@ transport::AlignedScan alignedScan(alignment::Aligner& aligner, FrameIndex frame
   return m;
 }
 
-transport::LabelledScan feedbackFor(const transport::AlignedScan& scan) {
-  transport::LabelledScan fb;
+transport::ScanFeedback feedbackFor(const transport::AlignedScan& scan) {
+  transport::ScanFeedback fb;
   fb.header = scan.header;
   const std::size_t n = scan.cloud.size();
   fb.semantic_class.assign(n, 1);  // car: a thing
-  fb.instance_id.assign(n, 0);
   fb.objectness.assign(n, 0.5f);
   return fb;
 }
@@ -87,11 +86,11 @@ struct SamplerUnderTest {
         participant((transport::prepareTransport(), kTestDomain)),
         config(transport::loadDefaultTransportConfig()),
         in_topic(participant, config.topic("aligned_scan").name),
-        fb_topic(participant, config.topic("labelled_scan").name),
+        fb_topic(participant, config.topic("feedback").name),
         out_topic(participant, config.topic("volume").name),
         timing_topic(participant, config.topic("stage_timing").name),
         scans(in_topic, config.topicProfile("aligned_scan"), sensor),
-        feedback(fb_topic, config.topicProfile("labelled_scan"), sensor),
+        feedback(fb_topic, config.topicProfile("feedback"), sensor),
         volumes(out_topic, config.topicProfile("volume"), sensor),
         timings(timing_topic, config.topicProfile("stage_timing"), sensor),
         sampler(args(sensor, flags)) {}
@@ -112,11 +111,11 @@ struct SamplerUnderTest {
   transport::Participant participant;
   transport::TransportConfig config;
   transport::Topic<transport::AlignedScan> in_topic;
-  transport::Topic<transport::LabelledScan> fb_topic;
+  transport::Topic<transport::ScanFeedback> fb_topic;
   transport::Topic<transport::Volume4D> out_topic;
   transport::Topic<transport::StageTiming> timing_topic;
   transport::Writer<transport::AlignedScan> scans;
-  transport::Writer<transport::LabelledScan> feedback;
+  transport::Writer<transport::ScanFeedback> feedback;
   transport::Reader<transport::Volume4D> volumes;
   transport::Reader<transport::StageTiming> timings;
   Child sampler;

@@ -266,7 +266,7 @@ TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
   }
   const auto msg = toLabelledMessage(out, header());
   EXPECT_EQ(toRawLabels(msg, labels), out.scan.labels);
-  const auto fb = toPredictions(msg);
+  const auto fb = toPredictions(toFeedbackMessage(out, header()));
   EXPECT_EQ(fb.learning_class, out.feedback.learning_class);
   EXPECT_EQ(fb.objectness, out.feedback.objectness);
 }
@@ -355,10 +355,16 @@ TEST(StageMessagesTest, RejectsOutputAndLabelMessagesWithMismatchedArrays) {
   transport::LabelledScan scan;
   scan.semantic_class = {1, 2};
   scan.instance_id = {0};
-  scan.objectness = {0.f, 0.f};
   EXPECT_THROW(toRawLabels(scan, LabelConfig::loadDefault()), Error);
-  scan.objectness = {0.f};
-  EXPECT_THROW(toPredictions(scan), Error);
+  transport::ScanFeedback fb;
+  fb.semantic_class = {1, 2};
+  fb.objectness = {0.f};
+  try {
+    toPredictions(fb);
+    ADD_FAILURE() << "feedback with fewer scores than classes accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "ScanFeedback.objectness");
+  }
 }
 
 TEST(StageMessagesTest, AlignedScanMessageRestoresThePoseInTheOrigin) {
@@ -398,6 +404,9 @@ TEST(StageMessagesTest, ASkippedScanStaysMarkedAndKeepsItsSizeDownTheChain) {
   EXPECT_EQ(l.semantic_class, std::vector<std::uint8_t>(7, 0));
   EXPECT_EQ(l.instance_id, std::vector<std::uint32_t>(7, 0));
   EXPECT_EQ(toRawLabels(l, LabelConfig::loadDefault()), std::vector<std::uint32_t>(7, 0));
+  const auto fb = skippedFeedbackMessage(o);
+  EXPECT_TRUE(fb.skipped);
+  EXPECT_EQ(fb.header.frame, 5u);
 }
 
 }  // namespace

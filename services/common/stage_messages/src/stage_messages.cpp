@@ -266,13 +266,20 @@ transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, tran
   msg.semantic_class = out.feedback.learning_class;
   msg.instance_id.resize(m);
   for (std::size_t i = 0; i < m; ++i) msg.instance_id[i] = instanceOf(out.scan.labels[i]);
-  msg.objectness = out.scan.objectness;
   msg.invalid_points = static_cast<std::uint32_t>(out.scan.invalid_points);
   return msg;
 }
 
-volume::ScanPredictions toPredictions(const transport::LabelledScan& msg) {
-  expectSize(msg.objectness.size(), msg.semantic_class.size(), "LabelledScan.objectness");
+transport::ScanFeedback toFeedbackMessage(const pipeline::TrackOutput& out, transport::Header header) {
+  transport::ScanFeedback msg;
+  msg.header = std::move(header);
+  msg.semantic_class = out.feedback.learning_class;
+  msg.objectness = out.feedback.objectness;
+  return msg;
+}
+
+volume::ScanPredictions toPredictions(const transport::ScanFeedback& msg) {
+  expectSize(msg.objectness.size(), msg.semantic_class.size(), "ScanFeedback.objectness");
   return {msg.objectness, msg.semantic_class};
 }
 
@@ -298,9 +305,9 @@ std::size_t payloadBytes(const transport::NetworkOutput& m) {
          bytes(m.xyz) + bytes(m.semantic_class) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance);
 }
 
-std::size_t payloadBytes(const transport::LabelledScan& m) {
-  return bytes(m.semantic_class) + bytes(m.instance_id) + bytes(m.objectness);
-}
+std::size_t payloadBytes(const transport::LabelledScan& m) { return bytes(m.semantic_class) + bytes(m.instance_id); }
+
+std::size_t payloadBytes(const transport::ScanFeedback& m) { return bytes(m.semantic_class) + bytes(m.objectness); }
 
 transport::Volume4D skippedVolumeMessage(transport::Header header, std::uint32_t scan_size) {
   transport::Volume4D m;
@@ -324,7 +331,13 @@ transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& s
   m.header = skipped.header;
   m.semantic_class.assign(n, 0);
   m.instance_id.assign(n, 0);
-  m.objectness.assign(n, 0.0f);
+  m.skipped = true;
+  return m;
+}
+
+transport::ScanFeedback skippedFeedbackMessage(const transport::NetworkOutput& skipped) {
+  transport::ScanFeedback m;
+  m.header = skipped.header;
   m.skipped = true;
   return m;
 }

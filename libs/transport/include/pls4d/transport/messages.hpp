@@ -114,12 +114,23 @@ struct LabelledScan {
   Header header;
   std::vector<std::uint8_t> semantic_class;
   std::vector<std::uint32_t> instance_id;
-  std::vector<float> objectness;
   std::uint32_t invalid_points = 0;  // points outside the validity range, labelled 0
   bool skipped = false;  // skipped by the sampler (the chain was behind): every point labelled 0
   bool operator==(const LabelledScan& o) const {
     return header == o.header && semantic_class == o.semantic_class && instance_id == o.instance_id &&
-           objectness == o.objectness && invalid_points == o.invalid_points && skipped == o.skipped;
+           invalid_points == o.invalid_points && skipped == o.skipped;
+  }
+};
+
+// The current scan's predictions back to the sampler (idl/pls4d.idl).
+struct ScanFeedback {
+  Header header;
+  std::vector<std::uint8_t> semantic_class;
+  std::vector<float> objectness;
+  bool skipped = false;  // skipped by the sampler: no predictions
+  bool operator==(const ScanFeedback& o) const {
+    return header == o.header && semantic_class == o.semantic_class && objectness == o.objectness &&
+           skipped == o.skipped;
   }
 };
 

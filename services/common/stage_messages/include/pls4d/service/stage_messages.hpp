@@ -41,10 +41,12 @@ volume::Volume toVolume(const transport::NetworkOutput& msg);
 model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
 
 // The tracker's answer: semantic_class = the predicted learning class of each raw point (which
-// the labels encode as learning_map_inv of it), instance_id = the persistent id and objectness.
-// It is also the sampler's feedback (objectness, class).
+// the labels encode as learning_map_inv of it) and instance_id = the persistent id.
 transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, transport::Header header);
-volume::ScanPredictions toPredictions(const transport::LabelledScan& msg);
+// The sampler's feedback (class and objectness per raw point), on a topic of its own so that
+// neither reader gets the other's fields. Throws pls4d::Error (kMismatch) naming the field.
+transport::ScanFeedback toFeedbackMessage(const pipeline::TrackOutput& out, transport::Header header);
+volume::ScanPredictions toPredictions(const transport::ScanFeedback& msg);
 // SemanticKITTI labels (raw semantic | instance << 16) of a LabelledScan message.
 // Throws pls4d::Error (kMismatch) when the arrays differ in size.
 std::vector<std::uint32_t> toRawLabels(const transport::LabelledScan& msg, const LabelConfig& labels);
@@ -52,10 +54,12 @@ std::vector<std::uint32_t> toRawLabels(const transport::LabelledScan& msg, const
 // A scan the sampler skipped because the chain was behind the sensor (stage_services.yaml
 // volume_sampler.max_backlog) still goes down the chain, marked, so that nothing downstream loses
 // it silently: an empty Volume4D -> an empty NetworkOutput (no network pass) -> a LabelledScan of
-// `scan_size` points, all label 0, no instance, objectness 0. Each carries skipped = true.
+// `scan_size` points, all label 0, no instance. Each carries skipped = true.
 transport::Volume4D skippedVolumeMessage(transport::Header header, std::uint32_t scan_size);
 transport::NetworkOutput skippedOutputMessage(const transport::Volume4D& skipped);
 transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& skipped);
+// ... and to the sampler a feedback marked skipped (no predictions: its stand-ins stay).
+transport::ScanFeedback skippedFeedbackMessage(const transport::NetworkOutput& skipped);
 
 // The running metrics as the sink publishes them (pls4d/metrics): frames scored and named values
 // (LSTQ, S_assoc, S_cls, IoU_things, IoU_stuff, PQ, mIoU, those the summary has).
@@ -65,5 +69,6 @@ transport::MetricsReport toMetricsMessage(const metrics::EvalSummary& summary, c
 std::size_t payloadBytes(const transport::Volume4D& m);
 std::size_t payloadBytes(const transport::NetworkOutput& m);
 std::size_t payloadBytes(const transport::LabelledScan& m);
+std::size_t payloadBytes(const transport::ScanFeedback& m);
 
 }  // namespace pls4d::service
