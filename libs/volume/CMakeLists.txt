@@ -8,6 +8,7 @@ pls4d_add_library(volume
     src/volume_options.cpp
     src/volume.cpp
     src/volume_builder.cpp
+    src/sensor_height.cpp
   DEPS pls4d::core pls4d::alignment
   PRIVATE_DEPS yaml-cpp spdlog::spdlog nanoflann::nanoflann)
 

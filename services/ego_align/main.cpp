@@ -106,7 +106,6 @@ int main(int argc, char** argv) {
           out.header = std::move(scan.header);
           out.cloud = result.world_points;
           out.cloud.time() = scan.cloud.time();
-          out.sensor_z = result.sensor_z;
           out.pose = result.pose;
           out.origin = result.origin;
           const auto timing = timer.finish(out.header);

@@ -74,16 +74,6 @@ TEST(AlignerTest, OutputIsRelativeToTheFirstPoseOfTheSequence) {
   EXPECT_FLOAT_EQ(s.world_points.remission(0), 1.0f);
 }
 
-TEST(AlignerTest, KeepsSensorFrameZ) {
-  const auto world = staticScene({0, 0, 0}, 2);
-  const Pose p = makePose(1.0, 0.05, {3, 4, 1.7});
-  const PointCloud cloud = observe(world, p);
-  Aligner aligner;
-  const auto s = aligner.align({"00", 0}, cloud, p, 0.0);
-  ASSERT_EQ(s.sensor_z.size(), cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_EQ(s.sensor_z[i], cloud.xyz(i).z());
-}
-
 TEST(AlignerTest, StaysFloatPreciseTenKilometresFromTheStartInUtmLikeCoordinates) {
   // Absolute world coordinates like UTM (hundreds of km) where float32 alone has 6 cm steps.
   const Eigen::Vector3d start(4.5e5, 5.4e6, 200.0);
@@ -164,13 +154,9 @@ TEST(AlignerTest, PointsOutsideTheValidityRangeAreDroppedAndCounted) {
   const std::vector<bool> expected = {true, false, false, false, false, true};
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.valid(i), expected[i]) << "point " << i;
-    if (!expected[i]) {
-      EXPECT_TRUE(std::isnan(a.sensor_z[i])) << i;
-    }
   }
   const Eigen::Vector3d w = pose * Eigen::Vector3d(10.0, 0.0, -1.0) - aligner.origin();
   EXPECT_NEAR((a.world_points.xyz(0).cast<double>() - w).norm(), 0.0, 1e-4);
-  EXPECT_FLOAT_EQ(a.sensor_z[5], 10.0f);
 }
 
 }  // namespace

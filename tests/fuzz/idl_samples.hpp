@@ -4,6 +4,7 @@
 // guarantees that much), but the lengths of different fields, the dims and counts are
 // whatever the bytes say. No DDS participant is involved.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -110,6 +111,22 @@ inline std::vector<std::uint32_t> ascendingIndices(ByteReader& in, std::size_t c
     ++next;
   }
   return v;
+}
+
+// A 3x4 row-major pose: mostly a rotation about z with any translation (what an aligner
+// sends), now and then any doubles.
+inline void poseValues(ByteReader& in, double (&m)[12]) {
+  if (in.flag()) {
+    for (double& v : m) v = in.take<double>();
+    return;
+  }
+  const double a = in.u8() * 0.025;
+  const double c = std::cos(a), s = std::sin(a);
+  const double r[9] = {c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0};
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) m[row * 4 + col] = r[row * 3 + col];
+    m[row * 4 + 3] = static_cast<double>(in.take<float>());
+  }
 }
 
 // A window's scan_frames: mostly `count` consecutive frames back from the header's (what a

@@ -13,8 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t n = pointCount(in);
   const std::uint8_t scans = in.u8();
   s.num_scans = scans < 240 ? scans % 10 : in.u32();
-  const std::uint8_t dim = in.u8();
-  s.feature_dim = dim < 240 ? 1 : dim < 248 ? dim % 4 : in.u32();
   storage.set(s.scan_frames, scanFrames(in, s.header.frame, in.lengthNear(s.num_scans < 16 ? s.num_scans : 1)));
   storage.set(s.scan_points, scanCounts(in, n, s.scan_frames._length));
   storage.fill<float>(s.xyz, in, in.lengthNear(n * 3));
@@ -23,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(current + invalid));
   storage.set(s.current_invalid, ascendingIndices(in, in.lengthNear(invalid), s.current_scan_size));
   storage.fill<std::uint32_t>(s.past_source_index, in, in.lengthNear(n - (current < n ? current : n)));
-  storage.fill<float>(s.features, in, in.lengthNear(n * (s.feature_dim < 4 ? s.feature_dim : 1)));
+  poseValues(in, s.sensor_pose);
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::Volume4D>(s, "pls4d/volume");

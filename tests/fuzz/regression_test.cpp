@@ -32,8 +32,6 @@ transport::Volume4D volumeMessage(std::size_t points, std::uint32_t num_scans) {
   if (frames > 1) m.past_source_index.assign(points, 0);
   else m.current_scan_size = static_cast<std::uint32_t>(points);
   m.xyz.assign(points * 3, 0.f);
-  m.feature_dim = 1;
-  m.features.assign(points, 0.f);
   return m;
 }
 

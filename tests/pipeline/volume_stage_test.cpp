@@ -11,7 +11,6 @@ alignment::AlignedScan scan(FrameIndex frame, std::size_t n, const std::string& 
   alignment::AlignedScan s;
   s.id = {sequence, frame};
   for (std::size_t i = 0; i < n; ++i) s.world_points.push_back(static_cast<float>(i) * 0.5f, 1.0f, 0.0f, 0.1f);
-  s.sensor_z.assign(n, 0.0f);
   return s;
 }
 
@@ -93,7 +92,6 @@ TEST(VolumeStageTest, NearestStandInsFollowTheKnownObjectness) {
     s.id = {"00", frame};
     for (std::size_t i = 0; i < kPoints; ++i)
       s.world_points.push_back(static_cast<float>(i % 80) * 0.5f, static_cast<float>(i / 80) * 0.5f, 0.0f, 0.1f);
-    s.sensor_z.assign(kPoints, 0.0f);
     return s;
   };
   auto drawnFromObject = [&](volume::MissingPredictions fallback) {

@@ -49,7 +49,6 @@ TEST_F(RoundTripTest, AlignedScanKeepsPoseInDoublePrecision) {
   AlignedScan m;
   m.header = seededHeader(rng_, "s", 3);
   m.cloud = PointCloud(seededFloats(rng_, 4000));
-  m.sensor_z = seededFloats(rng_, 1000);
   m.origin = Eigen::Vector3d(456789.123456789, 5432109.87654321, 101.25);
   m.pose = Pose(Eigen::AngleAxisd(0.123456789012345, Eigen::Vector3d(0.1, 0.2, 0.9).normalized()));
   m.pose.translation() = Eigen::Vector3d(1234.56789012345, -98.7654321, 0.000001234);
@@ -73,8 +72,8 @@ TEST_F(RoundTripTest, Volume4DArrivesBitExact) {
   m.xyz = seededFloats(rng_, n * 3);
   m.current_invalid = seededUints(rng_, 300);
   m.past_source_index = seededUints(rng_, n / 2);
-  m.feature_dim = 2;
-  m.features = seededFloats(rng_, n * 2);
+  m.sensor_pose.linear() = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  m.sensor_pose.translation() = Eigen::Vector3d(1234.5678, -9.87654321, 0.125);
   EXPECT_EQ(roundTrip(m, "volume"), m);
 }
 

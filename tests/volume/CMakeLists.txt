@@ -7,6 +7,7 @@ pls4d_add_test(volume_test LABEL unit
     objectness_target_test.cpp
     volume_options_test.cpp
     volume_builder_test.cpp
+    sensor_height_test.cpp
   LIBS pls4d::volume pls4d::alignment pls4d::core)
 
 # Real frames need the kitti readers; skipped from the build until they exist.

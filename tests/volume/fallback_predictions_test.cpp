@@ -14,7 +14,6 @@ alignment::AlignedScan line(FrameIndex frame, std::size_t n, float dx) {
   alignment::AlignedScan s;
   s.id = {"00", frame};
   for (std::size_t i = 0; i < n; ++i) s.world_points.push_back(static_cast<float>(i) + dx, 0.0f, 0.0f, 0.1f);
-  s.sensor_z.assign(n, 0.0f);
   return s;
 }
 

@@ -227,9 +227,6 @@ TEST(VolumeBuilderTest, EveryVolumePointMapsBackToItsRawPoint) {
       // z in the current sensor frame, computed independently.
       const double z = (cur_inv * raw.cast<double>()).z();
       EXPECT_NEAR(v.z_sensor[j], z, 2e-4);
-      if (f == 3) {
-        EXPECT_EQ(v.z_sensor[j], d.scans[3].sensor_z[i]);
-      }
     }
   }
 }

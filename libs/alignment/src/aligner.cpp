@@ -57,7 +57,6 @@ AlignedScan Aligner::align(const FrameId& id, const PointCloud& sensor_points, c
   const Eigen::Vector3d t = out.pose_in_origin.translation();
   const std::size_t n = sensor_points.size();
   out.world_points = PointCloud(n);
-  out.sensor_z.resize(n);
   const float* in = sensor_points.data();
   float* dst = out.world_points.data();
   const double min2 = options_.min_range * options_.min_range, max2 = options_.max_range * options_.max_range;
@@ -69,7 +68,6 @@ AlignedScan Aligner::align(const FrameId& id, const PointCloud& sensor_points, c
       float* q = dst + i * PointCloud::kStride;
       q[0] = q[1] = q[2] = kNoPosition;
       q[3] = p[3];
-      out.sensor_z[i] = kNoPosition;
       ++out.invalid_points;
       continue;
     }
@@ -79,7 +77,6 @@ AlignedScan Aligner::align(const FrameId& id, const PointCloud& sensor_points, c
     q[1] = static_cast<float>(w.y());
     q[2] = static_cast<float>(w.z());
     q[3] = p[3];
-    out.sensor_z[i] = p[2];
   }
   if (sensor_points.hasTime()) out.world_points.time() = sensor_points.time();
   if (out.invalid_points > 0) {

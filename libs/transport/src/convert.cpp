@@ -96,7 +96,6 @@ void toIdl(const AlignedScan& m, pls4d_msg_AlignedScan& out, Scratch& scratch) {
   toIdl(m.header, out.header, out.sensor_id, scratch);
   borrow(out.xyzr, m.cloud.raw(), "xyzr");
   borrow(out.time, m.cloud.time(), "time");
-  borrow(out.sensor_z, m.sensor_z, "sensor_z");
   const auto pose = poseToRowMajor3x4(m.pose);
   std::memcpy(out.pose, pose.data(), sizeof(out.pose));
   for (int i = 0; i < 3; ++i) out.origin[i] = m.origin[i];
@@ -105,8 +104,6 @@ void toIdl(const AlignedScan& m, pls4d_msg_AlignedScan& out, Scratch& scratch) {
 void fromIdl(const pls4d_msg_AlignedScan& in, AlignedScan& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
   out.cloud = cloudFromIdl(in, where);
-  if (in.sensor_z._length != 0) checkSize(in.sensor_z._length, out.cloud.size(), where, "sensor_z");
-  out.sensor_z = copyOut<float>(in.sensor_z);
   for (int i = 0; i < 3; ++i) out.origin[i] = in.origin[i];
   std::array<double, 12> pose{};
   std::memcpy(pose.data(), in.pose, sizeof(in.pose));
@@ -131,8 +128,8 @@ void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
   borrow(out.xyz, m.xyz, "xyz");
   borrow(out.current_invalid, m.current_invalid, "current_invalid");
   borrow(out.past_source_index, m.past_source_index, "past_source_index");
-  out.feature_dim = m.feature_dim;
-  borrow(out.features, m.features, "features");
+  const auto pose = poseToRowMajor3x4(m.sensor_pose);
+  std::memcpy(out.sensor_pose, pose.data(), sizeof(out.sensor_pose));
   out.current_scan_size = m.current_scan_size;
   out.skipped = m.skipped;
 }
@@ -141,15 +138,14 @@ void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& whe
   out.header = fromIdl(in.header, in.sensor_id);
   out.num_scans = in.num_scans;
   if (in.xyz._length % 3 != 0) throw Error(ErrorCode::kFormat, where + ".xyz", "not a multiple of 3 values");
-  const std::size_t n = in.xyz._length / 3;
-  checkSize(in.features._length, n * in.feature_dim, where, "features");
   out.scan_frames = copyOut<std::uint32_t>(in.scan_frames);
   out.scan_points = copyOut<std::uint32_t>(in.scan_points);
   out.xyz = copyOut<float>(in.xyz);
   out.current_invalid = copyOut<std::uint32_t>(in.current_invalid);
   out.past_source_index = copyOut<std::uint32_t>(in.past_source_index);
-  out.feature_dim = in.feature_dim;
-  out.features = copyOut<float>(in.features);
+  std::array<double, 12> pose{};
+  std::memcpy(pose.data(), in.sensor_pose, sizeof(in.sensor_pose));
+  out.sensor_pose = poseFromRowMajor3x4(pose);
   out.current_scan_size = in.current_scan_size;
   out.skipped = in.skipped;
 }

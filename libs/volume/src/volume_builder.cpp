@@ -8,6 +8,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
+#include "pls4d/volume/sensor_height.hpp"
 #include "pls4d/volume/weighted_sampling.hpp"
 
 namespace pls4d::volume {
@@ -52,7 +53,6 @@ void checkWindow(const std::vector<WindowScan>& window, int tau) {
     }
     const auto& s = *window[o].scan;
     const std::string where = frameWhere(s);
-    if (s.sensor_z.size() != s.size()) throw Error(ErrorCode::kMismatch, where, "sensor_z size differs from points");
     if (s.id.sequence != window[0].scan->id.sequence) {
       throw Error(ErrorCode::kMismatch, where, "scan of another sequence than the current " + window[0].scan->id.sequence);
     }
@@ -178,20 +178,15 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
   for (const auto& c : chosen) total += c.size();
   v.xyz.reserve(total * 3);
   v.t.reserve(total);
-  v.z_sensor.reserve(total);
   v.source_frame.reserve(total);
   v.source_index.reserve(total);
   if (with_labels) v.labels.reserve(total);
 
-  // z in the current sensor frame: third row of R_cur^T applied to (p - t_cur), in double.
-  const Eigen::Vector3d zrow = cur.pose_in_origin.linear().col(2);
   auto append = [&](const WindowScan& w, std::size_t o, std::uint32_t i) {
     const alignment::AlignedScan& s = *w.scan;
     const float* p = s.world_points.data() + static_cast<std::size_t>(i) * PointCloud::kStride;
     v.xyz.insert(v.xyz.end(), p, p + 3);
     v.t.push_back(static_cast<float>(o));
-    v.z_sensor.push_back(o == 0 ? s.sensor_z[i]
-                                : static_cast<float>(zrow.dot(Eigen::Vector3d(p[0], p[1], p[2]) - centre)));
     v.source_frame.push_back(s.id.frame);
     v.source_index.push_back(i);
     if (with_labels) v.labels.push_back((*w.labels)[i]);
@@ -210,6 +205,10 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
     for (std::uint32_t i : chosen[o - 1]) append(window[o], o, i);
     v.scan_begin.push_back(v.size());
   }
+  // The current scan's points too are measured from the pose: the volume message then carries
+  // the pose instead of a feature per point.
+  v.sensor_pose = cur.pose_in_origin;
+  v.z_sensor = sensorHeights(v.xyz, v.sensor_pose);
   spdlog::debug("volume: frame {} strategy {} with {} past scans: {} points ({} current)", cur.id.frame,
                 toString(options_.strategy), m, v.size(), cur.size());
   return v;

@@ -97,7 +97,6 @@ void expectSequenceArrivesAligned(const std::filesystem::path& root) {
     EXPECT_EQ(m.header.frame, i);
     EXPECT_EQ(m.header.sequence, sequence.id());
     EXPECT_EQ(m.cloud.size(), sequence.scan(i).size());
-    EXPECT_EQ(m.sensor_z.size(), m.cloud.size());
     EXPECT_TRUE(m.pose.isApprox(sequence.pose(i), 1e-9)) << "frame " << i;
     ASSERT_EQ(m.header.trace.size(), 2u);
     EXPECT_EQ(m.header.trace[0].stage, "scan_ingest");

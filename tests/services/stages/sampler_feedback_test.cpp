@@ -64,7 +64,6 @@ transport::AlignedScan alignedScan(alignment::Aligner& aligner, FrameIndex frame
   m.header.sequence = "00";
   m.header.frame = frame;
   m.cloud = a.world_points;
-  m.sensor_z = a.sensor_z;
   m.pose = a.pose;
   m.origin = a.origin;
   return m;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/volume/sensor_height.hpp"
 
 namespace pls4d::service {
 namespace {
@@ -25,13 +26,15 @@ volume::Volume randomVolume(std::uint32_t seed) {
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < 3; ++k) v.xyz.push_back(u(rng));
       v.t.push_back(static_cast<float>(o));
-      v.z_sensor.push_back(u(rng));
       v.source_frame.push_back(7 - o);
       v.source_index.push_back(static_cast<std::uint32_t>(i * 3));
     }
     v.scan_begin.push_back(v.t.size());
   }
   v.current_scan_size = 150;
+  v.sensor_pose.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix();
+  v.sensor_pose.translation() = Eigen::Vector3d(12.5, -3.0, 1.75);
+  v.z_sensor = volume::sensorHeights(v.xyz, v.sensor_pose);  // as the builder measures them
   return v;
 }
 
@@ -53,6 +56,7 @@ TEST(StageMessagesTest, VolumeSurvivesTheVolumeMessageExactly) {
   EXPECT_EQ(msg.past_source_index.size(), 130u);
   const auto back = toVolume(msg);
   EXPECT_EQ(back.sequence, v.sequence);
+  EXPECT_TRUE(back.sensor_pose.isApprox(v.sensor_pose, 0.0));
   EXPECT_EQ(back.xyz, v.xyz);
   EXPECT_EQ(back.t, v.t);
   EXPECT_EQ(back.z_sensor, v.z_sensor);
@@ -316,7 +320,15 @@ TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
   msg.current_invalid[5] = msg.current_invalid[4];  // twice the same invalid point
   EXPECT_THROW(toVolume(msg), Error);
   msg = toVolumeMessage(randomVolume(5), header());
-  msg.feature_dim = 2;
+  msg.sensor_pose.linear() *= 2.0;  // no rigid motion: the features would be wrong
+  try {
+    toVolume(msg);
+    ADD_FAILURE() << "a scaled pose accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "Volume4D.sensor_pose") << e.what();
+  }
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.sensor_pose.translation().x() = std::nan("");
   EXPECT_THROW(toVolume(msg), Error);
   msg = toVolumeMessage(randomVolume(5), header());
   msg.num_scans = 2;  // disagrees with the three frames of scan_frames
@@ -371,14 +383,11 @@ TEST(StageMessagesTest, AlignedScanMessageRestoresThePoseInTheOrigin) {
   transport::AlignedScan msg;
   msg.header = header();
   msg.cloud = PointCloud(3);
-  msg.sensor_z = {1.f, 2.f, 3.f};
   msg.pose.translation() = Eigen::Vector3d(1000.5, -20.25, 3.0);
   msg.origin = Eigen::Vector3d(990.0, -10.0, 1.0);
   const auto s = toAlignedScan(msg);
   EXPECT_EQ(s.sensorPosition(), Eigen::Vector3d(10.5, -10.25, 2.0));
   EXPECT_EQ(s.id.frame, 7u);
-  msg.sensor_z.pop_back();
-  EXPECT_THROW(toAlignedScan(msg), Error);
 }
 
 // A skipped scan goes down the chain marked: an empty volume, an empty network output, and a

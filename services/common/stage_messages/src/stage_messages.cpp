@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <string>
 
+#include "pls4d/alignment/alignment_options.hpp"
+#include "pls4d/alignment/pose_check.hpp"
 #include "pls4d/core/error.hpp"
+#include "pls4d/volume/sensor_height.hpp"
 #include "pls4d/volume/volume_options.hpp"
 
 namespace pls4d::service {
@@ -118,11 +121,9 @@ void rebuildSourceIndex(volume::Volume& v, const std::vector<std::uint32_t>& cur
 }  // namespace
 
 alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg) {
-  expectSize(msg.sensor_z.size(), msg.cloud.size(), "AlignedScan.sensor_z");
   alignment::AlignedScan s;
   s.id = {msg.header.sequence, msg.header.frame};
   s.world_points = msg.cloud;
-  s.sensor_z = msg.sensor_z;
   s.pose = msg.pose;
   s.origin = msg.origin;
   s.pose_in_origin = msg.pose;
@@ -152,8 +153,7 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
   m.xyz = volume.xyz;
   m.current_invalid = currentInvalid(volume);
   m.past_source_index = pastSourceIndex(volume);
-  m.feature_dim = 1;
-  m.features = volume.z_sensor;
+  m.sensor_pose = volume.sensor_pose;
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
 }
@@ -162,12 +162,13 @@ volume::Volume toVolume(const transport::Volume4D& msg) {
   const std::size_t n = msg.xyz.size() / 3;
   expectSize(msg.xyz.size(), n * 3, "Volume4D.xyz");
   if (!msg.scan_frames.empty() || msg.num_scans != 0) expectSize(msg.scan_frames.size(), msg.num_scans, "Volume4D.scan_frames");
-  if (msg.feature_dim != 1) throw Error(ErrorCode::kMismatch, "Volume4D.feature_dim", "expected 1 (z_sensor)");
-  expectSize(msg.features.size(), n, "Volume4D.features");
+  // The features follow from the pose, as in the builder: a pose that is no rigid motion is refused.
+  alignment::checkRigidPose(msg.sensor_pose, "Volume4D.sensor_pose", alignment::AlignmentOptions{}.rotation_tolerance);
   volume::Volume v;
   v.sequence = msg.header.sequence;
   v.xyz = msg.xyz;
-  v.z_sensor = msg.features;
+  v.sensor_pose = msg.sensor_pose;
+  v.z_sensor = volume::sensorHeights(v.xyz, v.sensor_pose);
   rebuildWindow(v, msg.scan_frames, msg.scan_points, n, msg.header.frame, "Volume4D");
   rebuildSourceIndex(v, msg.current_invalid, msg.past_source_index, msg.current_scan_size, "Volume4D");
   return v;
@@ -297,7 +298,7 @@ static std::size_t bytes(const std::vector<T>& v) {
 
 std::size_t payloadBytes(const transport::Volume4D& m) {
   return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.xyz) + bytes(m.current_invalid) +
-         bytes(m.past_source_index) + bytes(m.features);
+         bytes(m.past_source_index) + 12 * sizeof(double);  // the pose
 }
 
 std::size_t payloadBytes(const transport::NetworkOutput& m) {

@@ -19,8 +19,6 @@ struct AlignedScan {
   // point i is raw point i of the scan (same order, same count). A point outside the validity
   // range (AlignmentOptions) has NaN x, y, z: it has no position and takes part in nothing.
   PointCloud world_points;
-  // z of each point in this scan's own sensor frame: the network's input feature is [1, z].
-  std::vector<float> sensor_z;
   Pose pose = Pose::Identity();               // sensor to absolute world, as given
   Pose pose_in_origin = Pose::Identity();     // sensor to origin-relative world
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // world position of the origin

@@ -49,12 +49,10 @@ struct RawScan {
 struct AlignedScan {
   Header header;
   PointCloud cloud;             // x, y, z relative to origin; point i = raw point i
-  std::vector<float> sensor_z;  // z in the scan's sensor frame, one per point
   Pose pose = Pose::Identity();  // sensor to absolute world
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   bool operator==(const AlignedScan& o) const {
-    return header == o.header && cloud == o.cloud && sensor_z == o.sensor_z &&
-           pose.matrix() == o.pose.matrix() && origin == o.origin;
+    return header == o.header && cloud == o.cloud && pose.matrix() == o.pose.matrix() && origin == o.origin;
   }
 };
 
@@ -73,14 +71,13 @@ struct Volume4D {
   std::vector<float> xyz;                        // 3 per point
   std::vector<std::uint32_t> current_invalid;    // current-scan raw indices not in the volume, ascending
   std::vector<std::uint32_t> past_source_index;  // 1 per past-scan point
-  std::uint32_t feature_dim = 0;
-  std::vector<float> features;  // feature_dim per point
+  Pose sensor_pose = Pose::Identity();  // the current scan's sensor to origin-relative world
   std::uint32_t current_scan_size = 0;  // raw points of the current scan, invalid ones included
   bool skipped = false;  // the sampler skipped the scan (the chain was behind): no points, no window
   bool operator==(const Volume4D& o) const {
     return header == o.header && num_scans == o.num_scans && scan_frames == o.scan_frames &&
            scan_points == o.scan_points && xyz == o.xyz && current_invalid == o.current_invalid &&
-           past_source_index == o.past_source_index && feature_dim == o.feature_dim && features == o.features &&
+           past_source_index == o.past_source_index && sensor_pose.matrix() == o.sensor_pose.matrix() &&
            current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };

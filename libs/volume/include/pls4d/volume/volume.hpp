@@ -5,6 +5,7 @@
 
 #include "pls4d/alignment/aligned_scan.hpp"
 #include "pls4d/core/ids.hpp"
+#include "pls4d/core/pose.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
 
 namespace pls4d::volume {
@@ -17,7 +18,8 @@ struct Volume {
   SequenceId sequence;
   std::vector<float> xyz;           // N x 3, origin-relative world coordinates (AlignedScan)
   std::vector<float> t;             // N: scan offset, 0 = current, 1..tau-1 older (not normalised)
-  std::vector<float> z_sensor;      // N: z in the CURRENT scan's sensor frame (feature [1, z])
+  std::vector<float> z_sensor;      // N: z in the CURRENT scan's sensor frame (feature [1, z]), sensorHeights
+  Pose sensor_pose = Pose::Identity();  // the current scan's sensor to origin-relative world
   std::vector<FrameIndex> source_frame;     // N: frame the point comes from
   std::vector<std::uint32_t> source_index;  // N: index of the raw point in that frame
   std::vector<std::uint32_t> labels;        // N raw labels when every scan had them, else empty

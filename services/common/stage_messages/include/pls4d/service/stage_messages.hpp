@@ -23,11 +23,13 @@ alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg);
 
 // Volume <-> Volume4D. The message carries xyz, the window's frames and point counts per scan,
 // the current scan's raw indices that are not in the volume, the past-scan points' indices and
-// z_sensor as the single feature; t, scan_begin, source_frame and source_index are rebuilt.
+// the current sensor pose; t, scan_begin, source_frame, source_index and the feature z_sensor
+// (volume::sensorHeights, as the builder) are rebuilt.
 // Labels are not carried (the oracle reads pls4d/ground_truth). toVolumeMessage throws
 // pls4d::Error (kInvalidArgument) for a volume whose current-scan points are out of raw order.
 transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Header header);
-// Throws pls4d::Error (kMismatch) naming the field when array sizes disagree.
+// Throws pls4d::Error naming the field when array sizes disagree (kMismatch) or the pose is no
+// rigid motion (kFormat).
 volume::Volume toVolume(const transport::Volume4D& msg);
 
 // Network outputs with the geometry the tracker reads, so that it needs only this one message:
@@ -44,7 +46,7 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
 // the labels encode as learning_map_inv of it) and instance_id = the persistent id.
 transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, transport::Header header);
 // The sampler's feedback (class and objectness per raw point), on a topic of its own so that
-// neither reader gets the other's fields. Throws pls4d::Error (kMismatch) naming the field.
+// neither reader gets the other's fields. toPredictions throws pls4d::Error (kMismatch) naming the field.
 transport::ScanFeedback toFeedbackMessage(const pipeline::TrackOutput& out, transport::Header header);
 volume::ScanPredictions toPredictions(const transport::ScanFeedback& msg);
 // SemanticKITTI labels (raw semantic | instance << 16) of a LabelledScan message.
