@@ -99,6 +99,16 @@ inline std::size_t pointCount(ByteReader& in) {
   return b < 224 ? b % 16 : (static_cast<std::size_t>(b - 224) << 7) | (in.u8() & 0x7f);
 }
 
+// `count` classes per point: mostly learning classes 0..19, now and then any byte.
+inline std::vector<std::uint8_t> learningClasses(ByteReader& in, std::size_t count) {
+  std::vector<std::uint8_t> classes(count);
+  for (auto& c : classes) {
+    const std::uint8_t b = in.u8();
+    c = b < 240 ? b % 20 : b;
+  }
+  return classes;
+}
+
 // A current scan's invalid raw indices: `count` values, mostly ascending below `below` (what a
 // sampler sends), now and then any values.
 inline std::vector<std::uint32_t> ascendingIndices(ByteReader& in, std::size_t count, std::uint32_t below) {

@@ -11,12 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   pls4d_msg_ScanFeedback s{};
   fillHeader(s, in, storage);
   const std::size_t n = pointCount(in);
-  std::vector<std::uint8_t> classes(in.lengthNear(n));
-  for (auto& c : classes) {
-    const std::uint8_t b = in.u8();
-    c = b < 240 ? b % 20 : b;  // mostly learning classes 0..19
-  }
-  storage.set(s.semantic_class, std::move(classes));
+  storage.set(s.semantic_class, learningClasses(in, in.lengthNear(n)));
   storage.fill<float>(s.objectness, in, in.lengthNear(n));
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {

@@ -13,12 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   pls4d_msg_LabelledScan s{};
   fillHeader(s, in, storage);
   const std::size_t n = pointCount(in);
-  std::vector<std::uint8_t> classes(in.lengthNear(n));
-  for (auto& c : classes) {
-    const std::uint8_t b = in.u8();
-    c = b < 240 ? b % 20 : b;  // mostly learning classes 0..19
-  }
-  storage.set(s.semantic_class, std::move(classes));
+  storage.set(s.semantic_class, learningClasses(in, in.lengthNear(n)));
   storage.fill<std::uint32_t>(s.instance_id, in, in.lengthNear(n));
   s.invalid_points = in.u32();
   s.skipped = in.flag();
