@@ -166,11 +166,11 @@ volume::Volume toVolume(const transport::Volume4D& msg) {
   alignment::checkRigidPose(msg.sensor_pose, "Volume4D.sensor_pose", alignment::AlignmentOptions{}.rotation_tolerance);
   volume::Volume v;
   v.sequence = msg.header.sequence;
+  rebuildWindow(v, msg.scan_frames, msg.scan_points, n, msg.header.frame, "Volume4D");
+  rebuildSourceIndex(v, msg.current_invalid, msg.past_source_index, msg.current_scan_size, "Volume4D");
   v.xyz = msg.xyz;
   v.sensor_pose = msg.sensor_pose;
   v.z_sensor = volume::sensorHeights(v.xyz, v.sensor_pose);
-  rebuildWindow(v, msg.scan_frames, msg.scan_points, n, msg.header.frame, "Volume4D");
-  rebuildSourceIndex(v, msg.current_invalid, msg.past_source_index, msg.current_scan_size, "Volume4D");
   return v;
 }
 
