@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     }
     spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
     status.ready();
-    return service::runMainLoop(shutdown, node.waitset(), [&] {
+    const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& scan : scans.take(4)) {
         if (service::alreadyDone(log, scan.header, scans.topicName())) continue;
         guard.run(scans.topicName(), scan.header.sequence, scan.header.frame, [&] {
@@ -109,13 +109,15 @@ int main(int argc, char** argv) {
           out.pose = result.pose;
           out.origin = result.origin;
           const auto timing = timer.finish(out.header);
-          publisher.publish(out, timing);
+          publisher.publish(out, timing, (out.cloud.raw().size() + out.cloud.time().size()) * sizeof(float));
           log.markDone(service::frameOf(out.header), encodeOrigin(aligner.originSequence(), aligner.origin()));
           status.done(out.header);
         });
       }
       return true;
     });
+    spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
+    return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -1,5 +1,6 @@
 // scan_ingest: replays a SemanticKITTI-layout sequence as RawScan (and GroundTruthLabels) at a
 // fixed rate, or at pipeline pace: a window of frames ahead of the tracker (ReplayWindow).
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <thread>
@@ -120,6 +121,7 @@ int main(int argc, char** argv) {
       return p;
     };
     auto next = std::chrono::steady_clock::now();
+    std::size_t raw_bytes = 0, gt_bytes = 0, written = 0;  // DDS payload, for the closing line
     for (std::size_t i = first; i < sequence.size() && !shutdown.requested(); ++i) {
       if (options.rate_hz > 0) {
         std::this_thread::sleep_until(next);
@@ -156,11 +158,17 @@ int main(int argc, char** argv) {
         }
         const auto timing = timer.finish(scan.header);
         scans.write(scan);
+        raw_bytes += (scan.cloud.raw().size() + scan.cloud.time().size()) * sizeof(float);
+        gt_bytes += gt.labels.size() * sizeof(std::uint32_t);
+        ++written;
         if (common.publish_timing) timings.write(timing);
         status.done(scan.header);
       });
     }
-    spdlog::info("done; {} of {} frames sent", sequence.size() - guard.dropped(), sequence.size());
+    const std::size_t w = std::max<std::size_t>(written, 1);
+    spdlog::info("done; {} of {} frames sent; {} bytes published per frame (raw_scan {}, ground_truth {})",
+                 sequence.size() - guard.dropped(), sequence.size(), (raw_bytes + gt_bytes) / w, raw_bytes / w,
+                 gt_bytes / w);
     return 0;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());
