@@ -2,13 +2,13 @@
 # public_output service and by `pls4d run --publish/--record`. Topic names and QoS are in
 # qos.yaml (topics labelled_points, instances); ROS_DOMAIN_ID is the service's --domain.
 public_output:
-  # The chain counts public_output among the readers of aligned_scan and labelled_scan, so no
-  # frame is written before it matched; false when it does not run.
+  # The chain counts public_output among the readers of raw_scan, scan_pose and labelled_scan,
+  # so no frame is written before it matched; false when it does not run.
   enabled: true
   # std_msgs/Header.frame_id of rt/pls4d/labelled_points and rt/pls4d/instances (the points are
   # in the scan's own sensor frame).
   frame_id: velodyne
-  # public_output holds at most this many aligned scans while their labels are on the way
+  # public_output holds at most this many scans (and poses) while their labels are on the way
   # (the chain's depth is a handful of frames; older ones are dropped with a warning).
   join_buffer_frames: 32
   # A track unseen for more than this many frames gets no velocity on its next scan.

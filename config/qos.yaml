@@ -65,7 +65,7 @@ profiles:
 # rt/<ROS topic> as rmw_cyclonedds names them, in the default partition, without keys).
 topics:
   raw_scan:       {name: pls4d/raw_scan,       profile: lossless}
-  aligned_scan:   {name: pls4d/aligned_scan,   profile: lossless}
+  scan_pose:      {name: pls4d/scan_pose,      profile: lossless}
   ground_truth:   {name: pls4d/ground_truth,   profile: lossless}
   volume:         {name: pls4d/volume,         profile: lossless}
   network_output: {name: pls4d/network_output, profile: lossless}

@@ -4,7 +4,7 @@
 #   DATASET=/path/to/kitti SEQUENCE=08 FRAMES=4071 docker-compose -f docker/docker-compose.yml up
 # FRAMES (the sequence's scan count) lets metrics_sink and public_output end by themselves; 0 or
 # unset runs them until stopped.
-# The consumers start first; scan_ingest waits for its reader (scan_ingest.wait_for_readers_s).
+# The consumers start first; scan_ingest waits for its readers (scan_ingest.wait_for_readers_s).
 # A service that crashes is restarted and resumes from /out/state (service::FrameLog) and the
 # transient_local topics. /out/state belongs to one run: clear it before the next.
 version: "3.8"

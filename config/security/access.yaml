@@ -8,9 +8,9 @@ identities:
     publish: [pls4d/raw_scan, pls4d/ground_truth, pls4d/stage_timing, pls4d/status]
   ego_align:
     subscribe: [pls4d/raw_scan]
-    publish: [pls4d/aligned_scan, pls4d/stage_timing, pls4d/status]
+    publish: [pls4d/scan_pose, pls4d/stage_timing, pls4d/status]
   volume_sampler:
-    subscribe: [pls4d/aligned_scan, pls4d/feedback]
+    subscribe: [pls4d/raw_scan, pls4d/scan_pose, pls4d/feedback]
     publish: [pls4d/volume, pls4d/stage_timing, pls4d/status]
   inference:
     subscribe: [pls4d/volume, pls4d/ground_truth]
@@ -22,7 +22,7 @@ identities:
     subscribe: [pls4d/labelled_scan, pls4d/ground_truth, pls4d/stage_timing]
     publish: [pls4d/metrics, pls4d/status]
   public_output:
-    subscribe: [pls4d/aligned_scan, pls4d/labelled_scan]
+    subscribe: [pls4d/raw_scan, pls4d/scan_pose, pls4d/labelled_scan]
     publish: [rt/pls4d/labelled_points, rt/pls4d/instances, pls4d/status]
   # An operator's tools: pls4d status, dashboards of metrics and timings.
   monitor:

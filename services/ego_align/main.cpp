@@ -1,5 +1,6 @@
-// ego_align: RawScan -> AlignedScan. Poses come from the replayed sequence's poses.txt (the
-// pose source of a SemanticKITTI replay); pls4d::alignment does the work.
+// ego_align: RawScan -> ScanPose. Poses come from the replayed sequence's poses.txt (the pose
+// source of a SemanticKITTI replay); pls4d::alignment checks each and fixes the sequence's origin.
+// The points are not sent again: the sampler and public_output move the raw scan by its pose.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -43,7 +44,7 @@ std::pair<SequenceId, Eigen::Vector3d> decodeOrigin(const std::string& state, co
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
-  CLI::App app{"ego_align: align pls4d/raw_scan into the sequence frame, publish pls4d/aligned_scan"};
+  CLI::App app{"ego_align: the pose of each pls4d/raw_scan in its sequence's common frame, on pls4d/scan_pose"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
   std::string sequence_dir, alignment_file = configPath("volume.yaml");
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
   // the stage services' configuration for one number.
   double wait_s = 10.0;
   app.add_option("--wait-for-readers-s", wait_s,
-                 "wait this long for a pls4d/aligned_scan reader before the first write")
+                 "wait this long for the pls4d/scan_pose readers before the first write")
       ->capture_default_str();
   std::string output_file = configPath("public_output.yaml");
   app.add_option("--public-output-config", output_file,
@@ -74,15 +75,15 @@ int main(int argc, char** argv) {
 
     service::ServiceNode node(common);
     auto& scans = node.reader<transport::RawScan>("raw_scan");
-    auto& aligned = node.writer<transport::AlignedScan>("aligned_scan");
+    auto& poses_out = node.writer<transport::ScanPose>("scan_pose");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("ego_align");
     service::StatusReporter status(node, "ego_align");  // pls4d status
     service::SampleGuard guard("ego_align", &status);
-    // Discovery is asynchronous: a scan written before the sampler (and public_output) matched
+    // Discovery is asynchronous: a pose written before the sampler (and public_output) matched
     // would be lost.
     const int readers = 1 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
-    service::StagePublisher<transport::AlignedScan> publisher(aligned, timings, common.publish_timing, readers, wait_s);
+    service::StagePublisher<transport::ScanPose> publisher(poses_out, timings, common.publish_timing, readers, wait_s);
     // The origin of the sequence is saved with each frame: a restarted ego_align keeps it, so
     // its scans stay in the frame of those it published before.
     const std::string state_file = service::stateFile(common.state_dir, "ego_align", common.sensor_id);
@@ -100,16 +101,14 @@ int main(int argc, char** argv) {
         guard.run(scans.topicName(), scan.header.sequence, scan.header.frame, [&] {
           timer.received();
           const FrameId id{scan.header.sequence, scan.header.frame};
-          const auto result =
-              aligner.align(id, scan.cloud, poses, static_cast<double>(scan.header.sensor_stamp_ns) * 1e-9);
-          transport::AlignedScan out;
+          transport::ScanPose out;
+          out.pose = poses.at(id.frame);
+          out.origin = aligner.locate(id, out.pose);
+          out.min_range = aligner.options().min_range;
+          out.max_range = aligner.options().max_range;
           out.header = std::move(scan.header);
-          out.cloud = result.world_points;
-          out.cloud.time() = scan.cloud.time();
-          out.pose = result.pose;
-          out.origin = result.origin;
           const auto timing = timer.finish(out.header);
-          publisher.publish(out, timing, (out.cloud.raw().size() + out.cloud.time().size()) * sizeof(float));
+          publisher.publish(out, timing, sizeof(double) * (12 + 3 + 2));
           log.markDone(service::frameOf(out.header), encodeOrigin(aligner.originSequence(), aligner.origin()));
           status.done(out.header);
         });

@@ -1,4 +1,4 @@
-# public_output: pls4d/aligned_scan + pls4d/labelled_scan -> rt/pls4d/labelled_points and
+# public_output: pls4d/raw_scan + pls4d/scan_pose + pls4d/labelled_scan -> rt/pls4d/labelled_points and
 # rt/pls4d/instances (ROS 2-shaped, best effort), optionally an MCAP recording.
 add_executable(public_output main.cpp)
 target_link_libraries(public_output PRIVATE pls4d::stage_messages pls4d::service_common pls4d::interop pls4d_warnings)

@@ -1,5 +1,5 @@
-// public_output: the pipeline's result for other software. Joins each scan's geometry
-// (pls4d/aligned_scan) with its labels (pls4d/labelled_scan) and publishes, through
+// public_output: the pipeline's result for other software. Joins each scan's points
+// (pls4d/raw_scan) and pose (pls4d/scan_pose) with its labels (pls4d/labelled_scan) and publishes, through
 // interop::PublicOutputBuilder (the call `pls4d run --publish` makes), the ROS 2-shaped
 // rt/pls4d/labelled_points (sensor_msgs/PointCloud2) and rt/pls4d/instances, best effort
 // (qos.yaml), so no outside subscriber can slow or change the pipeline. --record writes both to
@@ -9,12 +9,12 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 
-#include "frame_join.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/labelled_points_recorder.hpp"
 #include "pls4d/interop/public_output.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/service/frame_join.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -51,13 +51,16 @@ int main(int argc, char** argv) {
     if (!record_file.empty()) recorder = std::make_unique<interop::LabelledPointsRecorder>(record_file);
 
     service::ServiceNode node(common);
-    auto& aligned = node.reader<transport::AlignedScan>("aligned_scan");
+    auto& raw = node.reader<transport::RawScan>("raw_scan");
+    auto& poses = node.reader<transport::ScanPose>("scan_pose");
     auto& scans = node.reader<transport::LabelledScan>("labelled_scan");
     auto& points = node.writer<transport::PointCloud2>("labelled_points");
     auto& instances = node.writer<transport::InstanceArray>("instances");
     // The scan keeps its exact stamp (ns) beside it: AlignedScan's is a double.
     using Scan = std::pair<alignment::AlignedScan, std::int64_t>;
-    public_output::FrameJoin<Scan, std::vector<std::uint32_t>> join(static_cast<std::size_t>(options.join_buffer_frames));
+    const auto buffer = static_cast<std::size_t>(options.join_buffer_frames);
+    service::FrameJoin<transport::RawScan, transport::ScanPose> placing(buffer);  // points + pose
+    service::FrameJoin<Scan, std::vector<std::uint32_t>> join(buffer);          // scan + labels
     service::StatusReporter status(node, "public_output");  // pls4d status
     service::SampleGuard guard("public_output", &status);
     // What a restarted public_output is sent again (transient_local) was published already;
@@ -94,13 +97,23 @@ int main(int argc, char** argv) {
       }
     };
     const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
-      for (auto& msg : aligned.take(4)) {
-        if (service::alreadyDone(log, msg.header, aligned.topicName())) continue;
-        guard.run(aligned.topicName(), msg.header.sequence, msg.header.frame, [&] {
-          const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
-          if (auto pair = join.addFirst(key, Scan{service::toAlignedScan(msg), msg.header.sensor_stamp_ns}))
-            publish(*pair);
+      const auto placed = [&](auto&& pair) {
+        const auto& header = pair.second.header;
+        guard.run(poses.topicName(), header.sequence, header.frame, [&] {
+          if (auto scan = join.addFirst(pair.key, Scan{service::toAlignedScan(pair.first, pair.second),
+                                                       header.sensor_stamp_ns}))
+            publish(*scan);
         });
+      };
+      for (auto& msg : raw.take(4)) {
+        if (service::alreadyDone(log, msg.header, raw.topicName())) continue;
+        const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
+        if (auto pair = placing.addFirst(key, std::move(msg))) placed(*pair);
+      }
+      for (auto& msg : poses.take(4)) {
+        if (service::alreadyDone(log, msg.header, poses.topicName())) continue;
+        const auto key = std::make_pair(msg.header.sequence, msg.header.frame);
+        if (auto pair = placing.addSecond(key, std::move(msg))) placed(*pair);
       }
       for (auto& msg : scans.take(4)) {
         if (service::alreadyDone(log, msg.header, scans.topicName())) continue;
@@ -109,6 +122,10 @@ int main(int argc, char** argv) {
           if (auto pair = join.addSecond(key, service::toRawLabels(msg, labels))) publish(*pair);
         });
       }
+      for (const auto& [sequence, frame] : placing.takeDropped())
+        spdlog::warn("frame {} of sequence {} dropped from the public output: its points and its pose did not "
+                     "both come within join_buffer_frames ({}) frames of each other (a stalled stage, or one lost)",
+                     frame, sequence, options.join_buffer_frames);
       for (const auto& [sequence, frame] : join.takeDropped())
         spdlog::warn("frame {} of sequence {} dropped from the public output: its scan and its labels did not "
                      "both come within join_buffer_frames ({}) frames of each other (a stalled stage, or one lost)",

@@ -12,6 +12,7 @@
 #include "replay_window.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
+#include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
@@ -37,6 +38,13 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "Hz; 0 = as fast as the pipeline takes it (default from YAML)");
   app.add_option("--ground-truth-readers", gt_readers,
                  "readers of pls4d/ground_truth to wait for (default from YAML; 2 with the oracle)");
+  int raw_readers = -1;
+  std::string output_file = configPath("public_output.yaml");
+  app.add_option("--raw-scan-readers", raw_readers,
+                 "readers of pls4d/raw_scan to wait for (default: ego_align, volume_sampler, and public_output "
+                 "when --public-output-config enables it)");
+  app.add_option("--public-output-config", output_file, "public output YAML: whether public_output reads the scans")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto common = service::resolveCommonOptions(cli);
@@ -58,9 +66,12 @@ int main(int argc, char** argv) {
     // the frame is lost on these volatile topics (the oracle then fails on missing ground truth).
     // Waited for in slices so that SIGTERM during the wait still ends the process at once.
     const bool gt = options.publish_ground_truth && sequence.hasLabels() && options.ground_truth_readers > 0;
+    // The points go out once: ego_align reads them for the pose, the sampler and public_output
+    // to move them by it.
+    if (raw_readers < 0) raw_readers = 2 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
     const auto deadline = std::chrono::steady_clock::now() + wait;
     const auto matched = [&] {
-      return scans.matchedReaders() >= 1 && (!gt || labels.matchedReaders() >= options.ground_truth_readers);
+      return scans.matchedReaders() >= std::max(raw_readers, 1) && (!gt || labels.matchedReaders() >= options.ground_truth_readers);
     };
     while (!matched() && !shutdown.requested() && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -71,8 +82,9 @@ int main(int argc, char** argv) {
                       " s (is ego_align running on this domain and sensor?)");
     }
     if (!matched())
-      spdlog::warn("{} of {} ground-truth reader(s) on {}: publishing anyway", labels.matchedReaders(),
-                   options.ground_truth_readers, labels.topicName());
+      spdlog::warn("{} of {} reader(s) on {} and {} of {} on {}: publishing anyway", scans.matchedReaders(),
+                   raw_readers, scans.topicName(), labels.matchedReaders(), gt ? options.ground_truth_readers : 0,
+                   labels.topicName());
     spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
     status.ready();

@@ -1,5 +1,6 @@
-// volume_sampler: AlignedScan -> Volume4D through pipeline::VolumeStage, fed back the tracker's
-// predictions (pls4d/feedback). A scan is held until the predictions of the past scans of
+// volume_sampler: RawScan + ScanPose -> Volume4D through pipeline::VolumeStage, fed back the
+// tracker's predictions (pls4d/feedback). Each scan's points (pls4d/raw_scan) are moved by its
+// pose (pls4d/scan_pose) here, as the Aligner moves them in `pls4d run`. A scan is held until the predictions of the past scans of
 // its window are in, at most feedback_timeout_ms; then VolumeStage samples those past scans by
 // stand-in predictions and the window keeps its scans (see services/README.md, "The feedback loop").
 // Scans are taken in order (service::FrameOrder): one that skips ahead waits for older ones a
@@ -15,6 +16,7 @@
 #include "pls4d/pipeline/head_of_line_queue.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/pipeline/volume_stage.hpp"
+#include "pls4d/service/frame_join.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/frame_order.hpp"
 #include "pls4d/service/logging.hpp"
@@ -31,9 +33,23 @@
 using namespace pls4d;
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+// A scan in the common frame with the header it goes on with (the pose's: its trace has ego_align).
+struct PlacedScan {
+  transport::Header header;
+  alignment::AlignedScan scan;
+};
+
+// Scans (or poses) held for their other half: the 16 a lossless reader holds (qos.yaml).
+constexpr std::size_t kJoinFrames = 16;
+
+}  // namespace
+
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
-  CLI::App app{"volume_sampler: 4D volumes of pls4d/aligned_scan with the tracker's feedback, on pls4d/volume"};
+  CLI::App app{"volume_sampler: 4D volumes of pls4d/raw_scan moved by pls4d/scan_pose, with the tracker's "
+               "feedback, on pls4d/volume"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
   std::string pipeline_file = configPath("pipeline.yaml"), stage_file = configPath("stage_services.yaml");
@@ -57,7 +73,8 @@ int main(int argc, char** argv) {
     const auto tau = static_cast<FrameIndex>(options.volume.tau);
 
     service::ServiceNode node(common);
-    auto& scans = node.reader<transport::AlignedScan>("aligned_scan");
+    auto& scans = node.reader<transport::RawScan>("raw_scan");
+    auto& poses = node.reader<transport::ScanPose>("scan_pose");
     auto& feedback = node.reader<transport::ScanFeedback>("feedback");
     auto& volumes = node.writer<transport::Volume4D>("volume");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
@@ -65,7 +82,8 @@ int main(int argc, char** argv) {
     service::StatusReporter status(node, "volume_sampler");  // pls4d status
     service::SampleGuard guard("volume_sampler", &status);
     pipeline::FeedbackWait wait(tau, timeout, std::chrono::milliseconds(stage_options.feedback_stall_timeout_ms));
-    pipeline::HeadOfLineQueue<transport::AlignedScan> pending;
+    service::FrameJoin<transport::RawScan, transport::ScanPose> placing(kJoinFrames);
+    pipeline::HeadOfLineQueue<PlacedScan> pending;
     service::StagePublisher<transport::Volume4D> publisher(volumes, timings, common.publish_timing, 1,
                                                            stage_options.wait_for_readers_s);
     std::size_t late = 0, skipped = 0, volume_points = 0;
@@ -85,15 +103,38 @@ int main(int argc, char** argv) {
             // A skipped scan's labels are no predictions: it keeps its stand-ins.
             if (!fb.skipped) stage.setPredictions({fb.header.sequence, fb.header.frame}, service::toPredictions(fb));
           }
-          // In sensor-stamp order: a restarted sampler may be sent a scan before older ones.
-          for (auto& s : scans.take(8))
-            pending.insert(std::move(s), Clock::now(), service::stampedBefore<transport::AlignedScan>);
+          // A scan with its pose is placed in the common frame, then queued in sensor-stamp
+          // order: a restarted sampler may be sent a scan before older ones.
+          const auto placed = [&](auto&& pair) {
+            auto& header = pair.second.header;
+            guard.run(poses.topicName(), header.sequence, header.frame, [&] {
+              alignment::AlignedScan scan = service::toAlignedScan(pair.first, pair.second);
+              if (scan.invalid_points > 0)
+                spdlog::warn("frame {}: {} of {} points outside the validity range [{}, {}] m: dropped (label 0)",
+                             header.frame, scan.invalid_points, scan.size(), pair.second.min_range,
+                             pair.second.max_range);
+              pending.insert(PlacedScan{std::move(header), std::move(scan)}, Clock::now(),
+                             service::stampedBefore<PlacedScan>);
+            });
+          };
+          for (auto& s : scans.take(8)) {
+            const auto key = std::make_pair(s.header.sequence, s.header.frame);
+            if (auto pair = placing.addFirst(key, std::move(s))) placed(*pair);
+          }
+          for (auto& p : poses.take(8)) {
+            const auto key = std::make_pair(p.header.sequence, p.header.frame);
+            if (auto pair = placing.addSecond(key, std::move(p))) placed(*pair);
+          }
+          for (const auto& [sequence, frame] : placing.takeDropped())
+            spdlog::warn("frame {} of sequence {}: its points and its pose did not both come within {} frames of "
+                         "each other (a stalled or lost stage): not sampled",
+                         frame, sequence, kJoinFrames);
           while (!pending.empty()) {
             const auto& msg = pending.front();
             const service::LoggedFrame frame = service::frameOf(msg.header);
             if (log.done(frame)) {
               const FrameId id{msg.header.sequence, msg.header.frame};
-              stage.remember(service::toAlignedScan(msg));
+              stage.remember(msg.scan);
               wait.volumeSent(id.sequence, id.frame);
               if (stage.hasPredictions(id)) wait.predictionArrived(id.sequence, id.frame);
               spdlog::info("frame {}: sent before the restart, back in the window", id.frame);
@@ -114,8 +155,8 @@ int main(int argc, char** argv) {
             if (is_late || (max_backlog > 0 && pending.size() > max_backlog + 1)) {
               guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
                 timer.received();
-                stage.remember(service::toAlignedScan(msg));
-                auto out = service::skippedVolumeMessage(msg.header, static_cast<std::uint32_t>(msg.cloud.size()));
+                stage.remember(msg.scan);
+                auto out = service::skippedVolumeMessage(msg.header, static_cast<std::uint32_t>(msg.scan.size()));
                 const auto timing = timer.finish(out.header);
                 publisher.publish(out, timing, 0);
                 log.markDone(service::frameOf(out.header));
@@ -155,7 +196,7 @@ int main(int argc, char** argv) {
                 t.processing_ms = std::chrono::duration<double, std::milli>(waited).count();
                 timings.write(t);
               }
-              const volume::Volume volume = stage.build(service::toAlignedScan(msg));
+              const volume::Volume volume = stage.build(msg.scan);
               wait.volumeSent(msg.header.sequence, msg.header.frame);
               auto out = service::toVolumeMessage(volume, msg.header);
               const auto timing = timer.finish(out.header);

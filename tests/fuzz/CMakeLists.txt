@@ -82,10 +82,10 @@ foreach(msg raw_scan ground_truth metrics_report stage_timing service_status ins
   pls4d_add_fuzz_target(msg_${msg} LIBS ${_idl_libs})
 endforeach()
 pls4d_add_fuzz_target(msg_point_cloud2 LIBS ${_idl_libs} pls4d::interop)
-foreach(msg aligned_scan volume network_output labelled_scan feedback)
+foreach(msg scan_pose volume network_output labelled_scan feedback)
   pls4d_add_fuzz_target(msg_${msg} LIBS ${_idl_libs} pls4d::stage_messages)
 endforeach()
-foreach(msg raw_scan ground_truth metrics_report stage_timing service_status instance_array point_cloud2 aligned_scan volume
+foreach(msg raw_scan ground_truth metrics_report stage_timing service_status instance_array point_cloud2 scan_pose volume
     network_output labelled_scan feedback)
   target_include_directories(fuzz_msg_${msg} PRIVATE ${PROJECT_SOURCE_DIR}/libs/transport/src)
 endforeach()

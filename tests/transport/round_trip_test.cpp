@@ -45,14 +45,15 @@ TEST_F(RoundTripTest, RawScanWithoutTimeStaysWithoutTime) {
   EXPECT_EQ(got, m);
 }
 
-TEST_F(RoundTripTest, AlignedScanKeepsPoseInDoublePrecision) {
-  AlignedScan m;
+TEST_F(RoundTripTest, ScanPoseKeepsPoseOriginAndRangeInDoublePrecision) {
+  ScanPose m;
   m.header = seededHeader(rng_, "s", 3);
-  m.cloud = PointCloud(seededFloats(rng_, 4000));
   m.origin = Eigen::Vector3d(456789.123456789, 5432109.87654321, 101.25);
   m.pose = Pose(Eigen::AngleAxisd(0.123456789012345, Eigen::Vector3d(0.1, 0.2, 0.9).normalized()));
   m.pose.translation() = Eigen::Vector3d(1234.56789012345, -98.7654321, 0.000001234);
-  EXPECT_EQ(roundTrip(m, "aligned"), m);
+  m.min_range = 0.9000000000000001;
+  m.max_range = 119.99999999999999;
+  EXPECT_EQ(roundTrip(m, "scan_pose"), m);
 }
 
 TEST_F(RoundTripTest, GroundTruthLabelsArriveBitExact) {

@@ -92,22 +92,23 @@ void fromIdl(const pls4d_msg_RawScan& in, RawScan& out, const std::string& where
   out.cloud = cloudFromIdl(in, where);
 }
 
-void toIdl(const AlignedScan& m, pls4d_msg_AlignedScan& out, Scratch& scratch) {
+void toIdl(const ScanPose& m, pls4d_msg_ScanPose& out, Scratch& scratch) {
   toIdl(m.header, out.header, out.sensor_id, scratch);
-  borrow(out.xyzr, m.cloud.raw(), "xyzr");
-  borrow(out.time, m.cloud.time(), "time");
   const auto pose = poseToRowMajor3x4(m.pose);
   std::memcpy(out.pose, pose.data(), sizeof(out.pose));
   for (int i = 0; i < 3; ++i) out.origin[i] = m.origin[i];
+  out.min_range = m.min_range;
+  out.max_range = m.max_range;
 }
 
-void fromIdl(const pls4d_msg_AlignedScan& in, AlignedScan& out, const std::string& where) {
+void fromIdl(const pls4d_msg_ScanPose& in, ScanPose& out, const std::string&) {
   out.header = fromIdl(in.header, in.sensor_id);
-  out.cloud = cloudFromIdl(in, where);
   for (int i = 0; i < 3; ++i) out.origin[i] = in.origin[i];
   std::array<double, 12> pose{};
   std::memcpy(pose.data(), in.pose, sizeof(in.pose));
   out.pose = poseFromRowMajor3x4(pose);
+  out.min_range = in.min_range;
+  out.max_range = in.max_range;
 }
 
 void toIdl(const GroundTruthLabels& m, pls4d_msg_GroundTruthLabels& out, Scratch& scratch) {

@@ -34,7 +34,7 @@ struct IdlTraits;
   void fromIdl(const pls4d_msg_##M& in, M& out, const std::string& where);
 
 PLS4D_IDL_TRAITS(RawScan)
-PLS4D_IDL_TRAITS(AlignedScan)
+PLS4D_IDL_TRAITS(ScanPose)
 PLS4D_IDL_TRAITS(GroundTruthLabels)
 PLS4D_IDL_TRAITS(Volume4D)
 PLS4D_IDL_TRAITS(NetworkOutput)

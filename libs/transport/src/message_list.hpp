@@ -2,7 +2,7 @@
 // The message types every template of the library is instantiated for.
 #define PLS4D_TRANSPORT_FOR_EACH_MESSAGE(X) \
   X(RawScan)                                \
-  X(AlignedScan)                            \
+  X(ScanPose)                               \
   X(GroundTruthLabels)                      \
   X(Volume4D)                               \
   X(NetworkOutput)                          \

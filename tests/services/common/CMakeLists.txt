@@ -1,6 +1,6 @@
 pls4d_add_test(service_common_test LABEL unit
   SOURCES options_test.cpp stage_timer_test.cpp shutdown_test.cpp sample_guard_test.cpp frame_log_test.cpp
-    frame_order_test.cpp
+    frame_order_test.cpp frame_join_test.cpp
     health_test.cpp heap_release_test.cpp
   LIBS pls4d::service_common pls4d::testing)
 

@@ -11,6 +11,7 @@
 #include "pls4d/core/paths.hpp"
 
 #include "pls4d/kitti/sequence.hpp"
+#include "pls4d/service/stage_messages.hpp"
 #include "pls4d/testing/test_paths.hpp"
 #include "pls4d/transport/environment.hpp"
 #include "pls4d/transport/reader.hpp"
@@ -50,7 +51,8 @@ class Child {
   pid_t pid_ = -1;
 };
 
-// scan_ingest -> ego_align on real sequence 00 (2 MB scans), read back by this process.
+// scan_ingest -> ego_align on real sequence 00 (2 MB scans): this process reads the points and
+// the poses as the sampler does, and moves each scan by its pose.
 void expectSequenceArrivesAligned(const std::filesystem::path& root) {
   const auto dir = root / "sequences" / "00";
   const auto sequence = kitti::Sequence::open(dir);
@@ -60,12 +62,14 @@ void expectSequenceArrivesAligned(const std::filesystem::path& root) {
 
   transport::Participant participant(kTestDomain);
   const auto config = transport::loadDefaultTransportConfig();
-  transport::Topic<transport::AlignedScan> topic(participant, config.topic("aligned_scan").name);
-  transport::Reader<transport::AlignedScan> reader(topic, config.topicProfile("aligned_scan"), sensor);
+  transport::Topic<transport::RawScan> raw_topic(participant, config.topic("raw_scan").name);
+  transport::Reader<transport::RawScan> raw(raw_topic, config.topicProfile("raw_scan"), sensor);
+  transport::Topic<transport::ScanPose> pose_topic(participant, config.topic("scan_pose").name);
+  transport::Reader<transport::ScanPose> poses(pose_topic, config.topicProfile("scan_pose"), sensor);
 
   const std::vector<std::string> common = {"--domain", std::to_string(kTestDomain), "--sensor", sensor,
                                            "--log-level", "warn"};
-  // This process is the only reader of aligned_scan: public_output is not expected.
+  // This process stands for the sampler; public_output is not expected.
   testing::TempDir tmp("pls4d-ingest-align");
   const auto no_public = tmp.path() / "public_output.yaml";
   std::ofstream(no_public) << "public_output:\n  enabled: false\n  frame_id: velodyne\n  join_buffer_frames: 32\n"
@@ -75,28 +79,35 @@ void expectSequenceArrivesAligned(const std::filesystem::path& root) {
   align_args.insert(align_args.end(), common.begin(), common.end());
   Child align(align_args);
   ASSERT_TRUE(align.started());
-  ASSERT_TRUE(reader.waitForWriters(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(poses.waitForWriters(1, std::chrono::seconds(20)));
   std::vector<std::string> ingest_args = {(bin / "scan_ingest" / "scan_ingest").string(), dir.string(), "--rate",
-                                          "0", "--ground-truth-readers", "0"};
+                                          "0", "--ground-truth-readers", "0", "--public-output-config",
+                                          no_public.string()};
   ingest_args.insert(ingest_args.end(), common.begin(), common.end());
   Child ingest(ingest_args);
   ASSERT_TRUE(ingest.started());
 
   transport::WaitSet ws(participant);
-  ws.attach(reader);
-  std::vector<transport::AlignedScan> got;
+  ws.attach(raw);
+  ws.attach(poses);
+  std::vector<transport::RawScan> scans;
+  std::vector<transport::ScanPose> got;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (got.size() < sequence.size() && std::chrono::steady_clock::now() < deadline) {
+  while ((scans.size() < sequence.size() || got.size() < sequence.size()) &&
+         std::chrono::steady_clock::now() < deadline) {
     ws.wait(std::chrono::milliseconds(200));
-    for (auto& m : reader.take()) got.push_back(std::move(m));
+    for (auto& m : raw.take()) scans.push_back(std::move(m));
+    for (auto& m : poses.take()) got.push_back(std::move(m));
   }
   EXPECT_EQ(ingest.wait(), 0);
+  ASSERT_EQ(scans.size(), sequence.size());
   ASSERT_EQ(got.size(), sequence.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
     const auto& m = got[i];
     EXPECT_EQ(m.header.frame, i);
     EXPECT_EQ(m.header.sequence, sequence.id());
-    EXPECT_EQ(m.cloud.size(), sequence.scan(i).size());
+    EXPECT_EQ(scans[i].header.frame, i);
+    EXPECT_EQ(scans[i].cloud.size(), sequence.scan(i).size());
     EXPECT_TRUE(m.pose.isApprox(sequence.pose(i), 1e-9)) << "frame " << i;
     ASSERT_EQ(m.header.trace.size(), 2u);
     EXPECT_EQ(m.header.trace[0].stage, "scan_ingest");
@@ -106,9 +117,10 @@ void expectSequenceArrivesAligned(const std::filesystem::path& root) {
   // point is its sensor-frame point moved by the pose.
   EXPECT_LT((got.front().origin - got.front().pose.translation()).norm(), 1e-9);
   for (std::size_t i : {std::size_t{0}, got.size() - 1}) {
-    const auto raw = sequence.scan(i);
-    const Eigen::Vector3d expected = got[i].pose * raw.xyz(0).cast<double>() - got[i].origin;
-    EXPECT_LT((got[i].cloud.xyz(0).cast<double>() - expected).norm(), 1e-3) << "frame " << i;
+    const auto aligned = service::toAlignedScan(scans[i], got[i]);
+    const auto raw_scan = sequence.scan(i);
+    const Eigen::Vector3d expected = got[i].pose * raw_scan.xyz(0).cast<double>() - got[i].origin;
+    EXPECT_LT((aligned.world_points.xyz(0).cast<double>() - expected).norm(), 1e-3) << "frame " << i;
   }
 }
 

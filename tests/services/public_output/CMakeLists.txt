@@ -1,9 +1,6 @@
-# public_output: the frame join (unit) and the public topics end to end (processes, DDS domains
-# 72-76): recordings decoded by tests/node, a live ROS-shaped subscriber, a stuck subscriber.
-pls4d_add_test(public_output_unit_test LABEL unit
-  SOURCES frame_join_test.cpp
-  LIBS pls4d::core)
-target_include_directories(public_output_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/services/public_output)
+# public_output: the public topics end to end (processes, DDS domains 72-76): recordings decoded
+# by tests/node, a live ROS-shaped subscriber, a stuck subscriber. (Its frame join is tested in
+# tests/services/common.)
 if(TARGET pls4d AND TARGET pls4d-network AND TARGET public_output AND TARGET scan_ingest AND TARGET ego_align
    AND TARGET volume_sampler AND TARGET inference AND TARGET tracker AND TARGET metrics_sink)
   pls4d_add_test(public_output_chain_test LABEL integration TIMEOUT 600

@@ -48,31 +48,36 @@ class Child {
   pid_t pid_ = -1;
 };
 
-transport::AlignedScan alignedScan(alignment::Aligner& aligner, FrameIndex frame, const std::string& sensor) {
+// A scan as scan_ingest and ego_align send it: its points, and its pose beside them.
+struct ScanAndPose {
+  transport::RawScan scan;
+  transport::ScanPose pose;
+};
+
+ScanAndPose scanAndPose(alignment::Aligner& aligner, FrameIndex frame, const std::string& sensor) {
   std::mt19937 rng(100 + frame);
   std::uniform_real_distribution<float> u(-20.f, 20.f);
-  PointCloud cloud(3000);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    float* p = cloud.data() + i * PointCloud::kStride;
+  ScanAndPose m;
+  m.scan.header.sensor_id = sensor;
+  m.scan.header.sequence = "00";
+  m.scan.header.frame = frame;
+  m.scan.cloud = PointCloud(3000);
+  for (std::size_t i = 0; i < m.scan.cloud.size(); ++i) {
+    float* p = m.scan.cloud.data() + i * PointCloud::kStride;
     p[0] = u(rng), p[1] = u(rng), p[2] = u(rng) * 0.1f, p[3] = 0.5f;
   }
-  Pose pose = Pose::Identity();
-  pose.translation() = Eigen::Vector3d(1.0 * frame, 0.0, 0.0);
-  const auto a = aligner.align({"00", frame}, cloud, pose, 0.1 * frame);
-  transport::AlignedScan m;
-  m.header.sensor_id = sensor;
-  m.header.sequence = "00";
-  m.header.frame = frame;
-  m.cloud = a.world_points;
-  m.pose = a.pose;
-  m.origin = a.origin;
+  m.pose.header = m.scan.header;
+  m.pose.pose.translation() = Eigen::Vector3d(1.0 * frame, 0.0, 0.0);
+  m.pose.origin = aligner.locate({"00", frame}, m.pose.pose);
+  m.pose.min_range = aligner.options().min_range;
+  m.pose.max_range = aligner.options().max_range;
   return m;
 }
 
-transport::ScanFeedback feedbackFor(const transport::AlignedScan& scan) {
+transport::ScanFeedback feedbackFor(const ScanAndPose& sent) {
   transport::ScanFeedback fb;
-  fb.header = scan.header;
-  const std::size_t n = scan.cloud.size();
+  fb.header = sent.scan.header;
+  const std::size_t n = sent.scan.cloud.size();
   fb.semantic_class.assign(n, 1);  // car: a thing
   fb.objectness.assign(n, 0.5f);
   return fb;
@@ -84,11 +89,13 @@ struct SamplerUnderTest {
       : sensor(name + "_" + std::to_string(getpid())),
         participant((transport::prepareTransport(), kTestDomain)),
         config(transport::loadDefaultTransportConfig()),
-        in_topic(participant, config.topic("aligned_scan").name),
+        scan_topic(participant, config.topic("raw_scan").name),
+        pose_topic(participant, config.topic("scan_pose").name),
         fb_topic(participant, config.topic("feedback").name),
         out_topic(participant, config.topic("volume").name),
         timing_topic(participant, config.topic("stage_timing").name),
-        scans(in_topic, config.topicProfile("aligned_scan"), sensor),
+        raw(scan_topic, config.topicProfile("raw_scan"), sensor),
+        poses(pose_topic, config.topicProfile("scan_pose"), sensor),
         feedback(fb_topic, config.topicProfile("feedback"), sensor),
         volumes(out_topic, config.topicProfile("volume"), sensor),
         timings(timing_topic, config.topicProfile("stage_timing"), sensor),
@@ -102,18 +109,27 @@ struct SamplerUnderTest {
   }
   // The sampler started and matched every topic.
   bool connected() {
-    return sampler.started() && scans.waitForReaders(1, std::chrono::seconds(30)) &&
+    return sampler.started() && raw.waitForReaders(1, std::chrono::seconds(30)) &&
+           poses.waitForReaders(1, std::chrono::seconds(30)) &&
            feedback.waitForReaders(1, std::chrono::seconds(30)) && volumes.waitForWriters(1, std::chrono::seconds(30));
   }
 
   std::string sensor;
   transport::Participant participant;
   transport::TransportConfig config;
-  transport::Topic<transport::AlignedScan> in_topic;
+  // A scan's points, then its pose (ego_align's comes after scan_ingest's).
+  void write(const ScanAndPose& s) {
+    raw.write(s.scan);
+    poses.write(s.pose);
+  }
+
+  transport::Topic<transport::RawScan> scan_topic;
+  transport::Topic<transport::ScanPose> pose_topic;
   transport::Topic<transport::ScanFeedback> fb_topic;
   transport::Topic<transport::Volume4D> out_topic;
   transport::Topic<transport::StageTiming> timing_topic;
-  transport::Writer<transport::AlignedScan> scans;
+  transport::Writer<transport::RawScan> raw;
+  transport::Writer<transport::ScanPose> poses;
   transport::Writer<transport::ScanFeedback> feedback;
   transport::Reader<transport::Volume4D> volumes;
   transport::Reader<transport::StageTiming> timings;
@@ -124,7 +140,6 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
   SamplerUnderTest t("sampler_feedback_test", {"--feedback-timeout-ms", std::to_string(kTimeoutMs)});
   ASSERT_TRUE(t.connected());
   const std::string& sensor = t.sensor;
-  auto& scans = t.scans;
   auto& feedback = t.feedback;
   auto& volumes = t.volumes;
   auto& timings = t.timings;
@@ -140,10 +155,10 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
     return std::nullopt;
   };
   alignment::Aligner aligner;
-  std::vector<transport::AlignedScan> sent;
-  for (FrameIndex f = 0; f < 3; ++f) sent.push_back(alignedScan(aligner, f, sensor));
+  std::vector<ScanAndPose> sent;
+  for (FrameIndex f = 0; f < 3; ++f) sent.push_back(scanAndPose(aligner, f, sensor));
 
-  scans.write(sent[0]);
+  t.write(sent[0]);
   const auto v0 = next();
   ASSERT_TRUE(v0);
   EXPECT_EQ(v0->num_scans, 1u);
@@ -151,7 +166,7 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
   // Frame 0's predictions withheld: frame 1 waits for them, then goes out with frame 0 sampled
   // by stand-ins (uniform: no scan of the window has predictions), not alone.
   const auto t1 = Clock::now();
-  scans.write(sent[1]);
+  t.write(sent[1]);
   const auto v1 = next();
   ASSERT_TRUE(v1);
   const auto waited_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
@@ -171,7 +186,7 @@ TEST(SamplerFeedbackTest, LateFeedbackKeepsTheWindowWithStandInsAfterTheTimeout)
   feedback.write(feedbackFor(sent[0]));
   feedback.write(feedbackFor(sent[1]));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  scans.write(sent[2]);
+  t.write(sent[2]);
   const auto v2 = next();
   ASSERT_TRUE(v2);
   EXPECT_EQ(v2->num_scans, 3u);
@@ -185,13 +200,12 @@ TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkipp
   SamplerUnderTest t("sampler_skip_test", {"--feedback-timeout-ms", "1500", "--max-backlog", "1"});
   ASSERT_TRUE(t.connected());
   const std::string& sensor = t.sensor;
-  auto& scans = t.scans;
   auto& volumes = t.volumes;
   auto& timings = t.timings;
 
   alignment::Aligner aligner;
-  std::vector<transport::AlignedScan> sent;
-  for (FrameIndex f = 0; f < 6; ++f) sent.push_back(alignedScan(aligner, f, sensor));
+  std::vector<ScanAndPose> sent;
+  for (FrameIndex f = 0; f < 6; ++f) sent.push_back(scanAndPose(aligner, f, sensor));
   std::vector<transport::Volume4D> got;
   auto collect = [&](std::size_t n) {
     const auto deadline = Clock::now() + std::chrono::seconds(20);
@@ -200,11 +214,11 @@ TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkipp
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   };
-  scans.write(sent[0]);
+  t.write(sent[0]);
   collect(1);
   ASSERT_EQ(got.size(), 1u);
   // Frame 0's predictions withheld: frame 1 waits (1.5 s) while frames 2-5 arrive behind it.
-  for (FrameIndex f = 1; f < 6; ++f) scans.write(sent[f]);
+  for (FrameIndex f = 1; f < 6; ++f) t.write(sent[f]);
   collect(6);
   ASSERT_EQ(got.size(), 6u);
   for (FrameIndex f = 0; f < 6; ++f) EXPECT_EQ(got[f].header.frame, f);
@@ -212,7 +226,7 @@ TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkipp
     EXPECT_TRUE(got[f].skipped) << "frame " << f;
     EXPECT_EQ(got[f].num_scans, 0u) << "frame " << f;
     EXPECT_TRUE(got[f].xyz.empty()) << "frame " << f;
-    EXPECT_EQ(got[f].current_scan_size, sent[f].cloud.size()) << "frame " << f;
+    EXPECT_EQ(got[f].current_scan_size, sent[f].scan.cloud.size()) << "frame " << f;
   }
   for (FrameIndex f = 4; f <= 5; ++f) {
     EXPECT_FALSE(got[f].skipped) << "frame " << f;
@@ -237,10 +251,11 @@ TEST(SamplerFeedbackTest, AScanThatArrivesBeforeOlderOnesWaitsForThemAndALateOne
   SamplerUnderTest t("sampler_order_test", {"--feedback-timeout-ms", "50"});
   ASSERT_TRUE(t.connected());
   alignment::Aligner aligner;
-  std::vector<transport::AlignedScan> sent;
+  std::vector<ScanAndPose> sent;
   for (FrameIndex f = 0; f < 6; ++f) {
-    sent.push_back(alignedScan(aligner, f, t.sensor));
-    sent.back().header.sensor_stamp_ns = 1'000'000'000 + static_cast<std::int64_t>(f) * 100'000'000;
+    sent.push_back(scanAndPose(aligner, f, t.sensor));
+    sent.back().scan.header.sensor_stamp_ns = 1'000'000'000 + static_cast<std::int64_t>(f) * 100'000'000;
+    sent.back().pose.header.sensor_stamp_ns = sent.back().scan.header.sensor_stamp_ns;
   }
   std::vector<transport::Volume4D> got;
   auto collect = [&](std::size_t n) {
@@ -250,12 +265,12 @@ TEST(SamplerFeedbackTest, AScanThatArrivesBeforeOlderOnesWaitsForThemAndALateOne
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   };
-  t.scans.write(sent[0]);
-  t.scans.write(sent[1]);
+  t.write(sent[0]);
+  t.write(sent[1]);
   collect(2);
-  t.scans.write(sent[3]);  // 2 is still to come
+  t.write(sent[3]);  // 2 is still to come
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  t.scans.write(sent[2]);
+  t.write(sent[2]);
   collect(4);
   ASSERT_EQ(got.size(), 4u);
   for (FrameIndex f = 0; f < 4; ++f) {
@@ -266,19 +281,64 @@ TEST(SamplerFeedbackTest, AScanThatArrivesBeforeOlderOnesWaitsForThemAndALateOne
 
   // Frame 5 with 4 missing waits 500 ms, then goes; 4, arriving after that, is late.
   const auto t5 = Clock::now();
-  t.scans.write(sent[5]);
+  t.write(sent[5]);
   collect(5);
   ASSERT_EQ(got.size(), 5u);
   const double waited_ms = std::chrono::duration<double, std::milli>(Clock::now() - t5).count();
   EXPECT_GE(waited_ms, 450.0) << "frame 5 did not wait for frame 4";
   EXPECT_EQ(got[4].header.frame, 5u);
   EXPECT_FALSE(got[4].skipped);
-  t.scans.write(sent[4]);
+  t.write(sent[4]);
   collect(6);
   ASSERT_EQ(got.size(), 6u);
   EXPECT_EQ(got[5].header.frame, 4u);
   EXPECT_TRUE(got[5].skipped) << "a late scan was given a volume after a newer one";
-  EXPECT_EQ(got[5].current_scan_size, sent[4].cloud.size());
+  EXPECT_EQ(got[5].current_scan_size, sent[4].scan.cloud.size());
+}
+
+// The points and the pose of a scan come on two topics, in either order: a pose before its
+// scan still gives the scan its volume. A pose that is no rigid motion loses its scan alone,
+// named in the sampler's status; the next scan goes on (after the frame gap wait).
+TEST(SamplerFeedbackTest, APoseBeforeItsScanIsJoinedAndABadPoseLosesOnlyItsScan) {
+  SamplerUnderTest t("sampler_join_test", {"--feedback-timeout-ms", "50"});
+  ASSERT_TRUE(t.connected());
+  transport::Topic<transport::ServiceStatus> status_topic(t.participant, t.config.topic("status").name);
+  transport::Reader<transport::ServiceStatus> statuses(status_topic, t.config.topicProfile("status"), "");
+  alignment::Aligner aligner;
+  std::vector<ScanAndPose> sent;
+  for (FrameIndex f = 0; f < 3; ++f) sent.push_back(scanAndPose(aligner, f, t.sensor));
+  std::vector<transport::Volume4D> got;
+  auto collect = [&](std::size_t n) {
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (got.size() < n && Clock::now() < deadline) {
+      for (auto& v : t.volumes.take(8)) got.push_back(std::move(v));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  t.poses.write(sent[0].pose);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  t.raw.write(sent[0].scan);
+  collect(1);
+  ASSERT_EQ(got.size(), 1u) << "a pose that came first was not joined with its scan";
+  EXPECT_EQ(got[0].header.frame, 0u);
+  EXPECT_EQ(got[0].current_scan_size, sent[0].scan.cloud.size());
+
+  sent[1].pose.pose.matrix()(0, 1) = 0.5;  // sheared
+  t.write(sent[1]);
+  t.write(sent[2]);
+  collect(2);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[1].header.frame, 2u);
+  EXPECT_FALSE(got[1].skipped);
+  EXPECT_EQ(got[1].current_scan_size, sent[2].scan.cloud.size());
+  std::string error;
+  for (int i = 0; i < 250 && error.find("ScanPose.pose") == std::string::npos; ++i) {
+    for (const auto& st : statuses.take(16))
+      if (st.service == "volume_sampler" && st.header.sensor_id == t.sensor) error = st.last_error;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_NE(error.find("ScanPose.pose"), std::string::npos) << "last_error: " << error;
+  EXPECT_NE(error.find("frame 1"), std::string::npos) << "last_error: " << error;
 }
 
 }  // namespace

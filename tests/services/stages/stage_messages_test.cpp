@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "pls4d/alignment/aligner.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/volume/sensor_height.hpp"
 
@@ -379,15 +380,87 @@ TEST(StageMessagesTest, RejectsOutputAndLabelMessagesWithMismatchedArrays) {
   }
 }
 
-TEST(StageMessagesTest, AlignedScanMessageRestoresThePoseInTheOrigin) {
-  transport::AlignedScan msg;
-  msg.header = header();
-  msg.cloud = PointCloud(3);
-  msg.pose.translation() = Eigen::Vector3d(1000.5, -20.25, 3.0);
-  msg.origin = Eigen::Vector3d(990.0, -10.0, 1.0);
-  const auto s = toAlignedScan(msg);
-  EXPECT_EQ(s.sensorPosition(), Eigen::Vector3d(10.5, -10.25, 2.0));
-  EXPECT_EQ(s.id.frame, 7u);
+namespace {
+
+// A raw scan of three points (one too close to the sensor) and its pose, of the same frame.
+std::pair<transport::RawScan, transport::ScanPose> scanAndPose() {
+  transport::RawScan scan;
+  scan.header = header();
+  scan.cloud = PointCloud(std::vector<float>{10.f, 0.f, 0.f, 0.25f, 0.1f, 0.1f, 0.1f, 0.5f, 0.f, -50.f, 2.f, 0.75f});
+  transport::ScanPose pose;
+  pose.header = header();
+  pose.header.trace.push_back({"ego_align", 1, 2});
+  pose.pose = Pose(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  pose.pose.translation() = Eigen::Vector3d(1000.5, -20.25, 3.0);
+  pose.origin = Eigen::Vector3d(990.0, -10.0, 1.0);
+  pose.min_range = 0.9;
+  pose.max_range = 120.0;
+  return {scan, pose};
+}
+
+}  // namespace
+
+// The sampler's and public_output's scan is the Aligner's: the same points, positions, pose in
+// the origin and dropped points, from a raw scan and its pose.
+TEST(StageMessagesTest, ARawScanMovedByItsPoseIsWhatTheAlignerMakes) {
+  const auto [scan, pose] = scanAndPose();
+  alignment::AlignmentOptions options;
+  options.min_range = pose.min_range;
+  options.max_range = pose.max_range;
+  alignment::Aligner aligner(options);
+  aligner.restoreOrigin(scan.header.sequence, pose.origin);
+  const auto want = aligner.align({scan.header.sequence, scan.header.frame}, scan.cloud, pose.pose,
+                                  static_cast<double>(scan.header.sensor_stamp_ns) * 1e-9);
+  const auto got = toAlignedScan(scan, pose);
+  EXPECT_EQ(got.sensorPosition(), Eigen::Vector3d(10.5, -10.25, 2.0));
+  EXPECT_EQ(got.id.frame, 7u);
+  EXPECT_EQ(got.invalid_points, 1u);
+  EXPECT_FALSE(got.valid(1));
+  ASSERT_EQ(got.size(), want.size());
+  EXPECT_EQ(got.pose_in_origin.matrix(), want.pose_in_origin.matrix());
+  EXPECT_EQ(got.stamp, want.stamp);
+  for (std::size_t i : {0u, 2u}) EXPECT_EQ(got.world_points.xyz(i), want.world_points.xyz(i)) << "point " << i;
+  EXPECT_EQ(got.world_points.raw()[7], 0.5f);  // a dropped point keeps its remission
+}
+
+// The range is the message's, not the reader's configuration: every reader drops the same points.
+TEST(StageMessagesTest, TheValidityRangeComesWithThePose) {
+  auto [scan, pose] = scanAndPose();
+  pose.max_range = 20.0;
+  const auto got = toAlignedScan(scan, pose);
+  EXPECT_EQ(got.invalid_points, 2u);
+  EXPECT_FALSE(got.valid(2));
+}
+
+TEST(StageMessagesTest, AScanAndAPoseThatDoNotMatchOrMakeNoSenseAreNamed) {
+  const auto expectWhere = [](const transport::RawScan& scan, const transport::ScanPose& pose,
+                              const std::string& where) {
+    try {
+      toAlignedScan(scan, pose);
+      ADD_FAILURE() << "accepted: " << where;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.where(), where) << e.what();
+    }
+  };
+  const auto [scan, pose] = scanAndPose();
+  auto other_frame = pose;
+  other_frame.header.frame = 8;
+  expectWhere(scan, other_frame, "ScanPose.header");
+  auto other_sensor = pose;
+  other_sensor.header.sensor_id = "rear";
+  expectWhere(scan, other_sensor, "ScanPose.header");
+  auto sheared = pose;
+  sheared.pose.matrix()(0, 1) += 0.1;
+  expectWhere(scan, sheared, "ScanPose.pose");
+  auto lost = pose;
+  lost.origin.x() = std::nan("");
+  expectWhere(scan, lost, "ScanPose.origin");
+  for (const auto& [lo, hi] : {std::pair{-1.0, 10.0}, {5.0, 1.0}, {0.0, std::nan("")}, {0.0, HUGE_VAL}}) {
+    auto range = pose;
+    range.min_range = lo;
+    range.max_range = hi;
+    expectWhere(scan, range, "ScanPose.min_range/max_range");
+  }
 }
 
 // A skipped scan goes down the chain marked: an empty volume, an empty network output, and a

@@ -1,10 +1,12 @@
 #include "pls4d/service/stage_messages.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "pls4d/alignment/alignment_options.hpp"
 #include "pls4d/alignment/pose_check.hpp"
+#include "pls4d/alignment/transform_scan.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/volume/sensor_height.hpp"
 #include "pls4d/volume/volume_options.hpp"
@@ -120,17 +122,26 @@ void rebuildSourceIndex(volume::Volume& v, const std::vector<std::uint32_t>& cur
 
 }  // namespace
 
-alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg) {
-  alignment::AlignedScan s;
-  s.id = {msg.header.sequence, msg.header.frame};
-  s.world_points = msg.cloud;
-  s.pose = msg.pose;
-  s.origin = msg.origin;
-  s.pose_in_origin = msg.pose;
-  s.pose_in_origin.translation() = msg.pose.translation() - msg.origin;  // as Aligner::align
-  s.stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
-  for (std::size_t i = 0; i < s.size(); ++i) s.invalid_points += s.valid(i) ? 0 : 1;  // NaN marks them
-  return s;
+alignment::AlignedScan toAlignedScan(const transport::RawScan& scan, const transport::ScanPose& pose) {
+  const auto& a = scan.header;
+  const auto& b = pose.header;
+  if (a.sensor_id != b.sensor_id || a.sequence != b.sequence || a.frame != b.frame)
+    throw Error(ErrorCode::kMismatch, "ScanPose.header",
+                "sensor " + b.sensor_id + " sequence " + b.sequence + " frame " + std::to_string(b.frame) +
+                    " paired with the RawScan of sensor " + a.sensor_id + " sequence " + a.sequence + " frame " +
+                    std::to_string(a.frame));
+  alignment::checkRigidPose(pose.pose, "ScanPose.pose", alignment::AlignmentOptions{}.rotation_tolerance);
+  if (!pose.origin.allFinite()) throw Error(ErrorCode::kFormat, "ScanPose.origin", "not finite");
+  // Negated comparisons: a NaN fails them too.
+  if (!(pose.min_range >= 0.0 && pose.min_range <= pose.max_range && std::isfinite(pose.max_range)))
+    throw Error(ErrorCode::kFormat, "ScanPose.min_range/max_range",
+                "[" + std::to_string(pose.min_range) + ", " + std::to_string(pose.max_range) +
+                    "] is not a validity range (0 <= min_range <= max_range, finite)");
+  alignment::AlignmentOptions range;
+  range.min_range = pose.min_range;
+  range.max_range = pose.max_range;
+  return alignment::transformScan({b.sequence, b.frame}, scan.cloud, pose.pose, pose.origin,
+                                  static_cast<double>(b.sensor_stamp_ns) * 1e-9, range);
 }
 
 namespace {

@@ -25,6 +25,12 @@ class Aligner {
   AlignedScan align(const FrameId& id, const PointCloud& sensor_points, const std::optional<Pose>& pose,
                     double stamp);
 
+  // The origin of the common frame a scan with this pose goes into (fixed here by the first scan
+  // of a sequence), without moving any point: what ego_align sends beside the pose. Throws as
+  // align.
+  const Eigen::Vector3d& locate(const FrameId& id, const Pose& sensor_to_world);
+  const AlignmentOptions& options() const { return options_; }
+
   bool hasOrigin() const { return origin_.has_value(); }
   // World position of the current origin; throws kInvalidArgument before the first scan.
   const Eigen::Vector3d& origin() const;

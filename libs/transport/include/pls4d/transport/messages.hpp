@@ -13,7 +13,7 @@
 namespace pls4d::transport {
 
 // Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
-inline constexpr std::uint32_t kSchemaVersion = 5;
+inline constexpr std::uint32_t kSchemaVersion = 6;
 
 // One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
 struct StageStamp {
@@ -45,14 +45,15 @@ struct RawScan {
   bool operator==(const RawScan& o) const { return header == o.header && cloud == o.cloud; }
 };
 
-// As pls4d::alignment::AlignedScan: cloud in origin-relative world coordinates.
-struct AlignedScan {
+// The pose of a scan (idl/pls4d.idl ScanPose): its points are the RawScan of the same frame.
+struct ScanPose {
   Header header;
-  PointCloud cloud;             // x, y, z relative to origin; point i = raw point i
   Pose pose = Pose::Identity();  // sensor to absolute world
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  bool operator==(const AlignedScan& o) const {
-    return header == o.header && cloud == o.cloud && pose.matrix() == o.pose.matrix() && origin == o.origin;
+  double min_range = 0.0, max_range = 0.0;  // the aligner's validity range, m
+  bool operator==(const ScanPose& o) const {
+    return header == o.header && pose.matrix() == o.pose.matrix() && origin == o.origin &&
+           min_range == o.min_range && max_range == o.max_range;
   }
 };
 

@@ -17,9 +17,12 @@
 
 namespace pls4d::service {
 
-// AlignedScan message -> the sampler's input. pose_in_origin is recomputed as the Aligner does
-// (translation minus origin, in double), the stamp is the header's sensor stamp.
-alignment::AlignedScan toAlignedScan(const transport::AlignedScan& msg);
+// A raw scan and its pose -> the scan in the common frame, as Aligner::align moves it
+// (alignment::transformScan, with the message's validity range); the stamp is the header's.
+// Throws pls4d::Error naming the message and field when the two are not of the same frame
+// (kMismatch), or the pose is no rigid motion, the origin not finite or the range not
+// 0 <= min_range <= max_range (kFormat).
+alignment::AlignedScan toAlignedScan(const transport::RawScan& scan, const transport::ScanPose& pose);
 
 // Volume <-> Volume4D. The message carries xyz, the window's frames and point counts per scan,
 // the current scan's raw indices that are not in the volume, the past-scan points' indices and

@@ -1,8 +1,9 @@
 #pragma once
-// Pairs two streams by frame (sequence, frame index): public_output gets a scan's geometry from
-// pls4d/aligned_scan early and its labels from pls4d/labelled_scan a few frames later. Either
-// side may come first; each side holds at most `capacity` unmatched frames, the oldest dropped
-// (and reported) beyond that, so a frame the other side lost never grows the buffers.
+// Pairs two streams by frame (sequence, frame index): a scan's points (pls4d/raw_scan) with its
+// pose (pls4d/scan_pose) in the sampler and public_output, and there the scan with its labels
+// (pls4d/labelled_scan), which come a few frames later. Either side may come first; each side
+// holds at most `capacity` unmatched frames, the oldest dropped (and reported) beyond that, so a
+// frame the other side lost never grows the buffers.
 #include <cstddef>
 #include <map>
 #include <optional>
@@ -11,7 +12,7 @@
 
 #include "pls4d/core/ids.hpp"
 
-namespace pls4d::public_output {
+namespace pls4d::service {
 
 template <typename First, typename Second>
 class FrameJoin {
@@ -66,4 +67,4 @@ class FrameJoin {
   std::vector<Key> dropped_;
 };
 
-}  // namespace pls4d::public_output
+}  // namespace pls4d::service

@@ -1,10 +1,10 @@
-#include "frame_join.hpp"
+#include "pls4d/service/frame_join.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-namespace pls4d::public_output {
+namespace pls4d::service {
 namespace {
 
 using Join = FrameJoin<std::string, int>;
@@ -47,4 +47,4 @@ TEST(FrameJoinTest, AFrameWhoseOtherHalfNeverComesIsDroppedAndReportedBeyondCapa
 }
 
 }  // namespace
-}  // namespace pls4d::public_output
+}  // namespace pls4d::service

@@ -1,0 +1,46 @@
+#include "pls4d/alignment/transform_scan.hpp"
+
+#include <limits>
+
+namespace pls4d::alignment {
+
+AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, const Pose& sensor_to_world,
+                          const Eigen::Vector3d& origin, double stamp, const AlignmentOptions& options) {
+  AlignedScan out;
+  out.id = id;
+  out.pose = sensor_to_world;
+  out.origin = origin;
+  out.stamp = stamp;
+  out.pose_in_origin = sensor_to_world;
+  // Subtracting the origin from the translation in double first is what keeps float32 exact:
+  // the rounded coordinates are then at most a window's extent from zero.
+  out.pose_in_origin.translation() = sensor_to_world.translation() - origin;
+
+  const Eigen::Matrix3d r = out.pose_in_origin.linear();
+  const Eigen::Vector3d t = out.pose_in_origin.translation();
+  const std::size_t n = sensor_points.size();
+  out.world_points = PointCloud(n);
+  const float* in = sensor_points.data();
+  float* dst = out.world_points.data();
+  const double min2 = options.min_range * options.min_range, max2 = options.max_range * options.max_range;
+  constexpr float kNoPosition = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = in + i * PointCloud::kStride;
+    float* q = dst + i * PointCloud::kStride;
+    q[3] = p[3];
+    const double r2 = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
+    if (!(r2 >= min2 && r2 <= max2)) {  // also false for NaN: nothing outside is ever transformed
+      q[0] = q[1] = q[2] = kNoPosition;
+      ++out.invalid_points;
+      continue;
+    }
+    const Eigen::Vector3d w = r * Eigen::Vector3d(p[0], p[1], p[2]) + t;
+    q[0] = static_cast<float>(w.x());
+    q[1] = static_cast<float>(w.y());
+    q[2] = static_cast<float>(w.z());
+  }
+  if (sensor_points.hasTime()) out.world_points.time() = sensor_points.time();
+  return out;
+}
+
+}  // namespace pls4d::alignment
