@@ -130,11 +130,11 @@ int main(int argc, char** argv) {
                          "each other (a stalled or lost stage): not sampled",
                          frame, sequence, kJoinFrames);
           while (!pending.empty()) {
-            const auto& msg = pending.front();
+            auto& msg = pending.front();  // popped below: its scan is moved into the stage
             const service::LoggedFrame frame = service::frameOf(msg.header);
             if (log.done(frame)) {
               const FrameId id{msg.header.sequence, msg.header.frame};
-              stage.remember(msg.scan);
+              stage.remember(std::move(msg.scan));
               wait.volumeSent(id.sequence, id.frame);
               if (stage.hasPredictions(id)) wait.predictionArrived(id.sequence, id.frame);
               spdlog::info("frame {}: sent before the restart, back in the window", id.frame);
@@ -155,8 +155,8 @@ int main(int argc, char** argv) {
             if (is_late || (max_backlog > 0 && pending.size() > max_backlog + 1)) {
               guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
                 timer.received();
-                stage.remember(msg.scan);
                 auto out = service::skippedVolumeMessage(msg.header, static_cast<std::uint32_t>(msg.scan.size()));
+                stage.remember(std::move(msg.scan));
                 const auto timing = timer.finish(out.header);
                 publisher.publish(out, timing, 0);
                 log.markDone(service::frameOf(out.header));
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
                 t.processing_ms = std::chrono::duration<double, std::milli>(waited).count();
                 timings.write(t);
               }
-              const volume::Volume volume = stage.build(msg.scan);
+              const volume::Volume volume = stage.build(std::move(msg.scan));
               wait.volumeSent(msg.header.sequence, msg.header.frame);
               auto out = service::toVolumeMessage(volume, msg.header);
               const auto timing = timer.finish(out.header);
