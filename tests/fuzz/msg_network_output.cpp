@@ -42,9 +42,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     expectOnlyPls4dErrors([&] {
       const auto out = pls4d::service::toNetworkOutput(m);
       PLS4D_FUZZ_CHECK(out.semantic.size() == out.objectness.size() && out.embedding_dim >= 0);
-      PLS4D_FUZZ_CHECK(out.embedding.size() == out.objectness.size() * static_cast<std::size_t>(out.embedding_dim));
-      // What the tracker's clustering reads: variance rows of embedding_dim + 4.
-      PLS4D_FUZZ_CHECK(out.variance.size() == out.objectness.size() * (static_cast<std::size_t>(out.embedding_dim) + 4));
+      // What the tracker's clustering reads: a row of embedding_dim and one of embedding_dim + 4
+      // for each thing point, which names a row inside them.
+      PLS4D_FUZZ_CHECK(out.row.size() == out.objectness.size());
+      const std::size_t rows = out.variance.size() / (static_cast<std::size_t>(out.embedding_dim) + 4);
+      PLS4D_FUZZ_CHECK(out.variance.size() == rows * (static_cast<std::size_t>(out.embedding_dim) + 4));
+      PLS4D_FUZZ_CHECK(out.embedding.size() == rows * static_cast<std::size_t>(out.embedding_dim));
+      for (std::size_t i = 0; i < out.row.size(); ++i)
+        PLS4D_FUZZ_CHECK(out.row[i] == pls4d::model::NetworkOutput::kNoRow ? !(out.semantic[i] >= 1 && out.semantic[i] <= 8)
+                                                                            : out.row[i] < rows);
     });
   });
   return 0;

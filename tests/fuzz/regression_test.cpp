@@ -82,7 +82,7 @@ TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
 }
 
 // fuzz_msg_network_output: with no thing point the embedding and variance checks pass for any
-// dim, and the dense rows (points x dim) asked for 24 GB (ASan: out of memory). And a variance_dim
+// dim, and the dense rows (points x dim, as they were then) asked for 24 GB (ASan: out of memory). And a variance_dim
 // other than embedding_dim + 4 passed too, so the tracker's clustering read past the variance.
 TEST(FuzzRegressionTest, NetworkOutputDimsAreBoundedAndAgree) {
   transport::NetworkOutput m = outputMessage(1, 1);
@@ -99,8 +99,9 @@ TEST(FuzzRegressionTest, NetworkOutputDimsAreBoundedAndAgree) {
   EXPECT_THROW(toNetworkOutput(m), Error);
   m.variance_dim = 12;
   const model::NetworkOutput out = toNetworkOutput(m);
-  EXPECT_EQ(out.embedding.size(), 8u);
-  EXPECT_EQ(out.variance.size(), 12u);
+  EXPECT_TRUE(out.embedding.empty());  // no thing, no row; the road point names none
+  EXPECT_TRUE(out.variance.empty());
+  EXPECT_EQ(out.row, std::vector<std::uint32_t>{model::NetworkOutput::kNoRow});
 }
 
 // fuzz_msg_service_status: a bounded string (IDL string<32> is char[33]) filled to the last byte

@@ -14,11 +14,11 @@ void validate(const ClusterInput& in, const ClusteringOptions& o) {
   need(in.xyz, "xyz");
   need(in.objectness, "objectness");
   need(in.semantic, "semantic");
-  need(in.variance, "variance");
+  if (in.row == nullptr) need(in.variance, "variance");
   if (o.use_time) need(in.time, "time");
   if (o.use_embedding) {
     if (in.embedding_dim == 0) throw Error(ErrorCode::kInvalidArgument, "ClusterInput.embedding_dim", "is 0 but use_embedding is on");
-    need(in.embedding, "embedding");
+    if (in.row == nullptr) need(in.embedding, "embedding");
   }
 }
 

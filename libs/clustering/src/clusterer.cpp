@@ -181,7 +181,9 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
   // so that the candidates of one gate lie together in memory instead of scattered over the
   // volume. Measured (thread CPU, whole clustering): 32-d 7.5 -> 6.4 ms; 256-d 16.4 -> 19.9 ms,
   // the copy of every candidate's row costing more than the scattered reads of the gate hits.
-  const bool pack = !options_.use_embedding || in.embedding_dim <= kPackMaxDim;
+  // Rows sent for the things alone (in.row) are always repacked: the tests below then read
+  // every row by candidate.
+  const bool pack = !options_.use_embedding || in.embedding_dim <= kPackMaxDim || in.row != nullptr;
   const std::size_t dim = pack && options_.use_embedding ? in.embedding_dim : 0;
   std::vector<float> time, embedding;
   {
@@ -194,7 +196,7 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
       sorted[to] = cand[c];
       std::copy_n(&cloud.xyz[3 * c], 3, &xyz[3 * to]);
       if (!time.empty()) time[to] = in.time[from];
-      std::copy_n(in.embedding + dim * from, dim, embedding.data() + dim * to);
+      if (dim > 0) std::copy_n(in.embedding + dim * in.rowOf(from), dim, embedding.data() + dim * to);
     }
     cand.swap(sorted);
     cloud.xyz.swap(xyz);
@@ -205,6 +207,7 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
   packed.time = time.empty() ? nullptr : time.data();
   packed.embedding = dim > 0 ? embedding.data() : nullptr;
   packed.variance = nullptr;  // only the seeds' rows are read, straight from the volume
+  packed.row = nullptr;
   const ClusterInput& rows = pack ? packed : in;
   auto row = [&](std::uint32_t c) -> std::size_t { return pack ? c : cand[c]; };
 
@@ -242,7 +245,7 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
     // The seed leaves the pool whatever happens, so that the loop always advances.
     taken[s] = 1;
     ++result.seeds_tried;
-    const SeedGaussian gaussian(rows, options_, row(s), in.variance + seed * in.varianceStride(), seed);
+    const SeedGaussian gaussian(rows, options_, row(s), in.variance + in.rowOf(seed) * in.varianceStride(), seed);
     hits.clear();
     const float* q = &cloud.xyz[3 * static_cast<std::size_t>(s)];
     for (const Block& block : blocks) {

@@ -113,6 +113,8 @@ bool SeedGaussian::isMember(std::size_t point) const {
 
 float membership(const ClusterInput& input, const ClusteringOptions& options, std::size_t seed, std::size_t point) {
   validate(input, options);
+  if (input.row != nullptr)
+    throw Error(ErrorCode::kInvalidArgument, "ClusterInput.row", "membership() reads row i of point i; only Clusterer::cluster takes rows of the things alone");
   if (seed >= input.num_points || point >= input.num_points) {
     throw Error(ErrorCode::kInvalidArgument, "membership", "point index outside the volume");
   }

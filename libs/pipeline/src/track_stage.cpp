@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/core/label_config.hpp"
 
 namespace pls4d::pipeline {
 
@@ -16,13 +17,28 @@ TrackOutput TrackStage::process(const volume::Volume& volume, const model::Netwo
     throw Error(ErrorCode::kMismatch, "track stage",
                 "network outputs for " + std::to_string(outputs.size()) + " points, volume has " + std::to_string(n));
   }
-  // The clustering reads n rows of each (a message from another network worker may disagree).
+  // The clustering reads a row of each per thing point (a message from another network worker
+  // may disagree): n rows, or with `row` the rows it names.
   const auto dim = static_cast<std::size_t>(std::max(outputs.embedding_dim, 0));
-  if (outputs.embedding.size() != n * dim || outputs.variance.size() != n * (dim + 4)) {
+  std::size_t rows = n;
+  if (!outputs.row.empty()) {
+    if (outputs.row.size() != n)
+      throw Error(ErrorCode::kMismatch, "track stage",
+                  "rows named for " + std::to_string(outputs.row.size()) + " points, volume has " + std::to_string(n));
+    rows = outputs.variance.size() / (dim + 4);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (outputs.semantic[i] >= LabelConfig::kFirstThing && outputs.semantic[i] <= LabelConfig::kLastThing &&
+          outputs.row[i] >= rows)
+        throw Error(ErrorCode::kMismatch, "track stage",
+                    "thing point " + std::to_string(i) + " names row " + std::to_string(outputs.row[i]) + " of " +
+                        std::to_string(rows));
+    }
+  }
+  if (outputs.embedding.size() != rows * dim || outputs.variance.size() != rows * (dim + 4)) {
     throw Error(ErrorCode::kMismatch, "track stage",
                 "embedding of " + std::to_string(outputs.embedding.size()) + " and variance of " +
-                    std::to_string(outputs.variance.size()) + " values for " + std::to_string(n) +
-                    " points of embedding_dim " + std::to_string(dim) + " (expected n x dim and n x (dim + 4))");
+                    std::to_string(outputs.variance.size()) + " values for " + std::to_string(rows) +
+                    " rows of embedding_dim " + std::to_string(dim) + " (expected rows x dim and rows x (dim + 4))");
   }
   clustering::ClusterInput in;
   in.num_points = n;
@@ -33,6 +49,7 @@ TrackOutput TrackStage::process(const volume::Volume& volume, const model::Netwo
   in.variance = outputs.variance.data();
   in.objectness = outputs.objectness.data();
   in.semantic = outputs.semantic.data();
+  in.row = outputs.row.empty() ? nullptr : outputs.row.data();
   const clustering::ClusterResult clusters = clusterer_.cluster(in);
 
   tracking::TrackerInput tin;

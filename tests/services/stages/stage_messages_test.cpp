@@ -103,7 +103,8 @@ TEST(StageMessagesTest, NetworkOutputCarriesEveryOutputAndTheThingPointsGeometry
   const auto msg = toOutputMessage(v, out, header());
   EXPECT_EQ(msg.variance_dim, 7u);
   // Positions, embedding and variance rows travel for the thing points (classes 1..8) only,
-  // which the clustering reads; the receiver gets them back in place and 0 elsewhere.
+  // which the clustering reads; the receiver gets the positions back in place (0 elsewhere) and
+  // the rows as they came, each thing point naming its own.
   std::size_t things = 0;
   for (const auto c : out.semantic) things += isThing(c);
   ASSERT_GT(things, 0u);
@@ -122,16 +123,21 @@ TEST(StageMessagesTest, NetworkOutputCarriesEveryOutputAndTheThingPointsGeometry
   EXPECT_EQ(geometry.t, v.t);
   EXPECT_EQ(geometry.source_frame, v.source_frame);
   EXPECT_EQ(geometry.source_index, v.source_index);
-  ASSERT_EQ(back.embedding.size(), out.embedding.size());
-  ASSERT_EQ(back.variance.size(), out.variance.size());
+  ASSERT_EQ(back.embedding.size(), things * 3);
+  ASSERT_EQ(back.variance.size(), things * 7);
+  ASSERT_EQ(back.row.size(), v.size());
+  std::uint32_t next_row = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const bool thing = isThing(out.semantic[i]);
-    for (std::size_t k = 0; k < 3; ++k) {
-      EXPECT_EQ(geometry.xyz[i * 3 + k], thing ? v.xyz[i * 3 + k] : 0.f) << i;
-      EXPECT_EQ(back.embedding[i * 3 + k], thing ? out.embedding[i * 3 + k] : 0.f) << i;
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(geometry.xyz[i * 3 + k], thing ? v.xyz[i * 3 + k] : 0.f) << i;
+    if (!thing) {
+      EXPECT_EQ(back.row[i], model::NetworkOutput::kNoRow) << i;
+      continue;
     }
-    for (std::size_t k = 0; k < 7; ++k)
-      EXPECT_EQ(back.variance[i * 7 + k], thing ? out.variance[i * 7 + k] : 0.f) << i;
+    const std::size_t r = back.row[i];
+    EXPECT_EQ(r, next_row++) << i;
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(back.embedding[r * 3 + k], out.embedding[i * 3 + k]) << i;
+    for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(back.variance[r * 7 + k], out.variance[i * 7 + k]) << i;
   }
 }
 
@@ -208,6 +214,39 @@ TEST(StageMessagesTest, TheTrackerLabelsTheLeanMessageAsTheWholeVolume) {
     for (auto l : a.scan.labels) instances += instanceOf(l) != 0;
   }
   EXPECT_GT(instances, 0u);  // the cars were found, so the comparison covers instances
+}
+
+// The thing rows are not expanded to a row per point: each thing names its row, and a row named
+// outside them (or rows for another number of points) is refused, not read.
+TEST(StageMessagesTest, TheTrackerRefusesThingRowsItCannotRead) {
+  const LabelConfig labels = LabelConfig::loadDefault();
+  const Street s = street(7, 1);
+  const auto msg = toOutputMessage(s.volume, s.out, header());
+  const auto volume = toVolume(msg);
+  const auto lean = toNetworkOutput(msg);
+  ASSERT_LT(lean.variance.size(), s.out.variance.size());  // compact: the things' rows only
+  const auto expectRefused = [&](const model::NetworkOutput& out, const std::string& what) {
+    pipeline::TrackStage stage({}, {}, labels);
+    try {
+      stage.process(volume, out);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kMismatch) << what;
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  auto beyond = lean;
+  const auto thing = std::find_if(beyond.row.begin(), beyond.row.end(),
+                                  [](std::uint32_t r) { return r != model::NetworkOutput::kNoRow; });
+  ASSERT_NE(thing, beyond.row.end());
+  *thing = static_cast<std::uint32_t>(lean.variance.size() / 6);  // one past the last row (dim 2 + 4)
+  expectRefused(beyond, "names row");
+  auto short_rows = lean;
+  short_rows.row.pop_back();
+  expectRefused(short_rows, "rows named for");
+  auto lost_row = lean;
+  lost_row.embedding.resize(lost_row.embedding.size() - 2);
+  expectRefused(lost_row, "embedding of");
 }
 
 TEST(StageMessagesTest, RejectsNetworkOutputsThatBreakTheLeanLayout) {

@@ -28,18 +28,6 @@ std::size_t thingCount(const std::vector<std::uint8_t>& semantic) {
   return static_cast<std::size_t>(std::count_if(semantic.begin(), semantic.end(), isThingClass));
 }
 
-// Back to one row per point; the other points' rows are 0 (never read).
-std::vector<float> denseRows(const std::vector<float>& rows, const std::vector<std::uint8_t>& semantic,
-                             std::size_t dim) {
-  std::vector<float> dense(semantic.size() * dim, 0.0f);
-  std::size_t r = 0;
-  for (std::size_t i = 0; i < semantic.size(); ++i) {
-    if (!isThingClass(semantic[i])) continue;
-    std::copy_n(rows.begin() + r * dim, dim, dense.begin() + i * dim);
-    ++r;
-  }
-  return dense;
-}
 
 // frames, scan_begin and each point's offset t of a volume of `n` points in window order, from
 // the message's frame and point count of each scan. `field` names the message for errors.
@@ -266,8 +254,14 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   out.embedding_dim = static_cast<int>(msg.embedding_dim);
   out.semantic = msg.semantic_class;
   out.objectness = msg.objectness;
-  out.embedding = denseRows(msg.embedding, msg.semantic_class, msg.embedding_dim);
-  out.variance = denseRows(msg.variance, msg.semantic_class, msg.variance_dim);
+  // The thing rows as they came, each point naming its own: expanding them to one row per point
+  // (12 MB per real volume) took the tracker 16-42 ms.
+  out.embedding = msg.embedding;
+  out.variance = msg.variance;
+  out.row.assign(n, model::NetworkOutput::kNoRow);
+  std::uint32_t r = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (isThingClass(msg.semantic_class[i])) out.row[i] = r++;
   return out;
 }
 

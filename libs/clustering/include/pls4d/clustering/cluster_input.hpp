@@ -19,8 +19,13 @@ struct ClusterInput {
   const float* variance = nullptr;
   const float* objectness = nullptr;  // N, in [0, 1]
   const std::uint8_t* semantic = nullptr;  // N, predicted learning class (things are 1..8)
+  // N, or null: the row of point i in embedding and variance, read for thing points only (rows
+  // sent for the things alone). Null: row i. With rows set, embedding and variance may be null
+  // when no point is a thing; the caller checks that every thing's row is in them.
+  const std::uint32_t* row = nullptr;
 
   std::size_t varianceStride() const { return embedding_dim + 4; }
+  std::size_t rowOf(std::size_t i) const { return row != nullptr ? row[i] : i; }
 };
 
 // Throws pls4d::Error(kInvalidArgument) naming the field when a pointer the options need is

@@ -29,6 +29,11 @@ struct NetworkOutput {
   std::vector<float> objectness;              // (0, 1)
   std::vector<float> embedding;               // N x D, row-major
   std::vector<float> variance;                // N x (D + 4), row-major, > 0
+  // Empty: point i's embedding and variance are row i (the network's output). Otherwise N
+  // entries naming each point's row, valid for the thing points (classes 1..8) alone: the rows
+  // the tracker's message carries, which are all the clustering reads (kNoRow elsewhere).
+  std::vector<std::uint32_t> row;
+  static constexpr std::uint32_t kNoRow = 0xFFFFFFFFu;
   std::size_t size() const { return objectness.size(); }
 };
 

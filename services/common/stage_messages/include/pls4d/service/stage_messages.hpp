@@ -40,7 +40,8 @@ volume::Volume toVolume(const transport::Volume4D& msg);
 // only (TrackStage clusters nothing else). Its predictions are the same as from the volume.
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
                                          transport::Header header);
-// The volume back (the other points' positions 0, no z_sensor and labels) and the outputs.
+// The volume back (the other points' positions 0, no z_sensor and labels) and the outputs, whose
+// embedding and variance stay the thing rows alone (model::NetworkOutput::row names each point's).
 // Throws pls4d::Error (kMismatch) naming the field.
 volume::Volume toVolume(const transport::NetworkOutput& msg);
 model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
