@@ -14,10 +14,10 @@ identities:
     publish: [pls4d/volume, pls4d/stage_timing, pls4d/status]
   inference:
     subscribe: [pls4d/volume, pls4d/ground_truth]
-    publish: [pls4d/network_output, pls4d/stage_timing, pls4d/status]
+    publish: [pls4d/network_output, pls4d/feedback, pls4d/stage_timing, pls4d/status]
   tracker:
     subscribe: [pls4d/network_output]
-    publish: [pls4d/labelled_scan, pls4d/feedback, pls4d/stage_timing, pls4d/status]
+    publish: [pls4d/labelled_scan, pls4d/stage_timing, pls4d/status]
   metrics_sink:
     subscribe: [pls4d/labelled_scan, pls4d/ground_truth, pls4d/stage_timing]
     publish: [pls4d/metrics, pls4d/status]

@@ -7,6 +7,7 @@ pls4d_add_library(pipeline
     src/oracle_backend.cpp
     src/feedback_wait.cpp
     src/ground_truth_buffer.cpp
+    src/scan_feedback.cpp
     src/track_stage.cpp
     src/pipeline.cpp
   DEPS pls4d::kitti pls4d::alignment pls4d::volume pls4d::model_io pls4d::clustering pls4d::tracking pls4d::core

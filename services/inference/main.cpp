@@ -1,5 +1,7 @@
 // inference: Volume4D -> NetworkOutput through pipeline::CreateInferenceBackend (the network,
-// or the oracle, which reads the volume points' ground truth from pls4d/ground_truth).
+// or the oracle, which reads the volume points' ground truth from pls4d/ground_truth), and the
+// sampler's feedback (pipeline::currentScanPredictions) at once, before the tracker's turn: the
+// sampler builds the next volume while the tracker clusters this one.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +12,7 @@
 #include "pls4d/pipeline/ground_truth_buffer.hpp"
 #include "pls4d/pipeline/head_of_line_queue.hpp"
 #include "pls4d/pipeline/network_backend.hpp"
+#include "pls4d/pipeline/scan_feedback.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/frame_order.hpp"
 #include "pls4d/service/logging.hpp"
@@ -29,7 +32,8 @@ using Clock = std::chrono::steady_clock;
 int main(int argc, char** argv) {
   pls4d::model::useFastTensorRuntime(argv);  // before anything else: it may re-execute the process
   service::ShutdownWatcher shutdown;  // before any thread
-  CLI::App app{"inference: per-point network outputs of pls4d/volume, on pls4d/network_output"};
+  CLI::App app{"inference: per-point network outputs of pls4d/volume, on pls4d/network_output, and the "
+               "current scan's predictions for the sampler, on pls4d/feedback"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
   std::string pipeline_file = configPath("pipeline.yaml"), stage_file = configPath("stage_services.yaml");
@@ -61,6 +65,7 @@ int main(int argc, char** argv) {
     transport::Reader<transport::GroundTruthLabels>* truth =
         oracle ? &node.reader<transport::GroundTruthLabels>("ground_truth") : nullptr;
     auto& outputs = node.writer<transport::NetworkOutput>("network_output");
+    auto& feedback = node.writer<transport::ScanFeedback>("feedback");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("inference");
     service::StatusReporter status(node, "inference");  // pls4d status
@@ -70,6 +75,8 @@ int main(int argc, char** argv) {
     const auto gt_timeout = std::chrono::milliseconds(stage_options.ground_truth_timeout_ms);
     service::StagePublisher<transport::NetworkOutput> publisher(outputs, timings, common.publish_timing, 1,
                                                                 stage_options.wait_for_readers_s);
+    service::StagePublisher<transport::ScanFeedback> feedback_publisher(feedback, timings, false, 1,
+                                                                        stage_options.wait_for_readers_s);
     service::FrameLog log(service::stateFile(common.state_dir, "inference", common.sensor_id));
     spdlog::info("ready: sensor {}, backend {}", common.sensor_id, pipeline::toString(options.backend));
     status.ready();
@@ -96,6 +103,7 @@ int main(int argc, char** argv) {
                 timer.received();
                 auto out = service::skippedOutputMessage(msg);
                 const auto timing = timer.finish(out.header);
+                feedback_publisher.publish(service::skippedFeedbackMessage(msg), timing, 0);
                 publisher.publish(out, timing, 0);
                 log.markDone(service::frameOf(out.header));
                 status.done(out.header);
@@ -117,6 +125,9 @@ int main(int argc, char** argv) {
               const model::NetworkOutput result = model->infer(volume);
               auto out = service::toOutputMessage(volume, result, msg.header);
               const auto timing = timer.finish(out.header);
+              // The sampler first: the next volume waits for it; the tracker does not.
+              const auto fb = service::toFeedbackMessage(pipeline::currentScanPredictions(volume, result), out.header);
+              feedback_publisher.publish(fb, timing, service::payloadBytes(fb));
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header));
               status.idle();
@@ -131,7 +142,9 @@ int main(int argc, char** argv) {
           return true;
         },
         std::chrono::milliseconds(50));
-    spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
+    spdlog::info("processed {} frames; {} bytes published per frame (network_output {}, feedback {})",
+                 publisher.frames(), publisher.bytesPerFrame() + feedback_publisher.bytesPerFrame(),
+                 publisher.bytesPerFrame(), feedback_publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

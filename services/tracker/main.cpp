@@ -1,6 +1,6 @@
 // tracker: NetworkOutput -> LabelledScan through pipeline::TrackStage (4D clustering and
 // persistent ids; `tracking.tracker` in the tracking YAML swaps in the Kalman baseline). The
-// LabelledScan is both the result and the sampler's feedback (objectness, class per raw point).
+// sampler's feedback comes from the inference worker, so the next volume never waits for this.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -30,8 +30,7 @@ using namespace pls4d;
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
-  CLI::App app{"tracker: cluster pls4d/network_output in 4D, give persistent ids, publish pls4d/labelled_scan "
-               "and the sampler's pls4d/feedback"};
+  CLI::App app{"tracker: cluster pls4d/network_output in 4D, give persistent ids, publish pls4d/labelled_scan"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
   std::string pipeline_file = configPath("pipeline.yaml"), stage_file = configPath("stage_services.yaml");
@@ -56,17 +55,14 @@ int main(int argc, char** argv) {
     service::ServiceNode node(common);
     auto& inputs = node.reader<transport::NetworkOutput>("network_output");
     auto& scans = node.writer<transport::LabelledScan>("labelled_scan");
-    auto& feedback = node.writer<transport::ScanFeedback>("feedback");
     auto& timings = node.writer<transport::StageTiming>("stage_timing");
     service::StageTimer timer("tracker");
     service::StatusReporter status(node, "tracker");  // pls4d status
     service::SampleGuard guard("tracker", &status);
-    // Readers: the metrics sink and, when enabled, public_output; of the feedback the sampler.
+    // Readers: the metrics sink and, when enabled, public_output.
     const int readers = 1 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
     service::StagePublisher<transport::LabelledScan> publisher(scans, timings, common.publish_timing, readers,
                                                                stage_options.wait_for_readers_s);
-    service::StagePublisher<transport::ScanFeedback> feedback_publisher(feedback, timings, false, 1,
-                                                                        stage_options.wait_for_readers_s);
     // The tracks and the next id are saved with each frame, so a restarted tracker continues
     // above every id it issued, with its open tracks.
     service::FrameLog log(service::stateFile(common.state_dir, "tracker", common.sensor_id));
@@ -107,24 +103,19 @@ int main(int argc, char** argv) {
             guard.run(inputs.topicName(), msg.header.sequence, msg.header.frame, [&] {
               timer.received();
               transport::LabelledScan out;
-              transport::ScanFeedback fb;
               if (turn == service::FrameTurn::kLate) {  // its tracks have moved on: label 0, marked
                 spdlog::warn("frame {}: arrived after frame {} was tracked: passed on skipped", msg.header.frame,
                              order.last()->frame);
                 out = service::skippedLabelledMessage(msg);
-                fb = service::skippedFeedbackMessage(msg);
               } else if (msg.skipped) {  // skipped by the sampler: every point label 0; the tracks wait for the next
                 out = service::skippedLabelledMessage(msg);
-                fb = service::skippedFeedbackMessage(msg);
               } else {
                 const volume::Volume volume = service::toVolume(msg);
                 const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
                 const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
-                fb = service::toFeedbackMessage(result, msg.header);
                 out = service::toLabelledMessage(result, std::move(msg.header));
               }
               const auto timing = timer.finish(out.header);
-              feedback_publisher.publish(fb, timing, service::payloadBytes(fb));  // the sampler first: it waits
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header), stage.saveState());
               status.done(out.header);
@@ -135,9 +126,7 @@ int main(int argc, char** argv) {
           return true;
         },
         std::chrono::milliseconds(50));
-    spdlog::info("processed {} frames; {} bytes published per frame ({} labelled_scan, {} feedback)",
-                 publisher.frames(), publisher.bytesPerFrame() + feedback_publisher.bytesPerFrame(),
-                 publisher.bytesPerFrame(), feedback_publisher.bytesPerFrame());
+    spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

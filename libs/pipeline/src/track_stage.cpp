@@ -4,6 +4,7 @@
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
+#include "pls4d/pipeline/scan_feedback.hpp"
 
 namespace pls4d::pipeline {
 
@@ -63,28 +64,16 @@ TrackOutput TrackStage::process(const volume::Volume& volume, const model::Netwo
   tin.xyz = volume.xyz.data();
   const tracking::TrackResult tracks = tracker_->track(tin);
 
-  // The current scan's valid points are in the volume, at [0, currentSize()); its invalid ones
-  // (currentScanSize() - currentSize()) get label 0, objectness 0 and class 0.
+  // The current scan's invalid points (currentScanSize() - currentSize()) get label 0,
+  // objectness 0 and class 0.
   const std::size_t m = volume.currentScanSize();
   TrackOutput out;
+  out.feedback = currentScanPredictions(volume, outputs);
   out.scan.id = {volume.sequence, tin.current_frame};
   out.scan.stamp = stamp;
   out.scan.invalid_points = m - volume.currentSize();
   out.scan.labels = tracking::scanLabels(tin, tracks, tin.current_frame, m);
-  out.scan.objectness.assign(m, 0.0f);
-  out.feedback.objectness.assign(m, 0.0f);
-  out.feedback.learning_class.assign(m, 0);
-  for (std::size_t i = 0; i < volume.currentSize(); ++i) {
-    const std::uint32_t raw = volume.source_index[i];
-    if (raw >= m) {
-      throw Error(ErrorCode::kMismatch, "track stage",
-                  "current point " + std::to_string(i) + " has source index " + std::to_string(raw) + " >= scan size " +
-                      std::to_string(m));
-    }
-    out.scan.objectness[raw] = outputs.objectness[i];
-    out.feedback.objectness[raw] = outputs.objectness[i];
-    out.feedback.learning_class[raw] = outputs.semantic[i];
-  }
+  out.scan.objectness = out.feedback.objectness;
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "pls4d/alignment/aligner.hpp"
 #include "pls4d/core/error.hpp"
+#include "pls4d/pipeline/scan_feedback.hpp"
 #include "pls4d/volume/sensor_height.hpp"
 
 namespace pls4d::service {
@@ -249,6 +250,35 @@ TEST(StageMessagesTest, TheTrackerRefusesThingRowsItCannotRead) {
   expectRefused(lost_row, "embedding of");
 }
 
+// The inference worker sends the sampler's feedback itself, before clustering: the network's class
+// and objectness of each raw point of the current scan, which is what the tracker makes too.
+TEST(StageMessagesTest, TheFeedbackIsTheNetworksPredictionsOfTheCurrentScan) {
+  const LabelConfig labels = LabelConfig::loadDefault();
+  const Street s = street(7, 1);
+  const auto fb = pipeline::currentScanPredictions(s.volume, s.out);
+  ASSERT_EQ(fb.objectness.size(), s.volume.currentScanSize());
+  ASSERT_GT(s.volume.currentScanSize(), s.volume.currentSize());  // some invalid points
+  for (std::size_t i = 0; i < s.volume.currentSize(); ++i) {
+    EXPECT_EQ(fb.objectness[s.volume.source_index[i]], s.out.objectness[i]) << i;
+    EXPECT_EQ(fb.learning_class[s.volume.source_index[i]], s.out.semantic[i]) << i;
+  }
+  for (std::size_t raw = s.volume.currentSize(); raw < s.volume.currentScanSize(); ++raw) {
+    EXPECT_EQ(fb.objectness[raw], 0.f) << raw;
+    EXPECT_EQ(fb.learning_class[raw], 0) << raw;
+  }
+  pipeline::TrackStage stage({}, {}, labels);
+  const auto tracked = stage.process(s.volume, s.out);
+  EXPECT_EQ(tracked.feedback.objectness, fb.objectness);
+  EXPECT_EQ(tracked.feedback.learning_class, fb.learning_class);
+
+  auto beyond = s.volume;
+  beyond.source_index[0] = static_cast<std::uint32_t>(beyond.currentScanSize());
+  EXPECT_THROW(pipeline::currentScanPredictions(beyond, s.out), Error);
+  auto fewer = s.out;
+  fewer.objectness.pop_back();
+  EXPECT_THROW(pipeline::currentScanPredictions(s.volume, fewer), Error);
+}
+
 TEST(StageMessagesTest, RejectsNetworkOutputsThatBreakTheLeanLayout) {
   const Street s = street(7, 1);
   const auto good = toOutputMessage(s.volume, s.out, header());
@@ -310,7 +340,7 @@ TEST(StageMessagesTest, LabelledScanGivesBackTheRawLabelsAndTheFeedback) {
   }
   const auto msg = toLabelledMessage(out, header());
   EXPECT_EQ(toRawLabels(msg, labels), out.scan.labels);
-  const auto fb = toPredictions(toFeedbackMessage(out, header()));
+  const auto fb = toPredictions(toFeedbackMessage(out.feedback, header()));
   EXPECT_EQ(fb.learning_class, out.feedback.learning_class);
   EXPECT_EQ(fb.objectness, out.feedback.objectness);
 }
@@ -525,7 +555,7 @@ TEST(StageMessagesTest, ASkippedScanStaysMarkedAndKeepsItsSizeDownTheChain) {
   EXPECT_EQ(l.semantic_class, std::vector<std::uint8_t>(7, 0));
   EXPECT_EQ(l.instance_id, std::vector<std::uint32_t>(7, 0));
   EXPECT_EQ(toRawLabels(l, LabelConfig::loadDefault()), std::vector<std::uint32_t>(7, 0));
-  const auto fb = skippedFeedbackMessage(o);
+  const auto fb = skippedFeedbackMessage(v);
   EXPECT_TRUE(fb.skipped);
   EXPECT_EQ(fb.header.frame, 5u);
 }

@@ -276,11 +276,11 @@ transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, tran
   return msg;
 }
 
-transport::ScanFeedback toFeedbackMessage(const pipeline::TrackOutput& out, transport::Header header) {
+transport::ScanFeedback toFeedbackMessage(const volume::ScanPredictions& predictions, transport::Header header) {
   transport::ScanFeedback msg;
   msg.header = std::move(header);
-  msg.semantic_class = out.feedback.learning_class;
-  msg.objectness = out.feedback.objectness;
+  msg.semantic_class = predictions.learning_class;
+  msg.objectness = predictions.objectness;
   return msg;
 }
 
@@ -341,7 +341,7 @@ transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& s
   return m;
 }
 
-transport::ScanFeedback skippedFeedbackMessage(const transport::NetworkOutput& skipped) {
+transport::ScanFeedback skippedFeedbackMessage(const transport::Volume4D& skipped) {
   transport::ScanFeedback m;
   m.header = skipped.header;
   m.skipped = true;

@@ -49,9 +49,10 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
 // The tracker's answer: semantic_class = the predicted learning class of each raw point (which
 // the labels encode as learning_map_inv of it) and instance_id = the persistent id.
 transport::LabelledScan toLabelledMessage(const pipeline::TrackOutput& out, transport::Header header);
-// The sampler's feedback (class and objectness per raw point), on a topic of its own so that
-// neither reader gets the other's fields. toPredictions throws pls4d::Error (kMismatch) naming the field.
-transport::ScanFeedback toFeedbackMessage(const pipeline::TrackOutput& out, transport::Header header);
+// The sampler's feedback (class and objectness per raw point, pipeline::currentScanPredictions),
+// on a topic of its own, sent by the inference worker as soon as the network is done.
+// toPredictions throws pls4d::Error (kMismatch) naming the field.
+transport::ScanFeedback toFeedbackMessage(const volume::ScanPredictions& predictions, transport::Header header);
 volume::ScanPredictions toPredictions(const transport::ScanFeedback& msg);
 // SemanticKITTI labels (raw semantic | instance << 16) of a LabelledScan message.
 // Throws pls4d::Error (kMismatch) when the arrays differ in size.
@@ -65,7 +66,7 @@ transport::Volume4D skippedVolumeMessage(transport::Header header, std::uint32_t
 transport::NetworkOutput skippedOutputMessage(const transport::Volume4D& skipped);
 transport::LabelledScan skippedLabelledMessage(const transport::NetworkOutput& skipped);
 // ... and to the sampler a feedback marked skipped (no predictions: its stand-ins stay).
-transport::ScanFeedback skippedFeedbackMessage(const transport::NetworkOutput& skipped);
+transport::ScanFeedback skippedFeedbackMessage(const transport::Volume4D& skipped);
 
 // The running metrics as the sink publishes them (pls4d/metrics): frames scored and named values
 // (LSTQ, S_assoc, S_cls, IoU_things, IoU_stuff, PQ, mIoU, those the summary has).
