@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
     const auto gt_timeout = std::chrono::milliseconds(stage_options.ground_truth_timeout_ms);
     service::StagePublisher<transport::NetworkOutput> publisher(outputs, timings, common.publish_timing, 1,
                                                                 stage_options.wait_for_readers_s);
+    // The feedback's timing is the network output's.
     service::StagePublisher<transport::ScanFeedback> feedback_publisher(feedback, timings, false, 1,
                                                                         stage_options.wait_for_readers_s);
     service::FrameLog log(service::stateFile(common.state_dir, "inference", common.sensor_id));
@@ -101,9 +102,9 @@ int main(int argc, char** argv) {
             if (msg.skipped) {  // the sampler skipped this scan: passed on marked, no network pass
               guard.run(volumes.topicName(), msg.header.sequence, msg.header.frame, [&] {
                 timer.received();
+                feedback_publisher.publishUntimed(service::skippedFeedbackMessage(msg));
                 auto out = service::skippedOutputMessage(msg);
                 const auto timing = timer.finish(out.header);
-                feedback_publisher.publish(service::skippedFeedbackMessage(msg), timing, 0);
                 publisher.publish(out, timing, 0);
                 log.markDone(service::frameOf(out.header));
                 status.done(out.header);
@@ -123,11 +124,11 @@ int main(int argc, char** argv) {
               timer.received();
               status.busy();
               const model::NetworkOutput result = model->infer(volume);
+              // The sampler first: the next volume waits for it; the tracker does not.
+              const auto fb = service::toFeedbackMessage(pipeline::currentScanPredictions(volume, result), msg.header);
+              feedback_publisher.publishUntimed(fb, service::payloadBytes(fb));
               auto out = service::toOutputMessage(volume, result, msg.header);
               const auto timing = timer.finish(out.header);
-              // The sampler first: the next volume waits for it; the tracker does not.
-              const auto fb = service::toFeedbackMessage(pipeline::currentScanPredictions(volume, result), out.header);
-              feedback_publisher.publish(fb, timing, service::payloadBytes(fb));
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header));
               status.idle();

@@ -107,6 +107,14 @@ struct SamplerUnderTest {
     a.insert(a.end(), flags.begin(), flags.end());
     return a;
   }
+  // Takes volumes into `got` until it holds n (20 s at most).
+  void collect(std::vector<transport::Volume4D>& got, std::size_t n) {
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (got.size() < n && Clock::now() < deadline) {
+      for (auto& v : volumes.take(8)) got.push_back(std::move(v));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   // The sampler started and matched every topic.
   bool connected() {
     return sampler.started() && raw.waitForReaders(1, std::chrono::seconds(30)) &&
@@ -200,20 +208,13 @@ TEST(SamplerFeedbackTest, BehindTheSensorItSkipsToTheNewestScansAndMarksTheSkipp
   SamplerUnderTest t("sampler_skip_test", {"--feedback-timeout-ms", "1500", "--max-backlog", "1"});
   ASSERT_TRUE(t.connected());
   const std::string& sensor = t.sensor;
-  auto& volumes = t.volumes;
   auto& timings = t.timings;
 
   alignment::Aligner aligner;
   std::vector<ScanAndPose> sent;
   for (FrameIndex f = 0; f < 6; ++f) sent.push_back(scanAndPose(aligner, f, sensor));
   std::vector<transport::Volume4D> got;
-  auto collect = [&](std::size_t n) {
-    const auto deadline = Clock::now() + std::chrono::seconds(20);
-    while (got.size() < n && Clock::now() < deadline) {
-      for (auto& v : volumes.take(8)) got.push_back(std::move(v));
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  };
+  auto collect = [&](std::size_t n) { t.collect(got, n); };
   t.write(sent[0]);
   collect(1);
   ASSERT_EQ(got.size(), 1u);
@@ -258,13 +259,7 @@ TEST(SamplerFeedbackTest, AScanThatArrivesBeforeOlderOnesWaitsForThemAndALateOne
     sent.back().pose.header.sensor_stamp_ns = sent.back().scan.header.sensor_stamp_ns;
   }
   std::vector<transport::Volume4D> got;
-  auto collect = [&](std::size_t n) {
-    const auto deadline = Clock::now() + std::chrono::seconds(20);
-    while (got.size() < n && Clock::now() < deadline) {
-      for (auto& v : t.volumes.take(8)) got.push_back(std::move(v));
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  };
+  auto collect = [&](std::size_t n) { t.collect(got, n); };
   t.write(sent[0]);
   t.write(sent[1]);
   collect(2);
@@ -308,13 +303,7 @@ TEST(SamplerFeedbackTest, APoseBeforeItsScanIsJoinedAndABadPoseLosesOnlyItsScan)
   std::vector<ScanAndPose> sent;
   for (FrameIndex f = 0; f < 3; ++f) sent.push_back(scanAndPose(aligner, f, t.sensor));
   std::vector<transport::Volume4D> got;
-  auto collect = [&](std::size_t n) {
-    const auto deadline = Clock::now() + std::chrono::seconds(20);
-    while (got.size() < n && Clock::now() < deadline) {
-      for (auto& v : t.volumes.take(8)) got.push_back(std::move(v));
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  };
+  auto collect = [&](std::size_t n) { t.collect(got, n); };
   t.poses.write(sent[0].pose);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   t.raw.write(sent[0].scan);

@@ -29,6 +29,17 @@ class StagePublisher {
   // Writes msg, then its timing; payload_bytes (0 where the caller does not count them) feed
   // bytesPerFrame().
   void publish(const Message& msg, const transport::StageTiming& timing, std::size_t payload_bytes = 0) {
+    write(msg, payload_bytes);
+    if (publish_timing_) timings_.write(timing);
+  }
+  // A stage's second output, sent before the stage is done (its timing goes with the first).
+  void publishUntimed(const Message& msg, std::size_t payload_bytes = 0) { write(msg, payload_bytes); }
+
+  std::size_t frames() const { return frames_; }
+  std::size_t bytesPerFrame() const { return frames_ ? bytes_ / frames_ : 0; }
+
+ private:
+  void write(const Message& msg, std::size_t payload_bytes) {
     // After a wait in vain, go on without waiting until the readers are all back (a reader that
     // never comes must not slow every write down).
     if (out_.matchedReaders() >= readers_) {
@@ -43,15 +54,10 @@ class StagePublisher {
     }
     first_ = false;
     out_.write(msg);
-    if (publish_timing_) timings_.write(timing);
     ++frames_;
     bytes_ += payload_bytes;
   }
 
-  std::size_t frames() const { return frames_; }
-  std::size_t bytesPerFrame() const { return frames_ ? bytes_ / frames_ : 0; }
-
- private:
   transport::Writer<Message>& out_;
   transport::Writer<transport::StageTiming>& timings_;
   bool publish_timing_;
