@@ -1,6 +1,7 @@
 // volume_sampler: RawScan + ScanPose -> Volume4D through pipeline::VolumeStage, fed back the
-// tracker's predictions (pls4d/feedback). Each scan's points (pls4d/raw_scan) are moved by its
-// pose (pls4d/scan_pose) here, as the Aligner moves them in `pls4d run`. A scan is held until the predictions of the past scans of
+// network's predictions (pls4d/feedback, from the inference worker). Each scan's points
+// (pls4d/raw_scan) are moved by its pose (pls4d/scan_pose) here, as the Aligner moves them in
+// `pls4d run`. A scan is held until the predictions of the past scans of
 // its window are in, at most feedback_timeout_ms; then VolumeStage samples those past scans by
 // stand-in predictions and the window keeps its scans (see services/README.md, "The feedback loop").
 // Scans are taken in order (service::FrameOrder): one that skips ahead waits for older ones a
@@ -48,7 +49,7 @@ constexpr std::size_t kJoinFrames = 16;
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
-  CLI::App app{"volume_sampler: 4D volumes of pls4d/raw_scan moved by pls4d/scan_pose, with the tracker's "
+  CLI::App app{"volume_sampler: 4D volumes of pls4d/raw_scan moved by pls4d/scan_pose, with the network's "
                "feedback, on pls4d/volume"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
