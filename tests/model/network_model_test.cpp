@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -287,8 +288,18 @@ TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
   const auto out = net.infer(input_);
   const auto n = input_.size();
   ASSERT_EQ(out.size(), n);
-  EXPECT_EQ(out.embedding.size(), n * 4);
-  EXPECT_EQ(out.variance.size(), n * 8);
+  // One embedding and variance row per level-0 voxel, which each point names.
+  ASSERT_EQ(out.row.size(), n);
+  const std::size_t rows = out.variance.size() / 8;
+  EXPECT_EQ(out.variance.size(), rows * 8);
+  EXPECT_EQ(out.embedding.size(), rows * 4);
+  EXPECT_LT(rows, n);  // the scene has points closer than the first grid
+  std::vector<bool> named(rows, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_LT(out.row[i], rows) << i;
+    named[out.row[i]] = true;
+  }
+  EXPECT_EQ(std::count(named.begin(), named.end(), false), 0);  // every row is some point's
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_GE(out.semantic[i], 1);
     EXPECT_LE(out.semantic[i], 19);

@@ -109,8 +109,11 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const auto cls_n = (cls.index_select(0, index) + 1).to(torch::kUInt8).cpu().contiguous();
   const auto prob_n = prob.index_select(0, index).cpu().contiguous();
   const auto obj_n = out.objectness.index_select(0, index).cpu().contiguous();
-  const auto emb_n = out.embedding.index_select(0, index).cpu().contiguous();
-  const auto var_n = out.variance.index_select(0, index).cpu().contiguous();
+  // Embedding and variance stay one row per level-0 voxel, named by each point's `row`: spread
+  // to every point they were 20 floats x 160k points, 13 MB written per volume (several ms) for
+  // the clustering to read back the thing points' rows alone.
+  const auto emb_n = out.embedding.cpu().contiguous();
+  const auto var_n = out.variance.cpu().contiguous();
 
   NetworkOutput r;
   r.embedding_dim = arch.embedding_dim;
@@ -119,6 +122,7 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   r.objectness.assign(obj_n.data_ptr<float>(), obj_n.data_ptr<float>() + n);
   r.embedding.assign(emb_n.data_ptr<float>(), emb_n.data_ptr<float>() + emb_n.numel());
   r.variance.assign(var_n.data_ptr<float>(), var_n.data_ptr<float>() + var_n.numel());
+  r.row.assign(to0.begin(), to0.end());
   return r;
 }
 

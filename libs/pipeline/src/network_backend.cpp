@@ -45,6 +45,7 @@ class OracleHeadBackend : public InferenceBackend {
         out.embedding_dim = truth.embedding_dim;
         out.embedding = std::move(truth.embedding);
         out.variance = std::move(truth.variance);
+        out.row = std::move(truth.row);  // the oracle's rows are its points'
         break;
       default:
         break;

@@ -250,6 +250,52 @@ TEST(StageMessagesTest, TheTrackerRefusesThingRowsItCannotRead) {
   expectRefused(lost_row, "embedding of");
 }
 
+// The network names one row per level-0 voxel for each point (`row`) instead of spreading the
+// rows to every point: the message and the tracker's labels are those of the spread rows, and a
+// thing point naming a row beyond them is refused by name.
+TEST(StageMessagesTest, RowsNamedPerPointGiveTheMessageAndLabelsOfOneRowPerPoint) {
+  const LabelConfig labels = LabelConfig::loadDefault();
+  const Street s = street(7, 1);
+  ASSERT_TRUE(s.out.row.empty());
+  const std::size_t n = s.volume.size(), dim = static_cast<std::size_t>(s.out.embedding_dim);
+  // Rows in reverse order behind one unused row: point i names row n - i.
+  auto named = s.out;
+  named.row.resize(n);
+  named.embedding.assign(dim, 7.f);
+  named.variance.assign(dim + 4, 7.f);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = n - 1 - k;
+    named.row[i] = static_cast<std::uint32_t>(k + 1);
+    named.embedding.insert(named.embedding.end(), s.out.embedding.begin() + static_cast<std::ptrdiff_t>(i * dim),
+                           s.out.embedding.begin() + static_cast<std::ptrdiff_t>((i + 1) * dim));
+    named.variance.insert(named.variance.end(), s.out.variance.begin() + static_cast<std::ptrdiff_t>(i * (dim + 4)),
+                          s.out.variance.begin() + static_cast<std::ptrdiff_t>((i + 1) * (dim + 4)));
+  }
+  const auto a = toOutputMessage(s.volume, s.out, header());
+  const auto b = toOutputMessage(s.volume, named, header());
+  EXPECT_EQ(a.embedding, b.embedding);
+  EXPECT_EQ(a.variance, b.variance);
+  EXPECT_EQ(a.variance_dim, b.variance_dim);
+  pipeline::TrackStage spread({}, {}, labels), rows({}, {}, labels);
+  const auto ta = spread.process(s.volume, s.out);
+  const auto tb = rows.process(s.volume, named);
+  EXPECT_EQ(ta.scan.labels, tb.scan.labels);
+  std::size_t instances = 0;
+  for (auto l : ta.scan.labels) instances += instanceOf(l) != 0;
+  EXPECT_GT(instances, 0u);
+
+  auto beyond = named;
+  const auto thing = std::find_if(beyond.semantic.begin(), beyond.semantic.end(), [](std::uint8_t c) { return c == 1; });
+  ASSERT_NE(thing, beyond.semantic.end());
+  beyond.row[static_cast<std::size_t>(thing - beyond.semantic.begin())] = static_cast<std::uint32_t>(n + 1);
+  try {
+    toOutputMessage(s.volume, beyond, header());
+    ADD_FAILURE() << "a thing point naming a row beyond the rows was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "NetworkOutput.row") << e.what();
+  }
+}
+
 // The inference worker sends the sampler's feedback itself, before clustering: the network's class
 // and objectness of each raw point of the current scan, which is what the tracker makes too.
 TEST(StageMessagesTest, TheFeedbackIsTheNetworksPredictionsOfTheCurrentScan) {

@@ -189,10 +189,20 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
   expectSize(out.size(), n, "NetworkOutput.objectness");
   expectSize(out.semantic.size(), n, "NetworkOutput.semantic_class");
   const auto dim = static_cast<std::size_t>(std::max(out.embedding_dim, 0));
-  expectSize(out.embedding.size(), n * dim, "NetworkOutput.embedding");
-  if (n > 0 && out.variance.size() % n != 0)
-    throw Error(ErrorCode::kMismatch, "NetworkOutput.variance", "not a whole number of rows per point");
-  const std::size_t variance_dim = n > 0 ? out.variance.size() / n : 0;
+  // One row per point, or (`row`) the rows the points name: the network's, one per voxel.
+  std::size_t rows = n, variance_dim = 0;
+  if (out.row.empty()) {
+    expectSize(out.embedding.size(), n * dim, "NetworkOutput.embedding");
+    if (n > 0 && out.variance.size() % n != 0)
+      throw Error(ErrorCode::kMismatch, "NetworkOutput.variance", "not a whole number of rows per point");
+    variance_dim = n > 0 ? out.variance.size() / n : 0;
+  } else {
+    expectSize(out.row.size(), n, "NetworkOutput.row");
+    variance_dim = dim + 4;
+    rows = out.variance.size() / variance_dim;
+    expectSize(out.variance.size(), rows * variance_dim, "NetworkOutput.variance");
+    expectSize(out.embedding.size(), rows * dim, "NetworkOutput.embedding");
+  }
   transport::NetworkOutput m;
   m.header = std::move(header);
   m.scan_frames.assign(volume.frames.begin(), volume.frames.end());
@@ -209,9 +219,13 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
   m.variance.reserve(things * variance_dim);
   for (std::size_t i = 0; i < n; ++i) {
     if (!isThingClass(out.semantic[i])) continue;
+    const std::size_t r = out.rowOf(i);
+    if (r >= rows)
+      throw Error(ErrorCode::kMismatch, "NetworkOutput.row",
+                  "thing point " + std::to_string(i) + " names row " + std::to_string(r) + " of " + std::to_string(rows));
     appendRow(m.xyz, volume.xyz, i, 3);
-    appendRow(m.embedding, out.embedding, i, dim);
-    appendRow(m.variance, out.variance, i, variance_dim);
+    appendRow(m.embedding, out.embedding, r, dim);
+    appendRow(m.variance, out.variance, r, variance_dim);
   }
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;

@@ -27,14 +27,16 @@ struct NetworkOutput {
   std::vector<std::uint8_t> semantic;         // learning class 1..num_classes (never 0)
   std::vector<float> semantic_probability;    // softmax probability of that class
   std::vector<float> objectness;              // (0, 1)
-  std::vector<float> embedding;               // N x D, row-major
-  std::vector<float> variance;                // N x (D + 4), row-major, > 0
-  // Empty: point i's embedding and variance are row i (the network's output). Otherwise N
-  // entries naming each point's row, valid for the thing points (classes 1..8) alone: the rows
-  // the tracker's message carries, which are all the clustering reads (kNoRow elsewhere).
+  std::vector<float> embedding;               // rows x D, row-major
+  std::vector<float> variance;                // rows x (D + 4), row-major, > 0
+  // Empty: N rows, point i's embedding and variance are row i (the oracles). Otherwise N entries
+  // naming each point's row: every point's, one row per level-0 voxel (the network), or the thing
+  // points' (classes 1..8) alone, kNoRow elsewhere (the tracker's message carries those rows
+  // only, which are all the clustering reads).
   std::vector<std::uint32_t> row;
   static constexpr std::uint32_t kNoRow = 0xFFFFFFFFu;
   std::size_t size() const { return objectness.size(); }
+  std::size_t rowOf(std::size_t i) const { return row.empty() ? i : row[i]; }
 };
 
 }  // namespace pls4d::model
