@@ -7,6 +7,7 @@ add_library(pls4d_service_common STATIC
   src/options.cpp
   src/shutdown.cpp
   src/stage_timer.cpp
+  src/cpu_meter.cpp
   src/service_node.cpp
   src/frame_log.cpp
   src/frame_order.cpp

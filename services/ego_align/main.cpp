@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
       }
       return true;
     });
-    spdlog::info("processed {} frames; {} bytes published per frame", publisher.frames(), publisher.bytesPerFrame());
+    spdlog::info("processed {} frames; {} bytes published per frame; cpu {:.1f} ms per frame", publisher.frames(),
+                 publisher.bytesPerFrame(), publisher.cpuMsPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

@@ -143,9 +143,9 @@ int main(int argc, char** argv) {
           return true;
         },
         std::chrono::milliseconds(50));
-    spdlog::info("processed {} frames; {} bytes published per frame (network_output {}, feedback {})",
+    spdlog::info("processed {} frames; {} bytes published per frame (network_output {}, feedback {}); cpu {:.1f} ms per frame",
                  publisher.frames(), publisher.bytesPerFrame() + feedback_publisher.bytesPerFrame(),
-                 publisher.bytesPerFrame(), feedback_publisher.bytesPerFrame());
+                 publisher.bytesPerFrame(), feedback_publisher.bytesPerFrame(), publisher.cpuMsPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

@@ -12,6 +12,7 @@
 #include "pls4d/core/paths.hpp"
 #include "pls4d/kitti/sequence.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
+#include "pls4d/service/cpu_meter.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     const auto metrics_options = metrics::loadMetricsOptions(metrics_file);
     const int lost_after_ms = service::loadStageServiceOptions(stage_file).lost_frame_timeout_ms;
     metrics_sink::FrameLedger ledger{std::chrono::milliseconds(lost_after_ms)};
+    service::CpuMeter cpu;
 
     service::ServiceNode node(common);
     auto& scans = node.reader<transport::LabelledScan>("labelled_scan");
@@ -137,6 +139,7 @@ int main(int argc, char** argv) {
               kept.addPrediction(current, msg.header.frame, raw);
               if (sequences.scorer(current).addPrediction(msg.header.frame, std::move(raw))) publishMetrics(current);
               status.done(msg.header);
+              cpu.frame();
             });
             if (!scored) ledger.unscored(sequence, frame);
           }
@@ -157,7 +160,7 @@ int main(int argc, char** argv) {
         rc = 2;
       }
     }
-    spdlog::info("processed {} frames", ledger.receivedCount());
+    spdlog::info("processed {} frames; cpu {:.1f} ms per frame", ledger.receivedCount(), cpu.msPerFrame());
     if (ledger.lostCount() + ledger.unscoredCount() > 0) {
       spdlog::error("incomplete: {} frame(s) lost, {} not scored (numbered in the report of their sequence)",
                     ledger.lostCount(), ledger.unscoredCount());

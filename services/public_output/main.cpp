@@ -15,6 +15,7 @@
 #include "pls4d/interop/public_output.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
 #include "pls4d/service/frame_join.hpp"
+#include "pls4d/service/cpu_meter.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
     const std::string state_file = service::stateFile(common.state_dir, "public_output", common.sensor_id);
     service::FrameLog log(state_file);
     std::size_t published = 0;
+    service::CpuMeter cpu;
     if (log.restored()) {
       try {
         published = std::stoul(log.state());
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
       ++published;
       log.markDone({pair.key.first, pair.key.second, pair.first.second}, std::to_string(published));
       status.done(pair.key.first, pair.key.second, pair.first.second);
+      cpu.frame();
       if (!recorder) return;
       try {
         recorder->record(out.points, out.instances, out.points.header.stamp.toNanoseconds());
@@ -133,7 +136,7 @@ int main(int argc, char** argv) {
       return expect_frames == 0 || published < expect_frames;
     });
     if (recorder) recorder->close();
-    spdlog::info("published {} scans", published);
+    spdlog::info("published {} scans; cpu {:.1f} ms per frame", published, cpu.msPerFrame());
     if (recording_failed) spdlog::error("the recording {} is incomplete (left as {}.partial)", record_file, record_file);
     return recording_failed && rc == 0 ? 2 : rc;
   } catch (const Error& e) {

@@ -14,6 +14,7 @@
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/public_output_options.hpp"
 #include "pls4d/kitti/sequence.hpp"
+#include "pls4d/service/cpu_meter.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/options.hpp"
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
     };
     auto next = std::chrono::steady_clock::now();
     std::size_t raw_bytes = 0, gt_bytes = 0, written = 0;  // DDS payload, for the closing line
+    service::CpuMeter cpu;
     for (std::size_t i = first; i < sequence.size() && !shutdown.requested(); ++i) {
       if (options.rate_hz > 0) {
         std::this_thread::sleep_until(next);
@@ -175,12 +177,14 @@ int main(int argc, char** argv) {
         ++written;
         if (common.publish_timing) timings.write(timing);
         status.done(scan.header);
+        cpu.frame();
       });
     }
     const std::size_t w = std::max<std::size_t>(written, 1);
-    spdlog::info("done; {} of {} frames sent; {} bytes published per frame (raw_scan {}, ground_truth {})",
+    spdlog::info("done; {} of {} frames sent; {} bytes published per frame (raw_scan {}, ground_truth {}); cpu {:.1f} ms "
+                 "per frame",
                  sequence.size() - guard.dropped(), sequence.size(), (raw_bytes + gt_bytes) / w, raw_bytes / w,
-                 gt_bytes / w);
+                 gt_bytes / w, cpu.msPerFrame());
     return 0;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

@@ -217,10 +217,11 @@ int main(int argc, char** argv) {
           return true;
         },
         std::chrono::milliseconds(std::clamp<long>(stage_options.feedback_timeout_ms / 4, 1, 50)));
-    spdlog::info("processed {} frames ({} with late feedback, {} skipped); mean volume {} points, {} bytes published per frame",
+    spdlog::info("processed {} frames ({} with late feedback, {} skipped); mean volume {} points, {} bytes published per frame; "
+                 "cpu {:.1f} ms per frame",
                  publisher.frames(), late, skipped,
                  publisher.frames() > skipped ? volume_points / (publisher.frames() - skipped) : 0,
-                 publisher.bytesPerFrame());
+                 publisher.bytesPerFrame(), publisher.cpuMsPerFrame());
     return rc;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

@@ -1,7 +1,7 @@
 pls4d_add_test(service_common_test LABEL unit
   SOURCES options_test.cpp stage_timer_test.cpp shutdown_test.cpp sample_guard_test.cpp frame_log_test.cpp
     frame_order_test.cpp frame_join_test.cpp
-    health_test.cpp heap_release_test.cpp
+    health_test.cpp heap_release_test.cpp cpu_meter_test.cpp
   LIBS pls4d::service_common pls4d::testing)
 
 # The main loop and the stage publisher need DDS: loopback config only, test domain 17.

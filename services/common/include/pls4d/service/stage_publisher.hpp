@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstddef>
 
+#include "pls4d/service/cpu_meter.hpp"
 #include "pls4d/transport/messages.hpp"
 #include "pls4d/transport/writer.hpp"
 
@@ -37,6 +38,8 @@ class StagePublisher {
 
   std::size_t frames() const { return frames_; }
   std::size_t bytesPerFrame() const { return frames_ ? bytes_ / frames_ : 0; }
+  // The process's CPU per frame from the first write on (CpuMeter).
+  double cpuMsPerFrame() const { return cpu_.msPerFrame(); }
 
  private:
   void write(const Message& msg, std::size_t payload_bytes) {
@@ -56,6 +59,7 @@ class StagePublisher {
     out_.write(msg);
     ++frames_;
     bytes_ += payload_bytes;
+    cpu_.frame();
   }
 
   transport::Writer<Message>& out_;
@@ -66,6 +70,7 @@ class StagePublisher {
   bool first_ = true;
   bool gave_up_ = false;
   std::size_t frames_ = 0, bytes_ = 0;
+  CpuMeter cpu_;
 };
 
 }  // namespace pls4d::service
