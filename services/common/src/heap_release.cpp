@@ -7,11 +7,18 @@
 
 namespace pls4d::service {
 
-HeapRelease::HeapRelease(std::size_t mmap_threshold, std::chrono::milliseconds period) : period_(period) {
+HeapRelease::HeapRelease(std::size_t mmap_threshold, std::chrono::milliseconds period, std::size_t keep)
+    : period_(period) {
   // A fixed threshold also turns glibc's dynamic adjustment off (mallopt(3)).
   if (mmap_threshold > 0 && mmap_threshold <= static_cast<std::size_t>(INT_MAX) &&
       mallopt(M_MMAP_THRESHOLD, static_cast<int>(mmap_threshold)) != 1) {
     spdlog::warn("malloc's mmap threshold not set to {} bytes", mmap_threshold);
+  }
+  // The top of the heap is given back only past the trim threshold, and grows by the top pad at
+  // once: both at `keep`, the pages of one frame's buffers are still there for the next.
+  if (keep > 0 && keep <= static_cast<std::size_t>(INT_MAX) &&
+      (mallopt(M_TRIM_THRESHOLD, static_cast<int>(keep)) != 1 || mallopt(M_TOP_PAD, static_cast<int>(keep)) != 1)) {
+    spdlog::warn("malloc's trim threshold and top pad not set to {} bytes", keep);
   }
   if (period_.count() > 0) thread_ = std::thread([this] { loop(); });
 }

@@ -43,6 +43,9 @@ CommonOptions readCommonOptions(const YAML::Node& root, const std::string& sourc
   const auto release = s.get<std::int64_t>("heap_release_period_ms", defaults.heap_release_period_ms);
   s.inRange<std::int64_t>("heap_release_period_ms", release, 0, 3'600'000);
   o.heap_release_period_ms = static_cast<std::uint32_t>(release);
+  const auto keep = s.get<std::int64_t>("heap_keep_mb", defaults.heap_keep_mb);
+  s.inRange<std::int64_t>("heap_keep_mb", keep, 0, 1024);
+  o.heap_keep_mb = static_cast<std::uint32_t>(keep);
   s.rejectUnknown();
   return o;
 }

@@ -16,7 +16,7 @@ std::unique_ptr<transport::Participant> makeParticipant(std::uint32_t domain) {
 ServiceNode::ServiceNode(const CommonOptions& common)
     : common_(common),
       heap_release_(std::size_t{common.mmap_threshold_kb} * 1024,
-                    std::chrono::milliseconds(common.heap_release_period_ms)),
+                    std::chrono::milliseconds(common.heap_release_period_ms), std::size_t{common.heap_keep_mb} << 20),
       participant_(makeParticipant(common.domain)),
       config_(transport::loadDefaultTransportConfig()),
       waitset_(std::make_unique<transport::WaitSet>(*participant_)) {}

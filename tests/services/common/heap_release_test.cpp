@@ -3,8 +3,10 @@
 #include "pls4d/service/heap_release.hpp"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -48,6 +50,24 @@ TEST(HeapReleaseTest, FreedArenaBlocksLeaveTheRssWithinAPeriod) {
   const long after = rssKb();
   EXPECT_LT(after, kept - 16 * 1024) << "RSS " << kept << " kB before the release, " << after << " kB after";
   for (auto* p : pins) std::free(p);
+}
+
+// Heap pages freed at the top of the heap: handed back at once by default (and faulted in
+// again by the next frame's buffers), still mapped with `keep`.
+TEST(HeapReleaseTest, KeepHoldsFreedTopOfHeapPagesUntilTheRelease) {
+  if (kOwnAllocator) GTEST_SKIP() << "the sanitizer's allocator has no heap top to keep";
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);  // the 16 MB block below comes from the heap, not a mapping
+  constexpr std::size_t kBlock = 16 << 20;
+  const auto stillMappedAfterFree = [] {
+    char* block = static_cast<char*>(std::malloc(kBlock));
+    std::memset(block, 1, kBlock);
+    const auto end = reinterpret_cast<std::uintptr_t>(block) + kBlock;
+    std::free(block);
+    return reinterpret_cast<std::uintptr_t>(sbrk(0)) >= end;  // the heap still ends past the block
+  };
+  EXPECT_FALSE(stillMappedAfterFree());  // glibc's own trim threshold: 128 kB
+  HeapRelease keep(0, std::chrono::milliseconds(0), 32 << 20);
+  EXPECT_TRUE(stillMappedAfterFree());
 }
 
 TEST(HeapReleaseTest, PeriodZeroNeverReleases) {

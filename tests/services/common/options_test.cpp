@@ -27,11 +27,12 @@ TEST(CommonOptionsTest, ShippedServicesYamlLoads) {
 TEST(CommonOptionsTest, ReadsEveryField) {
   const auto o = parseCommonOptions(
       "common: {sensor_id: front, domain: 5, log_level: debug, publish_timing: false, status_period_ms: 250,\n"
-      "  mmap_threshold_kb: 64, heap_release_period_ms: 0}\n",
+      "  mmap_threshold_kb: 64, heap_release_period_ms: 0, heap_keep_mb: 8}\n",
       "s.yaml");
   EXPECT_EQ(o.status_period_ms, 250u);
   EXPECT_EQ(o.mmap_threshold_kb, 64u);
   EXPECT_EQ(o.heap_release_period_ms, 0u);
+  EXPECT_EQ(o.heap_keep_mb, 8u);
   EXPECT_EQ(o.sensor_id, "front");
   EXPECT_EQ(o.domain, 5u);
   EXPECT_EQ(o.log_level, "debug");
@@ -67,6 +68,8 @@ TEST(CommonOptionsTest, RejectsNegativePeriodsAndThresholdsNamingThem) {
   EXPECT_NE(errorOf("common: {mmap_threshold_kb: -8}\n").find("common.mmap_threshold_kb"), std::string::npos);
   EXPECT_NE(errorOf("common: {heap_release_period_ms: 1e12}\n").find("common.heap_release_period_ms"),
             std::string::npos);
+  EXPECT_NE(errorOf("common: {heap_keep_mb: -1}\n").find("common.heap_keep_mb"), std::string::npos);
+  EXPECT_NE(errorOf("common: {heap_keep_mb: 4096}\n").find("common.heap_keep_mb"), std::string::npos);
 }
 
 TEST(CommonOptionsTest, RejectsNonNumericDomain) { EXPECT_FALSE(errorOf("common: {domain: zero}\n").empty()); }

@@ -17,8 +17,11 @@ namespace pls4d::service {
 class HeapRelease {
  public:
   // Blocks of at least mmap_threshold bytes are mapped and unmapped on their own (0 keeps glibc's
-  // dynamic threshold); every period, free arena pages go back to the system (0: never).
-  HeapRelease(std::size_t mmap_threshold, std::chrono::milliseconds period);
+  // dynamic threshold); every period, free arena pages go back to the system (0: never). Between
+  // those, up to `keep` bytes of free heap stay mapped (0 keeps glibc's trim at each free): a
+  // process that frees and allocates the same few MB each frame then stops page-faulting them in
+  // again every frame.
+  HeapRelease(std::size_t mmap_threshold, std::chrono::milliseconds period, std::size_t keep = 0);
   ~HeapRelease();
   HeapRelease(const HeapRelease&) = delete;
   HeapRelease& operator=(const HeapRelease&) = delete;
