@@ -3,6 +3,7 @@
 #include <malloc.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <climits>
 
 namespace pls4d::service {
@@ -15,10 +16,16 @@ HeapRelease::HeapRelease(std::size_t mmap_threshold, std::chrono::milliseconds p
     spdlog::warn("malloc's mmap threshold not set to {} bytes", mmap_threshold);
   }
   // The top of the heap is given back only past the trim threshold, and grows by the top pad at
-  // once: both at `keep`, the pages of one frame's buffers are still there for the next.
-  if (keep > 0 && keep <= static_cast<std::size_t>(INT_MAX) &&
-      (mallopt(M_TRIM_THRESHOLD, static_cast<int>(keep)) != 1 || mallopt(M_TOP_PAD, static_cast<int>(keep)) != 1)) {
-    spdlog::warn("malloc's trim threshold and top pad not set to {} bytes", keep);
+  // once: both at `keep`, the pages of one frame's buffers are still there for the next. Setting
+  // them ends glibc's dynamic mmap threshold too, which would leave every block over 128 kB a
+  // mmap and munmap of its own (page faults again): unless set above, blocks up to `keep` (at
+  // most glibc's 32 MB) come from the heap.
+  if (keep > 0 && keep <= static_cast<std::size_t>(INT_MAX)) {
+    const int heap_blocks = static_cast<int>(std::min<std::size_t>(keep, std::size_t{32} << 20));
+    if (mallopt(M_TRIM_THRESHOLD, static_cast<int>(keep)) != 1 || mallopt(M_TOP_PAD, static_cast<int>(keep)) != 1 ||
+        (mmap_threshold == 0 && mallopt(M_MMAP_THRESHOLD, heap_blocks) != 1)) {
+      spdlog::warn("malloc's trim threshold, top pad and mmap threshold not set for {} bytes kept", keep);
+    }
   }
   if (period_.count() > 0) thread_ = std::thread([this] { loop(); });
 }

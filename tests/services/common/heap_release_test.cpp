@@ -70,6 +70,18 @@ TEST(HeapReleaseTest, KeepHoldsFreedTopOfHeapPagesUntilTheRelease) {
   EXPECT_TRUE(stillMappedAfterFree());
 }
 
+// Keeping the heap ends glibc's dynamic mmap threshold; blocks of a few MB must still come from
+// the heap, not from a mapping of their own that is faulted in again at every allocation.
+TEST(HeapReleaseTest, KeepServesScanSizedBlocksFromTheHeap) {
+  if (kOwnAllocator) GTEST_SKIP() << "the sanitizer's allocator has no heap";
+  HeapRelease keep(0, std::chrono::milliseconds(0), 64 << 20);
+  const auto before = mallinfo2();
+  char* block = static_cast<char*>(std::malloc(4 << 20));
+  std::memset(block, 1, 4 << 20);
+  EXPECT_EQ(mallinfo2().hblkhd, before.hblkhd);  // no new mapped block
+  std::free(block);
+}
+
 TEST(HeapReleaseTest, PeriodZeroNeverReleases) {
   HeapRelease release(0, std::chrono::milliseconds(0));
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
