@@ -56,9 +56,10 @@ int main(int argc, char** argv) {
     const auto model = pipeline::CreateInferenceBackend(options, labels);
     const bool oracle = pipeline::needsGroundTruth(options.backend);  // reads pls4d/ground_truth
 
-    if (!stage_options.inference_release_heap) {  // glibc's own policy (stage_services.yaml)
+    if (!stage_options.inference_release_heap) {  // the model runtime's policy (stage_services.yaml)
       common.mmap_threshold_kb = 0;
       common.heap_release_period_ms = 0;
+      common.heap_keep_mb = 0;  // configureRuntime() already keeps the whole heap
     }
     service::ServiceNode node(common);
     auto& volumes = node.reader<transport::Volume4D>("volume");
