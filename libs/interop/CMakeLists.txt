@@ -12,5 +12,5 @@ pls4d_add_library(interop
     src/instance_summary.cpp
     src/public_output.cpp
     src/public_output_options.cpp
-  DEPS pls4d::core pls4d::alignment
+  DEPS pls4d::core
   PRIVATE_DEPS yaml-cpp)

@@ -58,8 +58,9 @@ PublicOutputSink::PublicOutputSink(const PublicOutputArgs& args, const LabelConf
 
 PublicOutputSink::~PublicOutputSink() = default;
 
-void PublicOutputSink::add(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels) {
-  const interop::PublicScan out = impl_->builder.build(scan, labels, std::llround(scan.stamp * 1e9));
+void PublicOutputSink::add(const interop::SensorFrameScan& scan, const std::vector<std::uint32_t>& labels,
+                           std::int64_t stamp_ns) {
+  const interop::PublicScan out = impl_->builder.build(scan, labels, stamp_ns);
   if (impl_->writers) {
     impl_->writers->points.write(out.points);
     impl_->writers->instances.write(out.instances);

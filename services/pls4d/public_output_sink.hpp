@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "pls4d/alignment/aligned_scan.hpp"
 #include "pls4d/core/label_config.hpp"
+#include "pls4d/interop/public_output.hpp"
 #include "pls4d/interop/public_output_options.hpp"
 
 namespace pls4d::cli {
@@ -26,7 +26,7 @@ class PublicOutputSink {
  public:
   PublicOutputSink(const PublicOutputArgs& args, const LabelConfig& labels, const interop::PublicOutputOptions& options);
   ~PublicOutputSink();
-  void add(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels);
+  void add(const interop::SensorFrameScan& scan, const std::vector<std::uint32_t>& labels, std::int64_t stamp_ns);
   // Finishes the recording (a file only appears, complete, on close).
   void close();
 

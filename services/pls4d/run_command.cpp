@@ -2,6 +2,7 @@
 // predictions as the official tools read them and the metrics at the end.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "public_output_sink.hpp"
 #include "sequence_list.hpp"
 #include "pls4d/alignment/pose_table.hpp"
+#include "pls4d/alignment/transform_scan.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/public_output_options.hpp"
@@ -70,7 +72,7 @@ int runPipeline(const RunArgs& args) {
   if (args.output.enabled())
     output = std::make_unique<PublicOutputSink>(args.output, chain.labels(),
                                                 interop::loadPublicOutputOptions(args.public_output_config));
-  alignment::AlignedScan aligned;
+  Pose pose_in_origin = Pose::Identity();
 
   metrics::Evaluator evaluator(chain.labels(), metrics::loadMetricsOptions(args.metrics_config));
   bool have_ground_truth = true;
@@ -85,9 +87,13 @@ int runPipeline(const RunArgs& args) {
     have_ground_truth = have_ground_truth && seq.hasLabels();
     for (std::size_t i = 0; i < n; ++i) {
       const kitti::Frame frame = seq.frame(i);
-      const pipeline::LabelledScan scan = chain.process(frame, output ? &aligned : nullptr);
+      const pipeline::LabelledScan scan = chain.process(frame, output ? &pose_in_origin : nullptr);
       kitti::writePrediction(args.out, id, frame.id.frame, scan.labels);
-      if (output) output->add(aligned, scan.labels);
+      if (output) {
+        interop::SensorFrameScan sensor{frame.id, {}, pose_in_origin, 0};
+        sensor.points = alignment::keepValidityRange(frame.cloud, options.alignment, sensor.invalid_points);
+        output->add(sensor, scan.labels, std::llround(frame.stamp * 1e9));
+      }
       if (seq.hasLabels()) evaluator.addFrame(id, frame.labels, scan.labels, seq.labelPath(i).string(), "prediction");
       invalid_points += scan.invalid_points;
       scans_with_invalid += scan.invalid_points > 0 ? 1 : 0;

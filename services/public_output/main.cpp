@@ -9,13 +9,14 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 
+#include "pls4d/alignment/transform_scan.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/labelled_points_recorder.hpp"
 #include "pls4d/interop/public_output.hpp"
 #include "pls4d/pipeline/pipeline_options.hpp"
-#include "pls4d/service/frame_join.hpp"
 #include "pls4d/service/cpu_meter.hpp"
+#include "pls4d/service/frame_join.hpp"
 #include "pls4d/service/frame_log.hpp"
 #include "pls4d/service/logging.hpp"
 #include "pls4d/service/main_loop.hpp"
@@ -26,6 +27,23 @@
 #include "pls4d/service/stage_messages.hpp"
 
 using namespace pls4d;
+
+namespace {
+
+// The raw points as they came, NaN outside the pose's validity range, with the pose in the
+// common frame: no round trip through world coordinates (the runner's --publish does the same).
+interop::SensorFrameScan sensorFrameScan(const transport::RawScan& scan,
+                                                const transport::ScanPose& pose) {
+  const alignment::AlignmentOptions range = service::checkScanPose(scan, pose);
+  interop::SensorFrameScan out;
+  out.id = {pose.header.sequence, pose.header.frame};
+  out.points = alignment::keepValidityRange(scan.cloud, range, out.invalid_points);
+  out.pose_in_origin = pose.pose;
+  out.pose_in_origin.translation() = pose.pose.translation() - pose.origin;
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
@@ -57,8 +75,8 @@ int main(int argc, char** argv) {
     auto& scans = node.reader<transport::LabelledScan>("labelled_scan");
     auto& points = node.writer<transport::PointCloud2>("labelled_points");
     auto& instances = node.writer<transport::InstanceArray>("instances");
-    // The scan keeps its exact stamp (ns) beside it: AlignedScan's is a double.
-    using Scan = std::pair<alignment::AlignedScan, std::int64_t>;
+    // The scan keeps its stamp (ns) beside it.
+    using Scan = std::pair<interop::SensorFrameScan, std::int64_t>;
     const auto buffer = static_cast<std::size_t>(options.join_buffer_frames);
     service::FrameJoin<transport::RawScan, transport::ScanPose> placing(buffer);  // points + pose
     service::FrameJoin<Scan, std::vector<std::uint32_t>> join(buffer);          // scan + labels
@@ -103,8 +121,7 @@ int main(int argc, char** argv) {
       const auto placed = [&](auto&& pair) {
         const auto& header = pair.second.header;
         guard.run(poses.topicName(), header.sequence, header.frame, [&] {
-          if (auto scan = join.addFirst(pair.key, Scan{service::toAlignedScan(pair.first, pair.second),
-                                                       header.sensor_stamp_ns}))
+          if (auto scan = join.addFirst(pair.key, Scan{sensorFrameScan(pair.first, pair.second), header.sensor_stamp_ns}))
             publish(*scan);
         });
       };

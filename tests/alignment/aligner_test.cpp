@@ -1,4 +1,5 @@
 #include "pls4d/alignment/aligner.hpp"
+#include "pls4d/alignment/transform_scan.hpp"
 
 #include <cmath>
 #include <random>
@@ -157,6 +158,22 @@ TEST(AlignerTest, PointsOutsideTheValidityRangeAreDroppedAndCounted) {
   }
   const Eigen::Vector3d w = pose * Eigen::Vector3d(10.0, 0.0, -1.0) - aligner.origin();
   EXPECT_NEAR((a.world_points.xyz(0).cast<double>() - w).norm(), 0.0, 1e-4);
+
+  // The same points left in the sensor frame (the public output): the same ones dropped, the
+  // others exactly as given, remission kept for all.
+  std::size_t invalid = 0;
+  const PointCloud kept = keepValidityRange(cloud, options, invalid);
+  ASSERT_EQ(kept.size(), 6u);
+  EXPECT_EQ(invalid, 4u);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_EQ(kept.remission(i), 0.3f) << "point " << i;
+    if (expected[i]) {
+      EXPECT_EQ(kept.xyz(i), cloud.xyz(i)) << "point " << i;
+    } else {
+      EXPECT_TRUE(std::isnan(kept.xyz(i).x()) && std::isnan(kept.xyz(i).y()) && std::isnan(kept.xyz(i).z()))
+          << "point " << i;
+    }
+  }
 }
 
 }  // namespace

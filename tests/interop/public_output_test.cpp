@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "pls4d/alignment/aligner.hpp"
+#include "pls4d/alignment/transform_scan.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
 #include "pls4d/interop/instance_summary.hpp"
@@ -175,27 +176,34 @@ TEST(PublicOutputOptionsTest, ShippedFileLoadsAndBadValuesNameTheirField) {
   EXPECT_THROW(loadPublicOutputOptions((dir.path() / "missing.yaml").string()), Error);
 }
 
-TEST(PublicOutputRealDataTest, SensorPointsFromTheAlignedScanStayWithinAFifthOfAMillimetreOfTheBin) {
+// The public output's points are the .bin's exactly (no round trip through float32 world
+// coordinates, which moved them up to 0.11 mm), with NaN where the aligner drops a point.
+TEST(PublicOutputRealDataTest, SensorPointsAreTheBinsWithTheAlignersDroppedPointsMarked) {
   PLS4D_REQUIRE_REAL_DATA(root);
   const kitti::Dataset dataset(root.string());
-  alignment::Aligner aligner;
-  double worst = 0.0;
+  alignment::AlignmentOptions options;
+  options.min_range = 3.0;  // the real scans' car-body returns lie within 3 m: some are dropped
+  alignment::Aligner aligner(options);
+  std::size_t dropped = 0;
   for (const auto& id : dataset.sequenceIds()) {
     const kitti::Sequence seq = dataset.sequence(id);
-    const std::size_t last = seq.size() - 1;  // the frame farthest from the sequence origin
-    const kitti::Frame frame = seq.frame(last);
+    const kitti::Frame frame = seq.frame(seq.size() - 1);  // the frame farthest from the sequence origin
     const alignment::AlignedScan aligned = aligner.align(frame.id, frame.cloud, frame.pose, frame.stamp);
-    const PointCloud back = sensorPoints(aligned);
-    ASSERT_EQ(back.size(), frame.cloud.size());
-    for (std::size_t i = 0; i < back.size(); ++i) {
-      worst = std::max(worst, static_cast<double>((back.xyz(i) - frame.cloud.xyz(i)).norm()));
-      ASSERT_EQ(back.remission(i), frame.cloud.remission(i));
+    std::size_t invalid = 0;
+    const PointCloud kept = alignment::keepValidityRange(frame.cloud, options, invalid);
+    ASSERT_EQ(kept.size(), frame.cloud.size());
+    EXPECT_EQ(invalid, aligned.invalid_points) << id;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      ASSERT_EQ(kept.remission(i), frame.cloud.remission(i));
+      if (!aligned.valid(i)) {
+        ASSERT_TRUE(std::isnan(kept.xyz(i).x())) << id << " point " << i;
+        continue;
+      }
+      ASSERT_EQ(kept.xyz(i), frame.cloud.xyz(i)) << id << " point " << i;
     }
+    dropped += invalid;
   }
-  // float32 world points (origin-relative) and back: 0.11 mm at worst on the real frames, far
-  // below the sensor's 2 cm accuracy; a wrong pose or axis would be metres off.
-  EXPECT_LT(worst, 2e-4) << "worst point moved by " << worst << " m";
-  RecordProperty("worst_sensor_point_error_m", std::to_string(worst));
+  EXPECT_GT(dropped, 0u);  // the comparison covers dropped points too
 }
 
 }  // namespace

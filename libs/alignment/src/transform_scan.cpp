@@ -3,6 +3,18 @@
 #include <limits>
 
 namespace pls4d::alignment {
+namespace {
+
+constexpr float kNoPosition = std::numeric_limits<float>::quiet_NaN();
+
+// The validity range (squared distances from the sensor): false for NaN too, so nothing outside
+// is ever used.
+bool inRange(const float* p, double min2, double max2) {
+  const double r2 = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
+  return r2 >= min2 && r2 <= max2;
+}
+
+}  // namespace
 
 AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, const Pose& sensor_to_world,
                           const Eigen::Vector3d& origin, double stamp, const AlignmentOptions& options) {
@@ -23,13 +35,11 @@ AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, co
   const float* in = sensor_points.data();
   float* dst = out.world_points.data();
   const double min2 = options.min_range * options.min_range, max2 = options.max_range * options.max_range;
-  constexpr float kNoPosition = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = in + i * PointCloud::kStride;
     float* q = dst + i * PointCloud::kStride;
     q[3] = p[3];
-    const double r2 = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
-    if (!(r2 >= min2 && r2 <= max2)) {  // also false for NaN: nothing outside is ever transformed
+    if (!inRange(p, min2, max2)) {
       q[0] = q[1] = q[2] = kNoPosition;
       ++out.invalid_points;
       continue;
@@ -40,6 +50,19 @@ AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, co
     q[2] = static_cast<float>(w.z());
   }
   if (sensor_points.hasTime()) out.world_points.time() = sensor_points.time();
+  return out;
+}
+
+PointCloud keepValidityRange(const PointCloud& sensor_points, const AlignmentOptions& options, std::size_t& invalid) {
+  PointCloud out = sensor_points;
+  const double min2 = options.min_range * options.min_range, max2 = options.max_range * options.max_range;
+  invalid = 0;
+  float* p = out.data();
+  for (std::size_t i = 0; i < out.size(); ++i, p += PointCloud::kStride) {
+    if (inRange(p, min2, max2)) continue;
+    p[0] = p[1] = p[2] = kNoPosition;
+    ++invalid;
+  }
   return out;
 }
 

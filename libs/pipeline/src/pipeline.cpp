@@ -19,14 +19,14 @@ Pipeline::Pipeline(const PipelineOptions& options, LabelConfig labels, std::uniq
       tracks_(options.clustering, options.tracking, labels_),
       needs_labels_(needsGroundTruth(options.backend)) {}
 
-LabelledScan Pipeline::process(const kitti::Frame& frame, alignment::AlignedScan* aligned_copy) {
+LabelledScan Pipeline::process(const kitti::Frame& frame, Pose* pose_in_origin) {
   StageTimings timings;
   timings.scan_points = frame.cloud.size();
 
   auto t0 = std::chrono::steady_clock::now();
   alignment::AlignedScan aligned = aligner_.align(frame.id, frame.cloud, frame.pose, frame.stamp);
   timings.align_ms = msSince(t0);
-  if (aligned_copy) *aligned_copy = aligned;
+  if (pose_in_origin) *pose_in_origin = aligned.pose_in_origin;
 
   t0 = std::chrono::steady_clock::now();
   std::optional<std::vector<std::uint32_t>> labels;

@@ -110,7 +110,7 @@ void rebuildSourceIndex(volume::Volume& v, const std::vector<std::uint32_t>& cur
 
 }  // namespace
 
-alignment::AlignedScan toAlignedScan(const transport::RawScan& scan, const transport::ScanPose& pose) {
+alignment::AlignmentOptions checkScanPose(const transport::RawScan& scan, const transport::ScanPose& pose) {
   const auto& a = scan.header;
   const auto& b = pose.header;
   if (a.sensor_id != b.sensor_id || a.sequence != b.sequence || a.frame != b.frame)
@@ -128,9 +128,16 @@ alignment::AlignedScan toAlignedScan(const transport::RawScan& scan, const trans
   alignment::AlignmentOptions range;
   range.min_range = pose.min_range;
   range.max_range = pose.max_range;
+  return range;
+}
+
+alignment::AlignedScan toAlignedScan(const transport::RawScan& scan, const transport::ScanPose& pose) {
+  const alignment::AlignmentOptions range = checkScanPose(scan, pose);
+  const auto& b = pose.header;
   return alignment::transformScan({b.sequence, b.frame}, scan.cloud, pose.pose, pose.origin,
                                   static_cast<double>(b.sensor_stamp_ns) * 1e-9, range);
 }
+
 
 namespace {
 

@@ -14,4 +14,9 @@ namespace pls4d::alignment {
 AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, const Pose& sensor_to_world,
                           const Eigen::Vector3d& origin, double stamp, const AlignmentOptions& options);
 
+// The scan's points left in the sensor frame, exactly as given, with NaN x, y, z where
+// transformScan would drop them (outside the validity range); `invalid` counts those. What the
+// public output sends: the .bin's values, not a round trip through float32 world coordinates.
+PointCloud keepValidityRange(const PointCloud& sensor_points, const AlignmentOptions& options, std::size_t& invalid);
+
 }  // namespace pls4d::alignment

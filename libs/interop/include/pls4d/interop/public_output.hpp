@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "pls4d/alignment/aligned_scan.hpp"
+#include "pls4d/core/ids.hpp"
 #include "pls4d/core/label_config.hpp"
+#include "pls4d/core/point_cloud.hpp"
+#include "pls4d/core/pose.hpp"
 #include "pls4d/interop/instance_summary.hpp"
 #include "pls4d/interop/point_cloud2.hpp"
 #include "pls4d/interop/public_output_options.hpp"
@@ -18,19 +20,25 @@ struct PublicScan {
   InstanceArray instances;
 };
 
-// Points back in the scan's sensor frame from an aligned scan (inverse of its origin-relative
-// pose, in double): within 0.2 mm of the .bin (float32 world coordinates; 0.11 mm at worst on
-// the real frames), and the same on every path.
-PointCloud sensorPoints(const alignment::AlignedScan& scan);
+// One scan as the public output sends it: its points in the sensor frame exactly as the sensor
+// gave them, NaN where the aligner's validity range drops them (alignment::keepValidityRange),
+// and its pose in the sequence's common frame (the instances' velocities are world motion).
+// Both paths (the runner and the public_output service) have the raw scan, so neither moves the
+// points to the world and back.
+struct SensorFrameScan {
+  FrameId id;
+  PointCloud points;
+  Pose pose_in_origin = Pose::Identity();  // sensor to origin-relative world
+  std::size_t invalid_points = 0;
+};
 
 class PublicOutputBuilder {
  public:
   PublicOutputBuilder(const LabelConfig& labels, const PublicOutputOptions& options);
   // labels: the scan's .label values (raw id | instance << 16), one per point of `scan`;
-  // stamp_ns: the scan's time as the pipeline carries it (exact, where scan.stamp is a double).
+  // stamp_ns: the scan's time as the pipeline carries it.
   // Scans of a sequence in frame order (velocities come from the previous scans).
-  PublicScan build(const alignment::AlignedScan& scan, const std::vector<std::uint32_t>& labels,
-                   std::int64_t stamp_ns);
+  PublicScan build(const SensorFrameScan& scan, const std::vector<std::uint32_t>& labels, std::int64_t stamp_ns);
 
  private:
   const LabelConfig& labels_;

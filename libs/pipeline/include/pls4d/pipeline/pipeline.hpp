@@ -22,9 +22,9 @@ class Pipeline {
   Pipeline(const PipelineOptions& options, LabelConfig labels, std::unique_ptr<InferenceBackend> backend);
 
   // Frames of a sequence in order; a new sequence resets the window and the tracks.
-  // Frame labels are only read by the oracle backend. With `aligned`, also gives a copy of the
-  // scan as aligned (for the public output, which needs its pose and world points).
-  LabelledScan process(const kitti::Frame& frame, alignment::AlignedScan* aligned = nullptr);
+  // Frame labels are only read by the oracle backend. With `pose_in_origin`, also gives the
+  // scan's sensor pose in the sequence's common frame (for the public output).
+  LabelledScan process(const kitti::Frame& frame, Pose* pose_in_origin = nullptr);
 
   const LabelConfig& labels() const { return labels_; }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pls4d/alignment/aligned_scan.hpp"
+#include "pls4d/alignment/alignment_options.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/metrics/evaluator.hpp"
 #include "pls4d/model/network_io.hpp"
@@ -17,11 +18,14 @@
 
 namespace pls4d::service {
 
+// A raw scan and its pose: returns the pose's validity range. Throws pls4d::Error naming the
+// message and field when the two are not of the same frame (kMismatch), or the pose is no rigid
+// motion, the origin not finite or the range not 0 <= min_range <= max_range (kFormat).
+alignment::AlignmentOptions checkScanPose(const transport::RawScan& scan, const transport::ScanPose& pose);
+
 // A raw scan and its pose -> the scan in the common frame, as Aligner::align moves it
 // (alignment::transformScan, with the message's validity range); the stamp is the header's.
-// Throws pls4d::Error naming the message and field when the two are not of the same frame
-// (kMismatch), or the pose is no rigid motion, the origin not finite or the range not
-// 0 <= min_range <= max_range (kFormat).
+// Throws as checkScanPose.
 alignment::AlignedScan toAlignedScan(const transport::RawScan& scan, const transport::ScanPose& pose);
 
 // Volume <-> Volume4D. The message carries xyz, the window's frames and point counts per scan,
