@@ -2,6 +2,7 @@
 // iterations): every held-out frame is scored once by a model that never trained on its
 // sequence, the trainings resume, and a bad fold list is refused by name.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -158,6 +159,68 @@ TEST_F(CrossvalScriptTest, ASettingThatIsMalformedOrNamesNoKeyIsRefused) {
   EXPECT_EQ(other.rc, 2) << other.out;
   EXPECT_NE(other.out.find("tracking.yaml: expected one 'gate_m:' line in association, found 0"), std::string::npos)
       << other.out;
+}
+
+// --seed: the folds fine-tune with a copy of the recipe that differs in train.seed alone; the
+// shared pre-training keeps the recipe as it is.
+TEST_F(CrossvalScriptTest, ASeedFineTunesTheFoldsWithTheRecipeDifferingInItsSeedAlone) {
+  const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n");
+  const auto r = crossval("--config " + cfg.string() + " --seed 43 --stage train", "seed.log");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto copy = out() / "train_seed43.yaml";
+  ASSERT_TRUE(fs::exists(copy));
+  std::ifstream a(std::string(PLS4D_SOURCE_DIR) + "/config/train.yaml"), b(copy);
+  std::string la, lb;
+  int differ = 0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    if (la == lb) continue;
+    ++differ;
+    EXPECT_EQ(lb, "  seed: 43") << la;
+  }
+  EXPECT_EQ(differ, 1);
+  const auto commands = testing::readFile(out() / "commands.txt");
+  EXPECT_NE(commands.find("--config " + copy.string() + " --model tiny_test --dataset " + data().string()),
+            std::string::npos)
+      << commands;  // the fold
+  EXPECT_NE(commands.find("/config/train.yaml --model tiny_test --dataset " + (out() / "synth").string()),
+            std::string::npos)
+      << commands;  // the pre-training
+}
+
+// scripts/crossval_seeds: the trainings of each architecture, their mean and spread, and the
+// difference of two architectures' means with its standard error; a folder without results is
+// refused by name.
+TEST_F(CrossvalScriptTest, SeedsArePooledPerArchitectureWithTheirSpread) {
+  const auto write = [&](const std::string& name, const std::string& model, int seed, double tau4, double single) {
+    fs::create_directories(tmp_.path() / name);
+    nlohmann::json j;
+    j["model"] = model;
+    j["seed"] = seed;
+    j["pooled"]["tau4"] = {{"lstq", tau4}, {"s_cls", 0.2}};
+    j["pooled"]["single"] = {{"lstq", single}, {"s_cls", 0.2}};
+    std::ofstream(tmp_.path() / name / "crossval.json") << j.dump();
+    return (tmp_.path() / name).string();
+  };
+  const std::string folders = write("a1", "big", 1, 0.30, 0.32) + " " + write("a2", "big", 2, 0.26, 0.30) + " " +
+                              write("b1", "small", 1, 0.25, 0.28) + " " + write("b2", "small", 2, 0.27, 0.30);
+  const auto json = tmp_.path() / "seeds.json";
+  const auto r = testing::runLogged(std::string(PLS4D_SOURCE_DIR) + "/scripts/crossval_seeds " + folders + " --json " +
+                                        json.string(),
+                                    tmp_.path() / "seeds.log");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(testing::readFile(json));
+  EXPECT_NEAR(j["models"]["big"]["tau4"]["mean"].get<double>(), 28.0, 1e-9);
+  EXPECT_NEAR(j["models"]["big"]["tau4"]["sd"].get<double>(), 2.0 * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(j["models"]["small"]["tau4"]["mean"].get<double>(), 26.0, 1e-9);
+  EXPECT_NEAR(j["difference"]["tau4"]["mean"].get<double>(), 2.0, 1e-9);
+  // sqrt(8 / 2 + 2 / 2)
+  EXPECT_NEAR(j["difference"]["tau4"]["se"].get<double>(), std::sqrt(5.0), 1e-9);
+  EXPECT_NE(r.out.find("`big` minus `small` +2.0 LSTQ points (standard error 2.2)"), std::string::npos) << r.out;
+  const auto missing = testing::runLogged(std::string(PLS4D_SOURCE_DIR) + "/scripts/crossval_seeds " +
+                                              (tmp_.path() / "nothing").string(),
+                                          tmp_.path() / "missing.log");
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.out.find((tmp_.path() / "nothing" / "crossval.json").string()), std::string::npos) << missing.out;
 }
 
 TEST_F(CrossvalScriptTest, AFoldHoldingOutAMissingSequenceIsRefusedByName) {
