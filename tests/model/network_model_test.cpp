@@ -84,6 +84,47 @@ TEST(NetworkTest, HeadsGiveOneRowPerPointWithTheirRanges) {
   }
 }
 
+// Inference folds every BatchNorm into the weights before it: the outputs stay those of the
+// eval network (up to float rounding), for trained-like statistics far from the identity.
+TEST(NetworkTest, FoldedBatchNormGivesTheEvalNetworksOutputs) {
+  const auto s = makeSyntheticScene(6);
+  for (const auto& name : {"tiny_test", "cpu_small"}) {
+    const auto a = loadShippedArchitecture(name);
+    const auto st = sceneTensors(s, a);
+    torch::manual_seed(21);
+    PanopticNet plain(a), folded(a);
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& b : plain->named_buffers()) {
+        if (b.key().find("running_mean") != std::string::npos) b.value().normal_(0.0, 0.5);
+        if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.3, 3.0);
+      }
+      for (auto& p : plain->named_parameters()) {
+        if (p.key().find(".bn.") != std::string::npos) p.value().uniform_(-1.5, 1.5);
+      }
+      const auto from = plain->named_parameters();
+      for (auto& p : folded->named_parameters()) p.value().copy_(from[p.key()]);
+      const auto buffers = plain->named_buffers();
+      for (auto& b : folded->named_buffers()) b.value().copy_(buffers[b.key()]);
+    }
+    plain->eval();
+    folded->eval();
+    folded->foldBatchNorm();
+    EXPECT_TRUE(folded->folded());
+    torch::InferenceMode guard;
+    const auto x = plain->forward(st.pyramid, st.features);
+    const auto y = folded->forward(st.pyramid, st.features);
+    const auto close = [](const torch::Tensor& u, const torch::Tensor& v) {
+      return (u - v).abs().max().item<float>() <= 1e-4f * std::max(1.0f, u.abs().max().item<float>());
+    };
+    EXPECT_TRUE(close(x.semantic_logits, y.semantic_logits)) << name;
+    EXPECT_TRUE(close(x.objectness, y.objectness)) << name;
+    EXPECT_TRUE(close(x.embedding, y.embedding)) << name;
+    EXPECT_TRUE(close(x.variance, y.variance)) << name;
+    EXPECT_GT(x.semantic_logits.abs().max().item<float>(), 0.1f);  // not a trivially zero output
+  }
+}
+
 TEST(NetworkTest, ForwardRejectsFeaturesOfTheWrongShape) {
   const auto s = makeSyntheticScene(5);
   const auto a = tinyArchitecture();
@@ -185,6 +226,17 @@ class CheckpointTest : public ::testing::Test {
   pls4d::testing::TempDir dir_{"pls4d-network"};
   std::string path(const std::string& name) const { return (dir_.path() / name).string(); }
 };
+
+// A folded network's weights are not the trained ones: it is not saved, and only an eval
+// network folds.
+TEST_F(CheckpointTest, AFoldedNetworkIsNotSavedAndATrainingOneDoesNotFold) {
+  PanopticNet net(tinyArchitecture());
+  EXPECT_THROW(net->foldBatchNorm(), Error);  // training mode
+  net->eval();
+  net->foldBatchNorm();
+  EXPECT_THROW(saveCheckpoint(path("folded.pt"), net), Error);
+  EXPECT_FALSE(std::filesystem::exists(path("folded.pt")));
+}
 
 TEST_F(CheckpointTest, RoundTripIsExact) {
   const auto a = tinyArchitecture();

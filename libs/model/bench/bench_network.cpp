@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
     std::vector<double> tp, tf, ti;
     std::size_t level0 = 0;
     net->eval();
+    net->foldBatchNorm();  // as PanopticNetwork::load does
     for (int r = 0; r <= args.repeats; ++r) {
       const auto t0 = Clock::now();
       const auto pyr = model::buildPointPyramid(pts, popt);

@@ -19,6 +19,15 @@ torch::Tensor withShadowRow(const torch::Tensor& x) { return torch::cat({x, torc
 
 }  // namespace
 
+ChannelAffine batchNormAffine(const torch::nn::BatchNorm1d& bn) {
+  torch::NoGradGuard no_grad;
+  const auto& o = bn->options;
+  const auto scale = o.affine() ? bn->weight / torch::sqrt(bn->running_var + o.eps())
+                                : 1.0 / torch::sqrt(bn->running_var + o.eps());
+  const auto shift = (o.affine() ? bn->bias : torch::zeros_like(scale)) - bn->running_mean * scale;
+  return {scale.clone(), shift.clone()};
+}
+
 UnaryBlockImpl::UnaryBlockImpl(int in, int out, const BlockOptions& options, bool activation)
     : slope_(options.leaky_slope), activation_(activation) {
   linear_ = register_module("linear", torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(false)));
@@ -26,8 +35,20 @@ UnaryBlockImpl::UnaryBlockImpl(int in, int out, const BlockOptions& options, boo
 }
 
 torch::Tensor UnaryBlockImpl::forward(const torch::Tensor& x) {
+  if (shift_.defined()) {  // folded: one GEMM with the shift as its bias, the activation in place
+    auto y = torch::addmm(shift_, x, linear_->weight.t());
+    return activation_ ? torch::leaky_relu_(y, slope_) : y;
+  }
   auto y = bn_(linear_(x));
   return activation_ ? torch::leaky_relu(y, slope_) : y;
+}
+
+void UnaryBlockImpl::foldBatchNorm() {
+  if (shift_.defined()) return;
+  const ChannelAffine a = batchNormAffine(bn_);
+  torch::NoGradGuard no_grad;
+  linear_->weight.mul_(a.scale.unsqueeze(1));  // [out, in]: row c scaled
+  shift_ = a.shift;
 }
 
 KPConvLayerImpl::KPConvLayerImpl(int in, int out, int kernel_points, double radius, double extent)
@@ -49,6 +70,11 @@ torch::Tensor KPConvLayerImpl::forward(const torch::Tensor& query, const torch::
   return kpconv(query, support, neighbors, features, kernel_points_, weights_, extent_);
 }
 
+void KPConvLayerImpl::scaleOutputs(const torch::Tensor& scale) {
+  torch::NoGradGuard no_grad;
+  weights_.mul_(scale.view({1, 1, -1}));  // [K, in, out]
+}
+
 SimpleBlockImpl::SimpleBlockImpl(int in, int out, int kernel_points, double radius, double extent,
                                  const BlockOptions& options)
     : slope_(options.leaky_slope) {
@@ -57,7 +83,15 @@ SimpleBlockImpl::SimpleBlockImpl(int in, int out, int kernel_points, double radi
 }
 
 torch::Tensor SimpleBlockImpl::forward(const BlockGeometry& g, const torch::Tensor& x) {
+  if (shift_.defined()) return torch::leaky_relu_(conv_(g.query, g.support, g.neighbors, x).add_(shift_), slope_);
   return torch::leaky_relu(bn_(conv_(g.query, g.support, g.neighbors, x)), slope_);
+}
+
+void SimpleBlockImpl::foldBatchNorm() {
+  if (shift_.defined()) return;
+  const ChannelAffine a = batchNormAffine(bn_);
+  conv_->scaleOutputs(a.scale);
+  shift_ = a.shift;
 }
 
 ResnetBottleneckImpl::ResnetBottleneckImpl(int in, int out, bool strided, int kernel_points, double radius,
@@ -73,11 +107,26 @@ ResnetBottleneckImpl::ResnetBottleneckImpl(int in, int out, bool strided, int ke
 
 torch::Tensor ResnetBottleneckImpl::forward(const BlockGeometry& g, const torch::Tensor& x) {
   auto y = reduce_(x);
-  y = torch::leaky_relu(bn_(conv_(g.query, g.support, g.neighbors, y)), slope_);
+  if (shift_.defined()) {
+    y = torch::leaky_relu_(conv_(g.query, g.support, g.neighbors, y).add_(shift_), slope_);
+  } else {
+    y = torch::leaky_relu(bn_(conv_(g.query, g.support, g.neighbors, y)), slope_);
+  }
   y = expand_(y);
   auto s = strided_ ? maxPool(x, g.neighbors) : x;
   if (shortcut_) s = shortcut_(s);
-  return torch::leaky_relu(y + s, slope_);
+  // y is this block's own tensor: the sum and the activation may overwrite it.
+  return shift_.defined() ? torch::leaky_relu_(y.add_(s), slope_) : torch::leaky_relu(y + s, slope_);
+}
+
+void ResnetBottleneckImpl::foldBatchNorm() {
+  if (shift_.defined()) return;
+  reduce_->foldBatchNorm();
+  const ChannelAffine a = batchNormAffine(bn_);
+  conv_->scaleOutputs(a.scale);
+  shift_ = a.shift;
+  expand_->foldBatchNorm();
+  if (shortcut_) shortcut_->foldBatchNorm();
 }
 
 torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors) {

@@ -315,6 +315,8 @@ void loadState(const std::string& path, const Stored& s, PanopticNet& net) {
 }  // namespace
 
 void saveCheckpoint(const std::string& path, PanopticNet& net, const std::string& metadata) {
+  if (net->folded())
+    throw Error(ErrorCode::kInvalidArgument, path, "the network's BatchNorm is folded into its weights (inference only): not saved");
   c10::Dict<std::string, at::Tensor> tensors;
   for (const auto& [name, tensor] : stateOf(*net)) tensors.insert(name, tensor.detach().cpu().clone());
   c10::impl::GenericDict records(c10::StringType::get(), c10::AnyType::get());

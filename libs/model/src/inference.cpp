@@ -48,6 +48,7 @@ PanopticNetwork PanopticNetwork::load(const std::string& checkpoint, const Infer
   configureRuntime(options.threads);
   impl->net = loadCheckpoint(checkpoint);
   impl->net->eval();
+  impl->net->foldBatchNorm();  // inference only: two memory passes fewer per block
   impl->net->to(impl->device);
   return PanopticNetwork(std::move(impl));
 }

@@ -94,6 +94,17 @@ PanopticNetImpl::Head PanopticNetImpl::makeHead(const std::string& name, int out
   return h;
 }
 
+void PanopticNetImpl::foldBatchNorm() {
+  if (is_training())
+    throw Error(ErrorCode::kInvalidArgument, "PanopticNet::foldBatchNorm", "only an eval() network folds its BatchNorm");
+  for (auto& b : simple_) b->foldBatchNorm();
+  for (auto& b : resnet_) b->foldBatchNorm();
+  for (auto& b : decoder_) b->foldBatchNorm();
+  if (project_) project_->foldBatchNorm();
+  for (Head* h : {&semantic_, &objectness_, &embedding_, &variance_}) h->hidden->foldBatchNorm();
+  folded_ = true;
+}
+
 NetworkTensors PanopticNetImpl::forward(const PyramidTensors& p, const torch::Tensor& features) {
   const auto& a = architecture_;
   if (p.numLevels() != a.numLevels()) {

@@ -11,15 +11,27 @@ struct BlockOptions {
   double leaky_slope = 0.1;
 };
 
+// Inference only: a block's BatchNorm, in eval mode the per-channel affine map x * scale + shift
+// of its running statistics, folded into the weights before it (scale) and one in-place add
+// (shift). The block then skips the BatchNorm and its activation runs in place: two memory
+// passes and two allocations fewer per block. A folded block must not be trained or saved
+// (PanopticNetImpl::foldBatchNorm, saveCheckpoint refuses it).
+struct ChannelAffine {
+  torch::Tensor scale, shift;  // [channels]
+};
+ChannelAffine batchNormAffine(const torch::nn::BatchNorm1d& bn);
+
 // Linear (no bias) + BatchNorm + LeakyReLU (the activation optional).
 class UnaryBlockImpl : public torch::nn::Module {
  public:
   UnaryBlockImpl(int in, int out, const BlockOptions& options, bool activation = true);
   torch::Tensor forward(const torch::Tensor& x);
+  void foldBatchNorm();
 
  private:
   torch::nn::Linear linear_{nullptr};
   torch::nn::BatchNorm1d bn_{nullptr};
+  torch::Tensor shift_;  // defined once folded
   double slope_;
   bool activation_;
 };
@@ -31,6 +43,8 @@ class KPConvLayerImpl : public torch::nn::Module {
   KPConvLayerImpl(int in, int out, int kernel_points, double radius, double extent);
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& support, const torch::Tensor& neighbors,
                         const torch::Tensor& features);
+  // Multiplies output channel c of the weights by scale[c] (folding a BatchNorm).
+  void scaleOutputs(const torch::Tensor& scale);
 
  private:
   torch::Tensor weights_;
@@ -52,10 +66,12 @@ class SimpleBlockImpl : public torch::nn::Module {
  public:
   SimpleBlockImpl(int in, int out, int kernel_points, double radius, double extent, const BlockOptions& options);
   torch::Tensor forward(const BlockGeometry& g, const torch::Tensor& x);
+  void foldBatchNorm();
 
  private:
   KPConvLayer conv_{nullptr};
   torch::nn::BatchNorm1d bn_{nullptr};
+  torch::Tensor shift_;  // defined once folded
   double slope_;
 };
 TORCH_MODULE(SimpleBlock);
@@ -67,11 +83,13 @@ class ResnetBottleneckImpl : public torch::nn::Module {
   ResnetBottleneckImpl(int in, int out, bool strided, int kernel_points, double radius, double extent,
                        const BlockOptions& options);
   torch::Tensor forward(const BlockGeometry& g, const torch::Tensor& x);
+  void foldBatchNorm();
 
  private:
   UnaryBlock reduce_{nullptr};
   KPConvLayer conv_{nullptr};
   torch::nn::BatchNorm1d bn_{nullptr};
+  torch::Tensor shift_;  // of bn_, defined once folded
   UnaryBlock expand_{nullptr};
   UnaryBlock shortcut_{nullptr};  // null when in == out
   bool strided_;

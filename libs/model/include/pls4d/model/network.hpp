@@ -35,6 +35,11 @@ class PanopticNetImpl : public torch::nn::Module {
   const Architecture& architecture() const { return architecture_; }
   // Width of the encoder at a level.
   int width(int level) const;
+  // Inference only (after eval()): every BatchNorm folded into the weights before it (blocks.hpp,
+  // ChannelAffine). The outputs stay those of the eval network up to float rounding; the
+  // weights are no longer the trained ones, so a folded network cannot be trained or saved.
+  void foldBatchNorm();
+  bool folded() const { return folded_; }
 
  private:
   struct Head {
@@ -53,6 +58,7 @@ class PanopticNetImpl : public torch::nn::Module {
   std::vector<UnaryBlock> decoder_;            // decoder_[l]: into level l
   UnaryBlock project_{nullptr};                // only without strided blocks
   Head semantic_, objectness_, embedding_, variance_;
+  bool folded_ = false;
 };
 TORCH_MODULE(PanopticNet);
 
