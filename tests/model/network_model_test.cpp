@@ -37,6 +37,9 @@ TEST(BlocksTest, MaxPoolTakesTheMaximumOverNeighboursAndIgnoresShadows) {
   const auto y = maxPool(x, nb);
   EXPECT_TRUE(torch::allclose(y[0], torch::max(x[0], x[2]).clamp_min(0)));  // the shadow row is zero
   EXPECT_TRUE(torch::allclose(y[1], x[1].clamp_min(0)));
+  // Inference takes the values alone (amax): the same values as with gradients.
+  torch::InferenceMode guard;
+  EXPECT_TRUE(torch::equal(maxPool(x, nb), y.detach()));
 }
 
 TEST(BlocksTest, NearestUpsampleCopiesTheCoarseRow) {

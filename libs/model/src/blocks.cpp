@@ -130,8 +130,12 @@ void ResnetBottleneckImpl::foldBatchNorm() {
 }
 
 torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors) {
-  const auto gathered = withShadowRow(x).index_select(0, neighbors.reshape({-1}));
-  return std::get<0>(gathered.reshape({neighbors.size(0), neighbors.size(1), x.size(1)}).max(1));
+  const auto gathered =
+      withShadowRow(x).index_select(0, neighbors.reshape({-1})).reshape({neighbors.size(0), neighbors.size(1), x.size(1)});
+  // Without gradients the values alone: max(dim) also finds every argmax, which only its
+  // backward reads (3x the time of amax on the pools of a real volume).
+  if (!torch::GradMode::is_enabled()) return gathered.amax(1);
+  return std::get<0>(gathered.max(1));
 }
 
 torch::Tensor nearestUpsample(const torch::Tensor& x, const torch::Tensor& upsample) {
