@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -54,6 +55,13 @@ int main(int argc, char** argv) {
     if (stage_options.inference_threads > 0) options.threads = stage_options.inference_threads;
     const LabelConfig labels = LabelConfig::load(options.label_config);
     const auto model = pipeline::CreateInferenceBackend(options, labels);
+    {
+      // Before the readers exist (and before "ready"): the first scan must not pay for it.
+      const auto t0 = std::chrono::steady_clock::now();
+      model->warmUp();
+      spdlog::info("backend warmed up in {:.0f} ms",
+                   std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
     const bool oracle = pipeline::needsGroundTruth(options.backend);  // reads pls4d/ground_truth
 
     if (!stage_options.inference_release_heap) {  // the model runtime's policy (stage_services.yaml)

@@ -362,6 +362,19 @@ TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
   }
 }
 
+// The warm-up pass before the first volume leaves nothing behind that the outputs depend on.
+TEST_F(InferenceTest, AWarmUpPassChangesNoOutput) {
+  const auto cold = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  const auto warm = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  warm.warmUp(20000);
+  const auto a = cold.infer(input_);
+  const auto b = warm.infer(input_);
+  EXPECT_EQ(a.semantic, b.semantic);
+  EXPECT_EQ(a.objectness, b.objectness);
+  EXPECT_EQ(a.embedding, b.embedding);
+  EXPECT_EQ(a.row, b.row);
+}
+
 TEST_F(InferenceTest, IsDeterministic) {
   const auto net = PanopticNetwork::load(path("net.pt"));
   const auto a = net.infer(input_);

@@ -56,6 +56,24 @@ PanopticNetwork PanopticNetwork::load(const std::string& checkpoint, const Infer
 const Architecture& PanopticNetwork::architecture() const { return impl_->net->architecture(); }
 const InferenceOptions& PanopticNetwork::options() const { return impl_->options; }
 
+void PanopticNetwork::warmUp(std::size_t points) const {
+  NetworkInput in;
+  in.xyzt.reserve(4 * points);
+  in.sensor_z.reserve(points);
+  // Rings of ground out to 50 m and, every eighth point, a wall 30 m away: a real scan's mix of
+  // dense and sparse voxels, so that every level of the pyramid is populated.
+  for (std::size_t i = 0; i < points; ++i) {
+    const double a = 2.399963 * static_cast<double>(i);  // golden angle
+    const bool wall = i % 8 == 0;
+    const double r = wall ? 30.0 : 3.0 + 47.0 * std::sqrt(static_cast<double>(i) / static_cast<double>(points));
+    const double z = wall ? -1.7 + 4.0 * static_cast<double>(i % 64) / 64.0 : -1.7;
+    in.xyzt.insert(in.xyzt.end(), {static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
+                                   static_cast<float>(z), static_cast<float>(i % 4)});
+    in.sensor_z.push_back(static_cast<float>(z));
+  }
+  infer(in);
+}
+
 NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const std::size_t n = input.size();
   if (n == 0) throw Error(ErrorCode::kInvalidArgument, "NetworkInput", "empty volume");

@@ -12,6 +12,7 @@ class NetworkBackend : public InferenceBackend {
       : network_(model::PanopticNetwork::load(options.checkpoint, inferenceOptions(options))) {}
 
   model::NetworkOutput infer(const volume::Volume& volume) override { return network_.infer(networkInput(volume)); }
+  void warmUp() override { network_.warmUp(); }
 
  private:
   static model::InferenceOptions inferenceOptions(const PipelineOptions& options) {
@@ -29,6 +30,7 @@ class OracleHeadBackend : public InferenceBackend {
  public:
   OracleHeadBackend(const PipelineOptions& options, const LabelConfig& labels)
       : head_(options.backend), network_(options), oracle_(CreateOracleBackend(labels)) {}
+  void warmUp() override { network_.warmUp(); }
 
   model::NetworkOutput infer(const volume::Volume& volume) override {
     model::NetworkOutput out = network_.infer(volume);

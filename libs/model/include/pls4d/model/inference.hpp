@@ -33,6 +33,11 @@ class PanopticNetwork {
   // Deterministic for a given thread count. Throws pls4d::Error (kInvalidArgument) for
   // mismatched sizes, an empty volume or non-finite values.
   NetworkOutput infer(const NetworkInput& input) const;
+  // One pass over a stand-in volume of `points` points (a sensor's ground and walls), so that the
+  // first real volume does not pay for what LibTorch, OpenMP and the allocator set up on first
+  // use (about 100 ms on these machines: in the six services that first volume's lag stayed
+  // with the next ones). Changes nothing the outputs depend on.
+  void warmUp(std::size_t points = 150000) const;
 
   const Architecture& architecture() const;
   const InferenceOptions& options() const;

@@ -12,6 +12,9 @@ class InferenceBackend {
   virtual ~InferenceBackend() = default;
   // Throws pls4d::Error on bad input (empty volume; the oracle needs Volume::labels).
   virtual model::NetworkOutput infer(const volume::Volume& volume) = 0;
+  // Before the first volume: a pass that sets up what the backend sets up on first use, so that
+  // the first real volume is not the slow one (the network; the oracle has nothing to warm).
+  virtual void warmUp() {}
 };
 
 // The network's input for a volume: x, y, z, t and the current-sensor z of each point.
