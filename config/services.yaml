@@ -8,7 +8,7 @@ common:
   state_dir: ""          # progress kept here lets a restarted service resume ("" = none; launch: OUT/state)
   status_period_ms: 1000 # each worker's status on pls4d/status (pls4d status), besides on changes (0 = changes only)
   # Memory a service frees goes back to the system, so its RSS stays flat (service::HeapRelease):
-  heap_release_period_ms: 10000  # free heap pages returned this often (0 = never)
+  heap_release_period_ms: 1000  # free heap pages returned this often (0 = never)
   # Free heap kept between those releases instead of returned at each free (0 = glibc's 128 kB):
   # a scan's buffers, freed and allocated again each frame, otherwise page-fault in again every
   # frame, which was 60% of ego_align's CPU on these machines (README, Figures).

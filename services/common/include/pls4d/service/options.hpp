@@ -22,7 +22,7 @@ struct CommonOptions {
   // service::HeapRelease: blocks this large or larger are mapped on their own (0: glibc's
   // dynamic threshold), and every heap_release_period_ms freed memory goes back (0: never).
   std::uint32_t mmap_threshold_kb = 0;
-  std::uint32_t heap_release_period_ms = 10000;
+  std::uint32_t heap_release_period_ms = 1000;
   // Free heap glibc keeps between the releases instead of returning it at each free (0: its own
   // 128 kB), so that a scan's buffers do not page-fault in again every frame.
   std::uint32_t heap_keep_mb = 64;
