@@ -32,14 +32,12 @@ namespace {
 
 // The raw points as they came, NaN outside the pose's validity range, with the pose in the
 // common frame: no round trip through world coordinates (the runner's --publish does the same).
-interop::SensorFrameScan sensorFrameScan(const transport::RawScan& scan,
-                                                const transport::ScanPose& pose) {
+interop::SensorFrameScan sensorFrameScan(const transport::RawScan& scan, const transport::ScanPose& pose) {
   const alignment::AlignmentOptions range = service::checkScanPose(scan, pose);
   interop::SensorFrameScan out;
   out.id = {pose.header.sequence, pose.header.frame};
   out.points = alignment::keepValidityRange(scan.cloud, range, out.invalid_points);
-  out.pose_in_origin = pose.pose;
-  out.pose_in_origin.translation() = pose.pose.translation() - pose.origin;
+  out.pose_in_origin = alignment::poseInOrigin(pose.pose, pose.origin);
   return out;
 }
 

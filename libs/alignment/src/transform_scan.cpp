@@ -16,6 +16,12 @@ bool inRange(const float* p, double min2, double max2) {
 
 }  // namespace
 
+Pose poseInOrigin(const Pose& sensor_to_world, const Eigen::Vector3d& origin) {
+  Pose p = sensor_to_world;
+  p.translation() = sensor_to_world.translation() - origin;
+  return p;
+}
+
 AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, const Pose& sensor_to_world,
                           const Eigen::Vector3d& origin, double stamp, const AlignmentOptions& options) {
   AlignedScan out;
@@ -23,10 +29,8 @@ AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, co
   out.pose = sensor_to_world;
   out.origin = origin;
   out.stamp = stamp;
-  out.pose_in_origin = sensor_to_world;
-  // Subtracting the origin from the translation in double first is what keeps float32 exact:
-  // the rounded coordinates are then at most a window's extent from zero.
-  out.pose_in_origin.translation() = sensor_to_world.translation() - origin;
+  // The rounded coordinates are then at most a window's extent from zero.
+  out.pose_in_origin = poseInOrigin(sensor_to_world, origin);
 
   const Eigen::Matrix3d r = out.pose_in_origin.linear();
   const Eigen::Vector3d t = out.pose_in_origin.translation();

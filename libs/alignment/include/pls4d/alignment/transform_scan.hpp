@@ -14,6 +14,10 @@ namespace pls4d::alignment {
 AlignedScan transformScan(const FrameId& id, const PointCloud& sensor_points, const Pose& sensor_to_world,
                           const Eigen::Vector3d& origin, double stamp, const AlignmentOptions& options);
 
+// The sensor pose relative to the common frame's origin (AlignedScan::pose_in_origin): the origin
+// subtracted from the translation in double, which is what keeps the float32 points exact.
+Pose poseInOrigin(const Pose& sensor_to_world, const Eigen::Vector3d& origin);
+
 // The scan's points left in the sensor frame, exactly as given, with NaN x, y, z where
 // transformScan would drop them (outside the validity range); `invalid` counts those. What the
 // public output sends: the .bin's values, not a round trip through float32 world coordinates.
