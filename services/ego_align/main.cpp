@@ -1,4 +1,4 @@
-// ego_align: RawScan -> ScanPose. Poses come from the replayed sequence's poses.txt (the pose
+// ego_align: RawScan -> ScanPose. Poses come from each replayed sequence's poses.txt (the pose
 // source of a SemanticKITTI replay); pls4d::alignment checks each and fixes the sequence's origin.
 // The points are not sent again: the sampler and public_output move the raw scan by its pose.
 #include <spdlog/spdlog.h>
@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstring>
+#include <map>
 #include <utility>
 
 #include "pls4d/alignment/aligner.hpp"
@@ -47,9 +48,11 @@ int main(int argc, char** argv) {
   CLI::App app{"ego_align: the pose of each pls4d/raw_scan in its sequence's common frame, on pls4d/scan_pose"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
-  std::string sequence_dir, alignment_file = configPath("volume.yaml");
+  std::vector<std::string> sequence_dirs;
+  std::string alignment_file = configPath("volume.yaml");
   bool identity_poses = false;
-  app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder with poses.txt and calib.txt")->required();
+  app.add_option("sequences", sequence_dirs, "ROOT/sequences/NN folders with poses.txt and calib.txt (those replayed)")
+      ->required();
   app.add_option("--alignment-config", alignment_file, "YAML with section `alignment`");
   app.add_flag("--identity-poses", identity_poses,
                "align a sequence without poses.txt with identity poses (a static sensor); otherwise an error");
@@ -68,9 +71,22 @@ int main(int argc, char** argv) {
     const auto common = service::resolveCommonOptions(cli);
     service::setupLogging("ego_align", common.log_level);
     const auto options = alignment::loadAlignmentOptions(alignment_file);
-    const auto sequence = kitti::Sequence::open(sequence_dir);
-    const alignment::PoseTable poses(sequence.posesForAlignment(identity_poses), (sequence.dir() / "poses.txt").string(),
-                                     options.rotation_tolerance);
+    // The poses of each sequence replayed, by its id: a scan is moved by its own sequence's poses.
+    std::map<SequenceId, alignment::PoseTable> poses;
+    std::string names;
+    for (const auto& dir : sequence_dirs) {
+      const auto sequence = kitti::Sequence::open(dir);
+      poses.emplace(sequence.id(), alignment::PoseTable(sequence.posesForAlignment(identity_poses),
+                                                        (sequence.dir() / "poses.txt").string(), options.rotation_tolerance));
+      names += (names.empty() ? "" : ", ") + sequence.dir().string();
+    }
+    const auto posesOf = [&](const SequenceId& id) -> const alignment::PoseTable& {
+      const auto it = poses.find(id);
+      if (it == poses.end())
+        throw Error(ErrorCode::kMismatch, "pls4d/raw_scan: header.sequence",
+                    "sequence '" + id + "' is not one ego_align has poses for (" + names + ")");
+      return it->second;
+    };
     alignment::Aligner aligner(options);
 
     service::ServiceNode node(common);
@@ -93,7 +109,7 @@ int main(int argc, char** argv) {
       aligner.restoreOrigin(seq, origin);
       spdlog::info("resumed from {}: sequence {} keeps its origin", state_file, seq);
     }
-    spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, sequence.dir().string());
+    spdlog::info("aligning sensor {} with the poses of {}", common.sensor_id, names);
     status.ready();
     const int rc = service::runMainLoop(shutdown, node.waitset(), [&] {
       for (auto& scan : scans.take(4)) {
@@ -102,7 +118,7 @@ int main(int argc, char** argv) {
           timer.received();
           const FrameId id{scan.header.sequence, scan.header.frame};
           transport::ScanPose out;
-          out.pose = poses.at(id.frame);
+          out.pose = posesOf(id.sequence).at(id.frame);
           out.origin = aligner.locate(id, out.pose);
           out.min_range = aligner.options().min_range;
           out.max_range = aligner.options().max_range;

@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
             if (!scored) ledger.unscored(g.header.sequence, g.header.frame);
           }
           for (auto& t : stage_timings.take(64))
-            if (t.stage == "volume_sampler.feedback_late") sequences.latency(t.header.sequence).countLate();
+            if (t.stage == "volume_sampler.feedback_late") sequences.countLate(t.header.sequence);
           for (auto& msg : scans.take(8)) {
             const SequenceId sequence = msg.header.sequence;
             const FrameIndex frame = msg.header.frame;
@@ -126,11 +126,12 @@ int main(int argc, char** argv) {
               if (!current.empty() && msg.header.sequence != current) writeReport(current, 0);  // sequence ended
               current = msg.header.sequence;
               if (msg.skipped) {
-                sequences.latency(current).countSkipped(frame);
+                sequences.countSkipped(current, frame);
                 spdlog::warn("sequence {} frame {}: skipped by the sampler (chain behind the sensor), scored as label 0",
                              current, frame);
               } else {
-                sequences.latency(current).add(msg.header, now);
+                sequences.addTrace(current, msg.header, now);
+                spdlog::debug("sequence {} frame {}: {}", current, frame, metrics_sink::StageLatency::formatTrace(msg.header, now));
               }
               sequences.countInvalid(current, msg.invalid_points);
               auto raw = service::toRawLabels(msg, labels);

@@ -17,8 +17,26 @@ SequenceReports::SequenceReports(LabelConfig labels, metrics::MetricsOptions opt
 
 SequenceReports::State& SequenceReports::state(const SequenceId& id) {
   auto& s = sequences_[id];
-  if (!s) s = std::make_unique<State>(State{metrics::SequenceScorer(labels_, options_, id), StageLatency{}});
+  if (!s) {
+    s = std::make_unique<State>(State{metrics::SequenceScorer(labels_, options_, id), StageLatency{}});
+    order_.push_back(id);
+  }
   return *s;
+}
+
+void SequenceReports::addTrace(const SequenceId& id, const transport::Header& header, std::int64_t received_ns) {
+  state(id).latency.add(header, received_ns);
+  stream_.add(header, received_ns);
+}
+
+void SequenceReports::countLate(const SequenceId& id) {
+  state(id).latency.countLate();
+  stream_.countLate();
+}
+
+void SequenceReports::countSkipped(const SequenceId& id, FrameIndex frame) {
+  state(id).latency.countSkipped(frame);
+  stream_.countSkipped(frame);
 }
 
 void SequenceReports::countInvalid(const SequenceId& id, std::size_t points) {
@@ -51,6 +69,11 @@ std::string SequenceReports::write(const SequenceId& id, const std::vector<Frame
   }
   if (tail_lost > 0) text += "INCOMPLETE: " + std::to_string(tail_lost) + " frame(s) after the last one never came\n";
   metrics::writeReportFiles(std::filesystem::path(report_dir_) / ("sequence_" + id), j, text);
+  std::string names;
+  for (const auto& q : order_) names += (names.empty() ? "" : ", ") + q;
+  metrics::writeReportFiles(std::filesystem::path(report_dir_) / "stream",
+                            {{"sensor", sensor_}, {"sequences", order_}, {"timing", stream_.toJson()}},
+                            "stream of sequence(s) " + names + "\n" + stream_.formatTable());
   return text;
 }
 

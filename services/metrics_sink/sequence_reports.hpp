@@ -12,13 +12,21 @@ namespace pls4d::metrics_sink {
 
 // What the sink keeps per sequence (the scoring of its frames and its stage latency) and the
 // report it writes when the sequence ends: REPORT_DIR/sequence_<id>.json (sensor, sequence,
-// timing, metrics) and .txt (the metric tables and the latency table).
+// timing, metrics) and .txt (the metric tables and the latency table). The stage latency of the
+// whole stream (every sequence so far, in the order they came) goes with each report into
+// REPORT_DIR/stream.json and .txt: a replay of several sequences is one run of the chain.
 class SequenceReports {
  public:
   SequenceReports(LabelConfig labels, metrics::MetricsOptions options, std::string sensor, std::string report_dir);
 
   metrics::SequenceScorer& scorer(const SequenceId& id) { return state(id).scorer; }
   StageLatency& latency(const SequenceId& id) { return state(id).latency; }
+  const StageLatency& streamLatency() const { return stream_; }
+  // A scan's trace (received by the sink at `received_ns`), a late feedback, a skipped scan:
+  // counted in its sequence's latency and the stream's.
+  void addTrace(const SequenceId& id, const transport::Header& header, std::int64_t received_ns);
+  void countLate(const SequenceId& id);
+  void countSkipped(const SequenceId& id, FrameIndex frame);
   // Points of a scan dropped by the validity range (reported per sequence).
   void countInvalid(const SequenceId& id, std::size_t points);
   // Writes the report files (pls4d::Error kIo naming the file when it cannot) and returns the
@@ -39,6 +47,8 @@ class SequenceReports {
   metrics::MetricsOptions options_;
   std::string sensor_, report_dir_;
   std::map<SequenceId, std::unique_ptr<State>> sequences_;
+  std::vector<SequenceId> order_;  // sequences in the order they came
+  StageLatency stream_;
 };
 
 }  // namespace pls4d::metrics_sink

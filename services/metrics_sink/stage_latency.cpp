@@ -15,6 +15,18 @@ void StageLatency::add(const transport::Header& header, std::int64_t received_ns
   end_to_end_ms_.add(static_cast<double>(received_ns - header.sensor_stamp_ns) * 1e-6);
 }
 
+std::string StageLatency::formatTrace(const transport::Header& header, std::int64_t received_ns) {
+  const auto ms = [&](std::int64_t ns) { return static_cast<double>(ns - header.sensor_stamp_ns) * 1e-6; };
+  std::string out;
+  char part[96];
+  for (const auto& s : header.trace) {
+    std::snprintf(part, sizeof part, "%s %.1f-%.1f, ", s.stage.c_str(), ms(s.received_ns), ms(s.published_ns));
+    out += part;
+  }
+  std::snprintf(part, sizeof part, "sink %.1f ms", ms(received_ns));
+  return out + part;
+}
+
 nlohmann::json StageLatency::toJson() const {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& name : order_) {

@@ -16,6 +16,10 @@ namespace pls4d::metrics_sink {
 class StageLatency {
  public:
   void add(const transport::Header& header, std::int64_t received_ns);
+  // One frame's trace as one line, each stage's receipt and publish in ms after the sensor stamp
+  // ("ego_align 20.1-20.3"), for the debug log: the percentiles alone do not show which wait a
+  // frame's latency went to.
+  static std::string formatTrace(const transport::Header& header, std::int64_t received_ns);
   void countLate() { ++late_; }
   // A scan the sampler skipped (the chain was behind): scored (all label 0) and listed, but not in
   // the latency and throughput figures, which describe the scans the chain processed.

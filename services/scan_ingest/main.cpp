@@ -1,7 +1,9 @@
-// scan_ingest: replays a SemanticKITTI-layout sequence as RawScan (and GroundTruthLabels) at a
-// fixed rate, or at pipeline pace: a window of frames ahead of the tracker (ReplayWindow).
+// scan_ingest: replays SemanticKITTI-layout sequences, one after another, as RawScan (and
+// GroundTruthLabels) at a fixed rate, or at pipeline pace: a window of frames ahead of the tracker
+// (ReplayWindow).
 #include <algorithm>
 #include <chrono>
+#include <vector>
 #include <optional>
 #include <thread>
 
@@ -28,13 +30,14 @@ using namespace pls4d;
 
 int main(int argc, char** argv) {
   service::ShutdownWatcher shutdown;  // before any thread
-  CLI::App app{"scan_ingest: replay a SemanticKITTI sequence onto pls4d/raw_scan"};
+  CLI::App app{"scan_ingest: replay SemanticKITTI sequences, one after another, onto pls4d/raw_scan"};
   service::CommonCli cli;
   service::addCommonOptions(app, cli);
-  std::string sequence_dir, options_file = configPath("scan_ingest.yaml");
+  std::vector<std::string> sequence_dirs;
+  std::string options_file = configPath("scan_ingest.yaml");
   double rate = -1.0;
   int gt_readers = -1;
-  app.add_option("sequence", sequence_dir, "ROOT/sequences/NN folder")->required();
+  app.add_option("sequences", sequence_dirs, "ROOT/sequences/NN folders, replayed in this order")->required();
   app.add_option("--ingest-config", options_file, "scan_ingest YAML");
   app.add_option("--rate", rate, "Hz; 0 = as fast as the pipeline takes it (default from YAML)");
   app.add_option("--ground-truth-readers", gt_readers,
@@ -53,7 +56,15 @@ int main(int argc, char** argv) {
     if (rate >= 0.0) options.rate_hz = rate;
     if (gt_readers >= 0) options.ground_truth_readers = gt_readers;
     service::setupLogging("scan_ingest", common.log_level);
-    const auto sequence = kitti::Sequence::open(sequence_dir);
+    std::vector<kitti::Sequence> sequences;
+    std::size_t total_frames = 0;
+    for (const auto& dir : sequence_dirs) {
+      sequences.push_back(kitti::Sequence::open(dir));
+      total_frames += sequences.back().size();
+    }
+    // The ground truth goes out when every sequence has labels, or for none of them: its readers
+    // (the sink, the oracle) wait for the labels of each frame.
+    const bool has_labels = std::all_of(sequences.begin(), sequences.end(), [](const auto& q) { return q.hasLabels(); });
 
     service::ServiceNode node(common);
     auto& scans = node.writer<transport::RawScan>("raw_scan");
@@ -66,7 +77,7 @@ int main(int argc, char** argv) {
     // Discovery is asynchronous: every consumer must have matched before the first frame, or
     // the frame is lost on these volatile topics (the oracle then fails on missing ground truth).
     // Waited for in slices so that SIGTERM during the wait still ends the process at once.
-    const bool gt = options.publish_ground_truth && sequence.hasLabels() && options.ground_truth_readers > 0;
+    const bool gt = options.publish_ground_truth && has_labels && options.ground_truth_readers > 0;
     // The points go out once: ego_align reads them for the pose, the sampler and public_output
     // to move them by it.
     if (raw_readers < 0) raw_readers = 2 + (interop::loadPublicOutputOptions(output_file).enabled ? 1 : 0);
@@ -86,7 +97,9 @@ int main(int argc, char** argv) {
       spdlog::warn("{} of {} reader(s) on {} and {} of {} on {}: publishing anyway", scans.matchedReaders(),
                    raw_readers, scans.topicName(), labels.matchedReaders(), gt ? options.ground_truth_readers : 0,
                    labels.topicName());
-    spdlog::info("replaying {} frames of sequence {} at {}", sequence.size(), sequence.id(),
+    std::string names;
+    for (const auto& q : sequences) names += (names.empty() ? "" : ", ") + q.id();
+    spdlog::info("replaying {} frames of sequence{} {} at {}", total_frames, sequences.size() > 1 ? "s" : "", names,
                  options.rate_hz > 0 ? std::to_string(options.rate_hz) + " Hz" : std::string("pipeline pace"));
     status.ready();
     service::StageTimer timer("scan_ingest");
@@ -96,12 +109,18 @@ int main(int argc, char** argv) {
     // missed it processes it) and goes on from there.
     const std::string state_file = service::stateFile(common.state_dir, "scan_ingest", common.sensor_id);
     service::FrameLog log(state_file);
-    std::size_t first = 0;
+    std::size_t first_sequence = 0, first = 0;
     std::optional<service::LoggedFrame> resend;
-    if (const auto last = log.last(); last && last->sequence == sequence.id() && last->frame < sequence.size()) {
-      first = last->frame;
-      resend = last;
-      spdlog::info("resuming from {}: frame {} again, then on", state_file, first);
+    if (const auto last = log.last()) {
+      for (std::size_t q = 0; q < sequences.size(); ++q) {
+        if (last->sequence == sequences[q].id() && last->frame < sequences[q].size()) {
+          first_sequence = q;
+          first = last->frame;
+          resend = last;
+          spdlog::info("resuming from {}: sequence {} frame {} again, then on", state_file, last->sequence, first);
+          break;
+        }
+      }
     }
     // While a reader is gone (its service died and is restarting) the replay waits for it,
     // up to wait_for_readers_s, instead of sending into the void.
@@ -113,77 +132,84 @@ int main(int argc, char** argv) {
       while (!matched() && !shutdown.requested() && std::chrono::steady_clock::now() < until)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     };
-    scan_ingest::ReplayWindow window(options.rate_hz > 0 ? 0 : static_cast<std::size_t>(options.max_in_flight),
-                                     std::chrono::milliseconds(options.max_in_flight_wait_ms),
-                                     static_cast<FrameIndex>(first));
-    // A tracker's last frame counts only if this replay sent it (its stamp is this run's, or the
-    // resent frame's): a tracker still up from an earlier replay of the same sequence reports
-    // frames this one has not sent yet.
-    const std::int64_t own_stamps_from = resend ? resend->stamp_ns : service::nowNs();
-    const auto trackerProgress = [&] {
-      scan_ingest::TrackerProgress p;
-      for (const auto& s : statuses.readInstances()) {
-        const auto& m = s.message;
-        if (!s.alive || m.service != "tracker" || m.header.sensor_id != common.sensor_id || m.state == "stopping")
-          continue;
-        p.alive = true;
-        if (m.header.sequence == sequence.id() && m.header.sensor_stamp_ns >= own_stamps_from &&
-            (!p.finished || m.header.frame > *p.finished))
-          p.finished = m.header.frame;
-      }
-      return p;
-    };
     auto next = std::chrono::steady_clock::now();
     std::size_t raw_bytes = 0, gt_bytes = 0, written = 0;  // DDS payload, for the closing line
     service::CpuMeter cpu;
-    for (std::size_t i = first; i < sequence.size() && !shutdown.requested(); ++i) {
-      if (options.rate_hz > 0) {
-        std::this_thread::sleep_until(next);
-        next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(1.0 / options.rate_hz));
-      } else {
-        const std::size_t forced = window.forced();
-        while (!shutdown.requested() &&
-               !window.allows(static_cast<FrameIndex>(i), trackerProgress(), std::chrono::steady_clock::now()))
-          std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        if (shutdown.requested()) break;
-        if (window.forced() > forced)
-          spdlog::warn("frame {}: sent although {} or more frames are in flight: no tracker finished a frame for {} ms",
-                       i, options.max_in_flight, options.max_in_flight_wait_ms);
+    for (std::size_t q = first_sequence; q < sequences.size() && !shutdown.requested(); ++q) {
+      const kitti::Sequence& sequence = sequences[q];
+      if (q > first_sequence) {  // only the resumed sequence starts within and resends a frame
+        first = 0;
+        resend.reset();
       }
-      // A frame that cannot be read (a truncated .bin, a bad .label) is dropped, named in the
-      // log; the replay goes on, and the metrics sink reports the frame as lost.
-      guard.run(scans.topicName(), sequence.id(), static_cast<FrameIndex>(i), [&] {
-        timer.received();
-        transport::RawScan scan;
-        scan.header.sensor_id = common.sensor_id;
-        scan.header.sequence = sequence.id();
-        scan.header.frame = static_cast<FrameIndex>(i);
-        scan.header.sensor_stamp_ns = service::nowNs();  // a replay: acquisition is now
-        if (resend && resend->frame == i) scan.header.sensor_stamp_ns = resend->stamp_ns;
-        scan.cloud = sequence.scan(i);
-        transport::GroundTruthLabels gt;
-        if (options.publish_ground_truth && sequence.hasLabels()) gt.labels = sequence.labels(i);
-        if (!resend || resend->frame != i) log.markDone(service::frameOf(scan.header));
-        waitForReaders();
-        if (!gt.labels.empty()) {
-          gt.header = scan.header;
-          labels.write(gt);
+      scan_ingest::ReplayWindow window(options.rate_hz > 0 ? 0 : static_cast<std::size_t>(options.max_in_flight),
+                                       std::chrono::milliseconds(options.max_in_flight_wait_ms),
+                                       static_cast<FrameIndex>(first));
+      // A tracker's last frame counts only if this replay sent it (its stamp is this run's, or the
+      // resent frame's): a tracker still up from an earlier replay of the same sequence reports
+      // frames this one has not sent yet.
+      const std::int64_t own_stamps_from = resend ? resend->stamp_ns : service::nowNs();
+      const auto trackerProgress = [&] {
+        scan_ingest::TrackerProgress p;
+        for (const auto& s : statuses.readInstances()) {
+          const auto& m = s.message;
+          if (!s.alive || m.service != "tracker" || m.header.sensor_id != common.sensor_id || m.state == "stopping")
+            continue;
+          p.alive = true;
+          if (m.header.sequence == sequence.id() && m.header.sensor_stamp_ns >= own_stamps_from &&
+              (!p.finished || m.header.frame > *p.finished))
+            p.finished = m.header.frame;
         }
-        const auto timing = timer.finish(scan.header);
-        scans.write(scan);
-        raw_bytes += (scan.cloud.raw().size() + scan.cloud.time().size()) * sizeof(float);
-        gt_bytes += gt.labels.size() * sizeof(std::uint32_t);
-        ++written;
-        if (common.publish_timing) timings.write(timing);
-        status.done(scan.header);
-        cpu.frame();
-      });
+        return p;
+      };
+      for (std::size_t i = first; i < sequence.size() && !shutdown.requested(); ++i) {
+        if (options.rate_hz > 0) {
+          std::this_thread::sleep_until(next);
+          next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(1.0 / options.rate_hz));
+        } else {
+          const std::size_t forced = window.forced();
+          while (!shutdown.requested() &&
+                 !window.allows(static_cast<FrameIndex>(i), trackerProgress(), std::chrono::steady_clock::now()))
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          if (shutdown.requested()) break;
+          if (window.forced() > forced)
+            spdlog::warn("frame {}: sent although {} or more frames are in flight: no tracker finished a frame for {} ms",
+                         i, options.max_in_flight, options.max_in_flight_wait_ms);
+        }
+        // A frame that cannot be read (a truncated .bin, a bad .label) is dropped, named in the
+        // log; the replay goes on, and the metrics sink reports the frame as lost.
+        guard.run(scans.topicName(), sequence.id(), static_cast<FrameIndex>(i), [&] {
+          timer.received();
+          transport::RawScan scan;
+          scan.header.sensor_id = common.sensor_id;
+          scan.header.sequence = sequence.id();
+          scan.header.frame = static_cast<FrameIndex>(i);
+          scan.header.sensor_stamp_ns = service::nowNs();  // a replay: acquisition is now
+          if (resend && resend->frame == i) scan.header.sensor_stamp_ns = resend->stamp_ns;
+          scan.cloud = sequence.scan(i);
+          transport::GroundTruthLabels gt;
+          if (options.publish_ground_truth && has_labels) gt.labels = sequence.labels(i);
+          if (!resend || resend->frame != i) log.markDone(service::frameOf(scan.header));
+          waitForReaders();
+          if (!gt.labels.empty()) {
+            gt.header = scan.header;
+            labels.write(gt);
+          }
+          const auto timing = timer.finish(scan.header);
+          scans.write(scan);
+          raw_bytes += (scan.cloud.raw().size() + scan.cloud.time().size()) * sizeof(float);
+          gt_bytes += gt.labels.size() * sizeof(std::uint32_t);
+          ++written;
+          if (common.publish_timing) timings.write(timing);
+          status.done(scan.header);
+          cpu.frame();
+        });
+      }
     }
     const std::size_t w = std::max<std::size_t>(written, 1);
     spdlog::info("done; {} of {} frames sent; {} bytes published per frame (raw_scan {}, ground_truth {}); cpu {:.1f} ms "
                  "per frame",
-                 sequence.size() - guard.dropped(), sequence.size(), (raw_bytes + gt_bytes) / w, raw_bytes / w,
+                 total_frames - guard.dropped(), total_frames, (raw_bytes + gt_bytes) / w, raw_bytes / w,
                  gt_bytes / w, cpu.msPerFrame());
     return 0;
   } catch (const Error& e) {

@@ -1,6 +1,7 @@
 # metrics_sink's library logic (per-sequence reports, the frame ledger), compiled from the service's folder.
 pls4d_add_test(metrics_sink_test LABEL unit
   SOURCES sequence_reports_test.cpp frame_ledger_test.cpp frame_set_test.cpp latency_histogram_test.cpp
+          stage_latency_test.cpp
           ${PROJECT_SOURCE_DIR}/services/metrics_sink/sequence_reports.cpp
           ${PROJECT_SOURCE_DIR}/services/metrics_sink/frame_ledger.cpp
           ${PROJECT_SOURCE_DIR}/services/metrics_sink/stage_latency.cpp

@@ -67,6 +67,32 @@ TEST(SequenceReportsTest, ListsTheSkippedScansApartFromTheProcessedOnes) {
   EXPECT_EQ(j["timing"]["skipped_frames"], (std::vector<FrameIndex>{1, 2}));
 }
 
+TEST(SequenceReportsTest, TheStreamTimingPoolsEverySequenceSoFar) {
+  testing::TempDir dir;
+  SequenceReports reports(LabelConfig::loadDefault(), metrics::MetricsOptions{}, "lidar", (dir.path() / "r").string());
+  transport::Header h;
+  h.sensor_stamp_ns = 1'000'000'000;
+  for (const char* id : {"00", "07"}) {
+    h.sequence = id;
+    for (int f = 0; f < 3; ++f) reports.addTrace(id, h, 1'000'000'000 + (std::string(id) == "00" ? 100'000'000 : 300'000'000));
+  }
+  reports.countSkipped("07", 5);
+  reports.countLate("00");
+  reports.write("00");
+  reports.write("07");
+  std::ifstream in(dir.path() / "r" / "stream.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["sequences"], (std::vector<std::string>{"00", "07"}));
+  EXPECT_EQ(j["timing"]["frames"], 6);
+  EXPECT_EQ(j["timing"]["skipped_frames"], (std::vector<FrameIndex>{5}));
+  EXPECT_EQ(j["timing"]["feedback_late"], 1);
+  // Three scans at 100 ms and three at 300 ms: the stream's p99 is 07's, its p50 between them.
+  EXPECT_NEAR(j["timing"]["end_to_end_ms_p99"].get<double>(), 300.0, 10.0);
+  std::ifstream seq(dir.path() / "r" / "sequence_00.json");
+  EXPECT_EQ(nlohmann::json::parse(seq)["timing"]["frames"], 3);  // a sequence's own stay its own
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "r" / "stream.txt"));
+}
+
 TEST(SequenceReportsTest, AReportFolderThatCannotBeMadeIsAnErrorNotACrash) {
   testing::TempDir dir;
   std::ofstream(dir.path() / "file") << "x";
