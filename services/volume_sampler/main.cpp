@@ -40,6 +40,10 @@ namespace {
 struct PlacedScan {
   transport::Header header;
   alignment::AlignedScan scan;
+  std::uint32_t points = 0;  // raw points of the scan
+  // Put into the window while it waits for the newest past scan's predictions, the rest of its
+  // volume drawn (VolumeStage::place): `scan` is moved out then.
+  bool placed = false;
 };
 
 // Scans (or poses) held for their other half: the 16 a lossless reader holds (qos.yaml).
@@ -114,7 +118,8 @@ int main(int argc, char** argv) {
                 spdlog::warn("frame {}: {} of {} points outside the validity range [{}, {}] m: dropped (label 0)",
                              header.frame, scan.invalid_points, scan.size(), pair.second.min_range,
                              pair.second.max_range);
-              pending.insert(PlacedScan{std::move(header), std::move(scan)}, Clock::now(),
+              const auto points = static_cast<std::uint32_t>(scan.size());
+              pending.insert(PlacedScan{std::move(header), std::move(scan), points}, Clock::now(),
                              service::stampedBefore<PlacedScan>);
             });
           };
@@ -156,8 +161,8 @@ int main(int argc, char** argv) {
             if (is_late || (max_backlog > 0 && pending.size() > max_backlog + 1)) {
               guard.run(scans.topicName(), msg.header.sequence, msg.header.frame, [&] {
                 timer.received();
-                auto out = service::skippedVolumeMessage(msg.header, static_cast<std::uint32_t>(msg.scan.size()));
-                stage.remember(std::move(msg.scan));
+                auto out = service::skippedVolumeMessage(msg.header, msg.points);
+                if (!msg.placed) stage.remember(std::move(msg.scan));  // else in the window already
                 const auto timing = timer.finish(out.header);
                 publisher.publish(out, timing, 0);
                 log.markDone(service::frameOf(out.header));
@@ -182,6 +187,12 @@ int main(int argc, char** argv) {
             try {
               const auto waited = pending.waited(Clock::now());
               if (wait.holds(msg.header.sequence, msg.header.frame, waited, Clock::now())) {
+                // Meanwhile all of its volume that the newest past scan's predictions do not
+                // change is drawn: the feedback loop is then only what is left.
+                if (!msg.placed) {
+                  stage.place(std::move(msg.scan));
+                  msg.placed = true;
+                }
                 status.waiting();  // for the predictions of past scans
                 break;
               }
@@ -197,7 +208,7 @@ int main(int argc, char** argv) {
                 t.processing_ms = std::chrono::duration<double, std::milli>(waited).count();
                 timings.write(t);
               }
-              const volume::Volume volume = stage.build(std::move(msg.scan));
+              const volume::Volume volume = msg.placed ? stage.buildPlaced() : stage.build(std::move(msg.scan));
               wait.volumeSent(msg.header.sequence, msg.header.frame);
               auto out = service::toVolumeMessage(volume, msg.header);
               const auto timing = timer.finish(out.header);

@@ -175,3 +175,79 @@ TEST(VolumeStageTest, ScansSentAgainKeepTheWindowAndItsPredictions) {
 
 }  // namespace
 }  // namespace pls4d::pipeline
+
+namespace pls4d::pipeline {
+namespace {
+
+// Predictions whose objectness varies along the scan, so that which points are drawn matters.
+volume::ScanPredictions rampPredictions(std::size_t n, std::size_t frame) {
+  volume::ScanPredictions p;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.objectness.push_back(static_cast<float>((i * 7 + frame * 13) % 100) / 100.0f);
+    p.learning_class.push_back(i % 3 == 0 ? 1 : 9);
+  }
+  return p;
+}
+
+// The streaming sampler's two steps (place while the newest past scan's predictions are on
+// their way, buildPlaced once they are in) give the volumes of build() in one go.
+TEST(VolumeStageTest, APlacedScanGivesTheVolumeBuiltInOneGo) {
+  VolumeStage whole(options(4)), placed(options(4));
+  for (FrameIndex f = 0; f < 7; ++f) {
+    const volume::Volume expected = whole.build(scan(f, 300));
+    placed.place(scan(f, 300));
+    // From frame 1 on only the newest past scan (f - 1) lacks predictions: the rest is drawn.
+    EXPECT_EQ(placed.prepared(), f >= 1) << "frame " << f;
+    if (f >= 1) placed.setPredictions({"00", f - 1}, rampPredictions(300, f - 1));
+    const volume::Volume got = placed.buildPlaced();
+    EXPECT_EQ(got.frames, expected.frames) << "frame " << f;
+    EXPECT_EQ(got.source_index, expected.source_index) << "frame " << f;
+    EXPECT_EQ(got.xyz, expected.xyz) << "frame " << f;
+    EXPECT_EQ(placed.lastStandIns(), 0u);
+    whole.setPredictions({"00", f}, rampPredictions(300, f));  // `placed` gets them after its next place()
+  }
+}
+
+// Predictions of an older past scan sent again (an upstream restart) replace what was drawn from.
+TEST(VolumeStageTest, ReplacedOlderPredictionsAreNotDrawnFromTheOldOnes) {
+  VolumeStage stage(options(4)), reference(options(4));
+  for (FrameIndex f = 0; f < 3; ++f) {
+    for (VolumeStage* s : {&stage, &reference}) {
+      s->build(scan(f, 300));
+      s->setPredictions({"00", f}, rampPredictions(300, f < 2 ? f : 9));  // frame 2's come later
+    }
+  }
+  reference.setPredictions({"00", 1}, rampPredictions(300, 7));
+  reference.setPredictions({"00", 2}, rampPredictions(300, 2));
+  stage.place(scan(3, 300));
+  ASSERT_FALSE(stage.prepared());  // frame 2 (offset 1) already has predictions: nothing to wait for
+  VolumeStage waiting(options(4));
+  for (FrameIndex f = 0; f < 3; ++f) {
+    waiting.build(scan(f, 300));
+    if (f < 2) waiting.setPredictions({"00", f}, rampPredictions(300, f));
+  }
+  waiting.place(scan(3, 300));
+  ASSERT_TRUE(waiting.prepared());
+  waiting.setPredictions({"00", 1}, rampPredictions(300, 7));  // offset 2, replaced
+  EXPECT_FALSE(waiting.prepared());
+  waiting.setPredictions({"00", 2}, rampPredictions(300, 2));
+  EXPECT_EQ(waiting.buildPlaced().source_index, reference.build(scan(3, 300)).source_index);
+}
+
+// A late newest past scan is sampled by stand-ins; what was drawn for the older ones stands.
+TEST(VolumeStageTest, APlacedScanWhosePredictionsStayLateTakesStandIns) {
+  VolumeStage stage(options(4));
+  for (FrameIndex f = 0; f < 3; ++f) {
+    stage.build(scan(f, 200));
+    stage.setPredictions({"00", f}, rampPredictions(200, f));
+  }
+  stage.build(scan(3, 200));  // frame 3's predictions never come
+  stage.place(scan(4, 200));
+  EXPECT_TRUE(stage.prepared());
+  const volume::Volume v = stage.buildPlaced();
+  EXPECT_EQ(v.frames, (std::vector<FrameIndex>{4, 3, 2, 1}));
+  EXPECT_EQ(stage.lastStandIns(), 1u);
+}
+
+}  // namespace
+}  // namespace pls4d::pipeline

@@ -279,6 +279,61 @@ TEST(VolumeBuilderTest, APastScanGivesNestedSamplesInConsecutiveVolumes) {
   EXPECT_TRUE(std::includes(big.begin(), big.end(), small.begin(), small.end()));
 }
 
+// The streaming sampler draws a volume ahead while the newest past scan's predictions are on
+// their way (prepare), then finishes it with them: the volume must be the one build() gives.
+TEST(VolumeBuilderTest, APreparedVolumeIsTheVolumeBuiltInOneGo) {
+  const Drive d(5, 8000, 12);
+  for (const Strategy s : {Strategy::kImportance, Strategy::kDecay, Strategy::kStride}) {
+    for (const std::size_t current : {std::size_t{1}, std::size_t{2}, std::size_t{4}}) {
+      const VolumeBuilder builder(options(s, 4));
+      auto window = d.window(current, 4, true);
+      const Volume whole = builder.build(window);
+      auto without_newest = window;
+      without_newest[1].predictions = nullptr;  // not in yet
+      const auto prepared = builder.prepare(without_newest);
+      ASSERT_TRUE(prepared.has_value()) << toString(s) << " frame " << current;
+      EXPECT_TRUE(prepared->chosen[0].empty());  // the newest past scan is left for build()
+      const Volume finished = builder.build(window, &*prepared);
+      EXPECT_EQ(finished.source_index, whole.source_index) << toString(s) << " frame " << current;
+      EXPECT_EQ(finished.scan_begin, whole.scan_begin);
+      EXPECT_EQ(finished.xyz, whole.xyz);
+      EXPECT_EQ(finished.labels, whole.labels);
+      EXPECT_EQ(finished.z_sensor, whole.z_sensor);
+      EXPECT_EQ(finished.skipped_offsets, whole.skipped_offsets);
+    }
+  }
+}
+
+TEST(VolumeBuilderTest, NothingIsPreparedWhereTheDrawCannotBeSplit) {
+  const Drive d(4, 2000, 13);
+  auto window = d.window(3, 4);
+  window[1].predictions = nullptr;
+  EXPECT_FALSE(VolumeBuilder(options(Strategy::kThing, 4)).prepare(window));  // one draw over all scans
+  VolumeOptions training = options(Strategy::kImportance, 4);
+  training.mode = Mode::kTraining;  // counts follow every scan's things
+  EXPECT_FALSE(VolumeBuilder(training).prepare(window));
+  EXPECT_FALSE(VolumeBuilder(options(Strategy::kImportance, 4)).prepare(d.window(0, 4)));  // no past scan
+  auto older_missing = window;
+  older_missing[2].predictions = nullptr;
+  EXPECT_FALSE(VolumeBuilder(options(Strategy::kImportance, 4)).prepare(older_missing));
+}
+
+TEST(VolumeBuilderTest, AVolumePreparedForAnotherWindowIsRefused) {
+  const Drive d(5, 2000, 14);
+  const VolumeBuilder builder(options(Strategy::kImportance, 4));
+  auto window = d.window(3, 4);
+  window[1].predictions = nullptr;
+  const auto prepared = builder.prepare(window);
+  ASSERT_TRUE(prepared.has_value());
+  try {
+    builder.build(d.window(4, 4), &*prepared);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kMismatch);
+    EXPECT_NE(std::string(e.what()).find("prepared for another window"), std::string::npos) << e.what();
+  }
+}
+
 TEST(VolumeBuilderTest, StartOfSequenceAndTauOneGiveTheCurrentScanOnly) {
   const Drive d(2, 3000, 11);
   const Volume v = VolumeBuilder(options(Strategy::kImportance, 1)).build(d.window(1, 1));

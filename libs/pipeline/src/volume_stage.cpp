@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "pls4d/core/error.hpp"
 #include "pls4d/volume/fallback_predictions.hpp"
 
 namespace pls4d::pipeline {
@@ -16,6 +17,7 @@ void VolumeStage::push(alignment::AlignedScan current, std::optional<std::vector
   if (!continues) window_.clear();
 
   const FrameId id = current.id;
+  prepared_.reset();  // of another front
   window_.push_front(Entry{std::move(current), std::move(labels), std::nullopt});
   const auto tau = static_cast<std::size_t>(builder_.options().tau);
   while (window_.size() > tau) window_.pop_back();
@@ -52,7 +54,24 @@ bool VolumeStage::hasPredictions(const FrameId& frame) const {
 
 volume::Volume VolumeStage::build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
   push(std::move(current), std::move(labels));
+  return buildPlaced();
+}
 
+void VolumeStage::place(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels) {
+  push(std::move(current), std::move(labels));
+  if (window_.size() < 2 || window_[1].predictions) return;  // nothing to wait for: build at once
+  std::vector<volume::WindowScan> scans;
+  for (const Entry& e : window_) {
+    scans.push_back({&e.scan, e.predictions ? &*e.predictions : nullptr, e.labels ? &*e.labels : nullptr});
+  }
+  try {
+    prepared_ = builder_.prepare(scans);
+  } catch (const Error&) {
+    prepared_.reset();  // bad predictions: buildPlaced() builds in one go and reports them
+  }
+}
+
+volume::Volume VolumeStage::buildPlaced() {
   // Reserved: the window borrows pointers into it.
   std::vector<volume::ScanPredictions> stand_ins;
   stand_ins.reserve(window_.size());
@@ -74,7 +93,13 @@ volume::Volume VolumeStage::build(alignment::AlignedScan current, std::optional<
     spdlog::warn("volume of frame {}: past frame(s) {} have no predictions yet; sampled by the {} fallback",
                  window_.front().scan.id.frame, late, volume::toString(builder_.options().missing_predictions));
   }
-  return builder_.build(scans);
+  // The prepared draws stand while the older past scans keep their own predictions (a stand-in
+  // for the newest one is fine: prepare() did not use it).
+  bool use_prepared = prepared_.has_value();
+  for (std::size_t o = 2; use_prepared && o < window_.size(); ++o) use_prepared = window_[o].predictions.has_value();
+  volume::Volume v = builder_.build(scans, use_prepared ? &*prepared_ : nullptr);
+  prepared_.reset();
+  return v;
 }
 
 volume::ScanPredictions VolumeStage::standIn(std::size_t offset) const {
@@ -93,8 +118,10 @@ volume::ScanPredictions VolumeStage::standIn(std::size_t offset) const {
 }
 
 void VolumeStage::setPredictions(const FrameId& frame, volume::ScanPredictions predictions) {
-  for (Entry& e : window_) {
+  for (std::size_t o = 0; o < window_.size(); ++o) {
+    Entry& e = window_[o];
     if (e.scan.id == frame) {
+      if (o >= 2) prepared_.reset();  // drawn from the predictions these replace
       e.predictions = std::move(predictions);
       return;
     }

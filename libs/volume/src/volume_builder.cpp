@@ -112,40 +112,101 @@ std::vector<std::size_t> VolumeBuilder::pastCounts(const std::vector<std::size_t
   return counts;
 }
 
-Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
-  checkWindow(window, options_.tau);
+std::vector<std::vector<std::uint32_t>> VolumeBuilder::candidates(const std::vector<WindowScan>& window,
+                                                                  std::vector<std::size_t>* things) const {
   const alignment::AlignedScan& cur = *window[0].scan;
   const std::size_t m = window.size() - 1;
-  const bool with_labels =
-      std::all_of(window.begin(), window.end(), [](const WindowScan& w) { return w.labels != nullptr; });
-
   // Past candidates: points within radius of the current sensor (reference: 51 m).
   const Eigen::Vector3d centre = cur.sensorPosition();
   const double r2 = options_.radius * options_.radius;
   std::vector<std::vector<std::uint32_t>> cand(m);
-  std::vector<std::size_t> num_cand(m), base(m);
+  if (things) things->assign(m, 0);
   for (std::size_t o = 1; o <= m; ++o) {
     const auto& s = *window[o].scan;
-    const auto& cls = window[o].predictions->learning_class;
+    const std::uint8_t* cls = things ? window[o].predictions->learning_class.data() : nullptr;
     auto& c = cand[o - 1];
     c.reserve(s.size());
-    std::size_t things = 0;
+    std::size_t n_things = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       const float* p = s.world_points.data() + i * PointCloud::kStride;
       const double dx = p[0] - centre.x(), dy = p[1] - centre.y(), dz = p[2] - centre.z();
       if (!(dx * dx + dy * dy + dz * dz <= r2)) continue;  // also drops invalid (NaN) points
       c.push_back(static_cast<std::uint32_t>(i));
-      things += isThing(cls[i]) ? 1 : 0;
+      if (cls) n_things += isThing(cls[i]) ? 1 : 0;
     }
-    num_cand[o - 1] = c.size();
-    base[o - 1] = options_.mode == Mode::kTraining
-                      ? things
-                      : static_cast<std::size_t>(std::llround(options_.ratio * static_cast<double>(c.size())));
+    if (things) (*things)[o - 1] = n_things;
+  }
+  return cand;
+}
+
+std::vector<std::size_t> VolumeBuilder::inferenceCounts(const std::vector<std::vector<std::uint32_t>>& cand) const {
+  std::vector<std::size_t> num_cand(cand.size()), base(cand.size());
+  for (std::size_t o = 0; o < cand.size(); ++o) {
+    num_cand[o] = cand[o].size();
+    base[o] = static_cast<std::size_t>(std::llround(options_.ratio * static_cast<double>(cand[o].size())));
+  }
+  return pastCounts(num_cand, base);
+}
+
+std::vector<std::uint32_t> VolumeBuilder::samplePast(const WindowScan& past, const std::vector<std::uint32_t>& cand,
+                                                     std::size_t count) const {
+  if (count == 0) return {};
+  const auto& s = *past.scan;
+  const auto& obj = past.predictions->objectness;
+  // Weights over all raw points (0 outside the radius, never drawn since the count is
+  // capped at the candidates), so each raw point's key depends only on seed and frame.
+  std::vector<float> w(s.size(), 0.0f);
+  for (std::uint32_t i : cand) w[i] = obj[i] + static_cast<float>(options_.offset);
+  SplitMix64 rng(mixSeed(options_.seed, s.id.frame));
+  return weightedSampleWithoutReplacement(w, count, rng);
+}
+
+std::optional<PreparedVolume> VolumeBuilder::prepare(const std::vector<WindowScan>& window) const {
+  // Training counts things by the predictions of every scan, and the thing strategy draws from
+  // all past scans at once: neither can be split.
+  if (options_.mode == Mode::kTraining || options_.strategy == Strategy::kThing || window.size() < 2 ||
+      window.size() > static_cast<std::size_t>(options_.tau))
+    return std::nullopt;
+  for (std::size_t o = 0; o < window.size(); ++o) {
+    if (window[o].scan == nullptr || (o >= 2 && window[o].predictions == nullptr)) return std::nullopt;
+  }
+  PreparedVolume p;
+  p.current = window[0].scan->id;
+  for (const auto& w : window) p.frames.push_back(w.scan->id.frame);
+  p.candidates = candidates(window, nullptr);
+  p.counts = inferenceCounts(p.candidates);
+  p.chosen.resize(window.size() - 1);
+  for (std::size_t o = 2; o < window.size(); ++o) {
+    const auto& pred = *window[o].predictions;
+    // Mis-sized predictions are build()'s error to report, with the frame named.
+    if (pred.objectness.size() != window[o].scan->size()) return std::nullopt;
+    p.chosen[o - 1] = samplePast(window[o], p.candidates[o - 1], p.counts[o - 1]);
+  }
+  return p;
+}
+
+Volume VolumeBuilder::build(const std::vector<WindowScan>& window, const PreparedVolume* prepared) const {
+  checkWindow(window, options_.tau);
+  const alignment::AlignedScan& cur = *window[0].scan;
+  const std::size_t m = window.size() - 1;
+  const bool with_labels =
+      std::all_of(window.begin(), window.end(), [](const WindowScan& w) { return w.labels != nullptr; });
+  if (prepared != nullptr) {
+    bool same = prepared->current == cur.id && prepared->frames.size() == window.size();
+    for (std::size_t o = 0; same && o < window.size(); ++o) same = prepared->frames[o] == window[o].scan->id.frame;
+    if (!same) {
+      throw Error(ErrorCode::kMismatch, frameWhere(cur), "prepared for another window (frame " +
+                                                             std::to_string(prepared->current.frame) + ")");
+    }
   }
 
   // Chosen raw indices per past offset (increasing order).
   std::vector<std::vector<std::uint32_t>> chosen(m);
-  if (options_.strategy == Strategy::kThing) {
+  if (prepared != nullptr) {  // all but the newest past scan are drawn already
+    chosen = prepared->chosen;
+    if (m >= 1) chosen[0] = samplePast(window[1], prepared->candidates[0], prepared->counts[0]);
+  } else if (options_.strategy == Strategy::kThing) {
+    const auto cand = candidates(window, nullptr);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> things;  // (offset, raw index)
     for (std::size_t o = 1; o <= m; ++o) {
       const auto& cls = window[o].predictions->learning_class;
@@ -158,17 +219,18 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window) const {
       chosen[things[j].first - 1].push_back(things[j].second);
     }
   } else {
-    const std::vector<std::size_t> counts = pastCounts(num_cand, base);
+    std::vector<std::size_t> things;
+    const auto cand = candidates(window, options_.mode == Mode::kTraining ? &things : nullptr);
+    std::vector<std::size_t> counts;
+    if (options_.mode == Mode::kTraining) {
+      std::vector<std::size_t> num_cand(m);
+      for (std::size_t o = 0; o < m; ++o) num_cand[o] = cand[o].size();
+      counts = pastCounts(num_cand, things);
+    } else {
+      counts = inferenceCounts(cand);
+    }
     for (std::size_t o = 1; o <= m; ++o) {
-      if (counts[o - 1] == 0) continue;
-      const auto& s = *window[o].scan;
-      const auto& obj = window[o].predictions->objectness;
-      // Weights over all raw points (0 outside the radius, never drawn since the count is
-      // capped at the candidates), so each raw point's key depends only on seed and frame.
-      std::vector<float> w(s.size(), 0.0f);
-      for (std::uint32_t i : cand[o - 1]) w[i] = obj[i] + static_cast<float>(options_.offset);
-      SplitMix64 rng(mixSeed(options_.seed, s.id.frame));
-      chosen[o - 1] = weightedSampleWithoutReplacement(w, counts[o - 1], rng);
+      chosen[o - 1] = samplePast(window[o], cand[o - 1], counts[o - 1]);
     }
   }
 

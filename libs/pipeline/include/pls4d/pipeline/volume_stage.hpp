@@ -24,6 +24,14 @@ class VolumeStage {
   // The volume of `current` (a new sequence, or a frame not following the last one, clears the
   // window); `current` is kept for later volumes. Labels, when given, go into Volume::labels.
   volume::Volume build(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels = {});
+  // build() in two steps, for a sampler that waits for the newest past scan's predictions:
+  // place() puts `current` into the window and, when only those predictions are missing, draws
+  // the rest of its volume already (VolumeBuilder::prepare); buildPlaced() then builds the
+  // volume of the scan placed last, the same volume build() gives.
+  void place(alignment::AlignedScan current, std::optional<std::vector<std::uint32_t>> labels = {});
+  volume::Volume buildPlaced();
+  // Whether the last place() could draw ahead (for tests and logs).
+  bool prepared() const { return prepared_.has_value(); }
   // Keeps `scan` in the window as build() does, without building its volume: a restarted
   // sampler gets back the scans it had already sent volumes for. A scan no newer than the
   // window's newest of its sequence (sent again after an upstream restart) changes nothing.
@@ -50,6 +58,7 @@ class VolumeStage {
   std::deque<Entry> window_;  // front = newest
   std::deque<std::pair<FrameId, volume::ScanPredictions>> early_;  // predictions before their scan
   std::size_t last_stand_ins_ = 0;
+  std::optional<volume::PreparedVolume> prepared_;  // of the window's front, while it is valid
 };
 
 }  // namespace pls4d::pipeline

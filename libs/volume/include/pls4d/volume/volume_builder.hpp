@@ -1,6 +1,9 @@
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
+
+#include "pls4d/core/ids.hpp"
 
 #include "pls4d/alignment/aligned_scan.hpp"
 #include "pls4d/volume/scan_predictions.hpp"
@@ -19,6 +22,18 @@ struct WindowScan {
   const std::vector<std::uint32_t>* labels = nullptr;
 };
 
+// What a volume needs that does not depend on the newest past scan's predictions (its
+// candidates, the counts per past scan, the samples of the older past scans): drawn while those
+// predictions are on their way, so that the volume is finished soon after they arrive (the
+// streaming sampler's feedback loop: VolumeBuilder::prepare).
+struct PreparedVolume {
+  FrameId current;
+  std::vector<FrameIndex> frames;                      // the window it was prepared for, by offset
+  std::vector<std::vector<std::uint32_t>> candidates;  // per past offset 1..m (index o-1)
+  std::vector<std::size_t> counts;                     // per past offset
+  std::vector<std::vector<std::uint32_t>> chosen;      // per past offset; offset 1's left empty
+};
+
 // Builds 4D volumes (paper Sec. 3.1, supplementary Sec. A).
 class VolumeBuilder {
  public:
@@ -32,7 +47,16 @@ class VolumeBuilder {
   // [0, 1] or non-finite (kInvalidArgument), scans of different sequences (kMismatch).
   // Deterministic: a past scan's sampling keys depend only on the seed and its frame, so a scan
   // gives the same (or nested) samples in every volume it joins.
-  Volume build(const std::vector<WindowScan>& window) const;
+  // With `prepared` (prepare() of the same window), only the newest past scan is sampled here;
+  // the volume is the same as without. Throws pls4d::Error (kMismatch) when it was prepared for
+  // another window.
+  Volume build(const std::vector<WindowScan>& window, const PreparedVolume* prepared = nullptr) const;
+
+  // The part of build() that needs no predictions of window[1], the newest past scan (its
+  // predictions may be null; those of the older ones are required). nullopt where nothing can
+  // be split off: training mode (counts follow every scan's things), the thing strategy (one
+  // draw over all past scans), a window without past scans, or missing older predictions.
+  std::optional<PreparedVolume> prepare(const std::vector<WindowScan>& window) const;
 
   // Number of points to draw from each past offset 1..m (index o-1), given the number of
   // candidates (within radius) and the base count (ratio x candidates, or ground-truth thing
@@ -46,6 +70,15 @@ class VolumeBuilder {
   const VolumeOptions& options() const { return options_; }
 
  private:
+  // Raw indices of each past scan's points within the radius of the current sensor; with
+  // `things`, also how many of them are predicted things (training mode's base counts).
+  std::vector<std::vector<std::uint32_t>> candidates(const std::vector<WindowScan>& window,
+                                                     std::vector<std::size_t>* things) const;
+  std::vector<std::size_t> inferenceCounts(const std::vector<std::vector<std::uint32_t>>& candidates) const;
+  // `count` of a past scan's candidates, weighted by objectness + offset (increasing order).
+  std::vector<std::uint32_t> samplePast(const WindowScan& past, const std::vector<std::uint32_t>& candidates,
+                                        std::size_t count) const;
+
   VolumeOptions options_;
 };
 
