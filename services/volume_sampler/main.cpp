@@ -2,8 +2,9 @@
 // network's predictions (pls4d/feedback, from the inference worker). Each scan's points
 // (pls4d/raw_scan) are moved by its pose (pls4d/scan_pose) here, as the Aligner moves them in
 // `pls4d run`. A scan is held until the predictions of the past scans of
-// its window are in, at most feedback_timeout_ms; then VolumeStage samples those past scans by
-// stand-in predictions and the window keeps its scans (see services/README.md, "The feedback loop").
+// its window are in, at most feedback_timeout_ms (drawing the rest of its volume meanwhile:
+// VolumeStage::place); then VolumeStage samples those past scans by stand-in predictions and the
+// window keeps its scans (see services/README.md, "The feedback loop").
 // Scans are taken in order (service::FrameOrder): one that skips ahead waits for older ones a
 // little, one that comes after its window moved on is passed on skipped.
 #include <spdlog/spdlog.h>
