@@ -42,3 +42,9 @@ if(PLS4D_ALL_SERVICES_BUILT)
   set_tests_properties(SkipWhenBehindTest.AReplayAtPipelinePaceNeitherStandsStillNorLosesFrames PROPERTIES
     LABELS integration TIMEOUT 300)
 endif()
+# scripts/launch refuses a sequence listed twice or without scans before it starts a service.
+add_test(NAME LaunchBadInputTest.ASequenceListedTwiceOrMissingIsRefusedBeforeAnythingStarts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launch_bad_input.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/test-out/launch_bad_input)
+set_tests_properties(LaunchBadInputTest.ASequenceListedTwiceOrMissingIsRefusedBeforeAnythingStarts PROPERTIES
+  LABELS unit TIMEOUT 60)
