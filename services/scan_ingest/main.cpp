@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "ingest_options.hpp"
+#include "replay_start.hpp"
 #include "replay_window.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/paths.hpp"
@@ -109,18 +110,17 @@ int main(int argc, char** argv) {
     // missed it processes it) and goes on from there.
     const std::string state_file = service::stateFile(common.state_dir, "scan_ingest", common.sensor_id);
     service::FrameLog log(state_file);
-    std::size_t first_sequence = 0, first = 0;
-    std::optional<service::LoggedFrame> resend;
-    if (const auto last = log.last()) {
-      for (std::size_t q = 0; q < sequences.size(); ++q) {
-        if (last->sequence == sequences[q].id() && last->frame < sequences[q].size()) {
-          first_sequence = q;
-          first = last->frame;
-          resend = last;
-          spdlog::info("resuming from {}: sequence {} frame {} again, then on", state_file, last->sequence, first);
-          break;
-        }
-      }
+    std::vector<std::pair<SequenceId, std::size_t>> stream;
+    for (const auto& q : sequences) stream.emplace_back(q.id(), q.size());
+    std::optional<service::LoggedFrame> resend = log.last();
+    const scan_ingest::ReplayStart start = scan_ingest::replayStart(
+        stream, resend ? std::make_optional(std::make_pair(resend->sequence, resend->frame)) : std::nullopt);
+    const std::size_t first_sequence = start.sequence;
+    std::size_t first = start.frame;
+    if (start.resend) {
+      spdlog::info("resuming from {}: sequence {} frame {} again, then on", state_file, resend->sequence, first);
+    } else {
+      resend.reset();
     }
     // While a reader is gone (its service died and is restarting) the replay waits for it,
     // up to wait_for_readers_s, instead of sending into the void.
