@@ -112,38 +112,38 @@ std::vector<std::size_t> VolumeBuilder::pastCounts(const std::vector<std::size_t
   return counts;
 }
 
-std::vector<std::vector<std::uint32_t>> VolumeBuilder::candidates(const std::vector<WindowScan>& window,
-                                                                  std::vector<std::size_t>* things) const {
+std::vector<std::vector<std::uint32_t>> VolumeBuilder::candidates(const std::vector<WindowScan>& window) const {
   const alignment::AlignedScan& cur = *window[0].scan;
   const std::size_t m = window.size() - 1;
   // Past candidates: points within radius of the current sensor (reference: 51 m).
   const Eigen::Vector3d centre = cur.sensorPosition();
   const double r2 = options_.radius * options_.radius;
   std::vector<std::vector<std::uint32_t>> cand(m);
-  if (things) things->assign(m, 0);
   for (std::size_t o = 1; o <= m; ++o) {
     const auto& s = *window[o].scan;
-    const std::uint8_t* cls = things ? window[o].predictions->learning_class.data() : nullptr;
     auto& c = cand[o - 1];
     c.reserve(s.size());
-    std::size_t n_things = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       const float* p = s.world_points.data() + i * PointCloud::kStride;
       const double dx = p[0] - centre.x(), dy = p[1] - centre.y(), dz = p[2] - centre.z();
       if (!(dx * dx + dy * dy + dz * dz <= r2)) continue;  // also drops invalid (NaN) points
       c.push_back(static_cast<std::uint32_t>(i));
-      if (cls) n_things += isThing(cls[i]) ? 1 : 0;
     }
-    if (things) (*things)[o - 1] = n_things;
   }
   return cand;
 }
 
-std::vector<std::size_t> VolumeBuilder::inferenceCounts(const std::vector<std::vector<std::uint32_t>>& cand) const {
+std::vector<std::size_t> VolumeBuilder::countsFor(const std::vector<WindowScan>& window,
+                                                  const std::vector<std::vector<std::uint32_t>>& cand) const {
   std::vector<std::size_t> num_cand(cand.size()), base(cand.size());
   for (std::size_t o = 0; o < cand.size(); ++o) {
     num_cand[o] = cand[o].size();
-    base[o] = static_cast<std::size_t>(std::llround(options_.ratio * static_cast<double>(cand[o].size())));
+    if (options_.mode == Mode::kTraining) {  // as many as the scan has (ground-truth) things
+      const auto& cls = window[o + 1].predictions->learning_class;
+      for (std::uint32_t i : cand[o]) base[o] += isThing(cls[i]) ? 1 : 0;
+    } else {
+      base[o] = static_cast<std::size_t>(std::llround(options_.ratio * static_cast<double>(cand[o].size())));
+    }
   }
   return pastCounts(num_cand, base);
 }
@@ -173,8 +173,8 @@ std::optional<PreparedVolume> VolumeBuilder::prepare(const std::vector<WindowSca
   PreparedVolume p;
   p.current = window[0].scan->id;
   for (const auto& w : window) p.frames.push_back(w.scan->id.frame);
-  p.candidates = candidates(window, nullptr);
-  p.counts = inferenceCounts(p.candidates);
+  p.candidates = candidates(window);
+  p.counts = countsFor(window, p.candidates);  // inference mode: geometry only
   p.chosen.resize(window.size() - 1);
   for (std::size_t o = 2; o < window.size(); ++o) {
     const auto& pred = *window[o].predictions;
@@ -206,7 +206,7 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window, const Prepare
     chosen = prepared->chosen;
     if (m >= 1) chosen[0] = samplePast(window[1], prepared->candidates[0], prepared->counts[0]);
   } else if (options_.strategy == Strategy::kThing) {
-    const auto cand = candidates(window, nullptr);
+    const auto cand = candidates(window);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> things;  // (offset, raw index)
     for (std::size_t o = 1; o <= m; ++o) {
       const auto& cls = window[o].predictions->learning_class;
@@ -219,16 +219,8 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window, const Prepare
       chosen[things[j].first - 1].push_back(things[j].second);
     }
   } else {
-    std::vector<std::size_t> things;
-    const auto cand = candidates(window, options_.mode == Mode::kTraining ? &things : nullptr);
-    std::vector<std::size_t> counts;
-    if (options_.mode == Mode::kTraining) {
-      std::vector<std::size_t> num_cand(m);
-      for (std::size_t o = 0; o < m; ++o) num_cand[o] = cand[o].size();
-      counts = pastCounts(num_cand, things);
-    } else {
-      counts = inferenceCounts(cand);
-    }
+    const auto cand = candidates(window);
+    const std::vector<std::size_t> counts = countsFor(window, cand);
     for (std::size_t o = 1; o <= m; ++o) {
       chosen[o - 1] = samplePast(window[o], cand[o - 1], counts[o - 1]);
     }

@@ -70,11 +70,12 @@ class VolumeBuilder {
   const VolumeOptions& options() const { return options_; }
 
  private:
-  // Raw indices of each past scan's points within the radius of the current sensor; with
-  // `things`, also how many of them are predicted things (training mode's base counts).
-  std::vector<std::vector<std::uint32_t>> candidates(const std::vector<WindowScan>& window,
-                                                     std::vector<std::size_t>* things) const;
-  std::vector<std::size_t> inferenceCounts(const std::vector<std::vector<std::uint32_t>>& candidates) const;
+  // Raw indices of each past scan's points within the radius of the current sensor.
+  std::vector<std::vector<std::uint32_t>> candidates(const std::vector<WindowScan>& window) const;
+  // pastCounts() of those candidates: base ratio x candidates, or in training the candidates
+  // that are things (which reads every past scan's classes).
+  std::vector<std::size_t> countsFor(const std::vector<WindowScan>& window,
+                                     const std::vector<std::vector<std::uint32_t>>& candidates) const;
   // `count` of a past scan's candidates, weighted by objectness + offset (increasing order).
   std::vector<std::uint32_t> samplePast(const WindowScan& past, const std::vector<std::uint32_t>& candidates,
                                         std::size_t count) const;
