@@ -9,5 +9,13 @@ pipeline:
   # of everything but the network, for diagnosis; needs labelled input).
   backend: network
   checkpoint: model/cpu_small.pt
+  # Strength of the class prior in the network's semantic decision: each class's logit plus
+  # class_prior x log(its share of SemanticKITTI's points, the labels' content). Training is
+  # class-balanced, so without it the network paints rare classes that are not in the scene.
+  # 0: the network's argmax. Chosen on the cross-validation folds (README).
+  class_prior: 0.0
+  # within_kind: the prior picks the class among the things or among the stuff classes, as the
+  # network chose the kind (its instances stay as they are); all: among all classes.
+  class_prior_scope: within_kind
   threads: 2
   device: cpu

@@ -14,6 +14,9 @@ tracking:
     min_previous_points: 25   # previous instance needs > this many shared points
     min_current_points: 50    # current instance needs > this many shared points
     max_age: 5                # steps a track survives without a match
+    # > 0: an instance that overlap left unmatched takes the nearest unmatched track whose last
+    # centroid is within this many metres (0: overlap alone, as the paper and the reference).
+    centroid_gate_m: 0.0
   kalman:
     gate_m: 3.0               # max centroid distance (m) prediction -> detection (3 chosen on the cross-validation folds)
     min_hits: 1               # updates before a track is confirmed (birth; 1 chosen on the cross-validation folds)

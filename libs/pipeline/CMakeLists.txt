@@ -2,6 +2,7 @@
 pls4d_add_library(pipeline
   SOURCES
     src/pipeline_options.cpp
+    src/class_prior.cpp
     src/volume_stage.cpp
     src/inference_backend.cpp
     src/oracle_backend.cpp

@@ -65,6 +65,26 @@ TEST(LabelConfigTest, MinimalConfigParses) {
   EXPECT_THROW(cfg.toLearningChecked(11, "frame 3"), Error);
 }
 
+TEST(LabelConfigTest, ContentSumsToLearningClassShares) {
+  const auto none = LabelConfig::parse(kMinimal, "test.yaml");
+  EXPECT_TRUE(none.learningShares().empty());
+  const auto cfg = LabelConfig::parse(std::string(kMinimal) + "content: {0: 0.1, 10: 0.2, 40: 0.6, 252: 0.1}\n", "test.yaml");
+  ASSERT_EQ(cfg.learningShares().size(), 10u);
+  EXPECT_DOUBLE_EQ(cfg.learningShares()[1], 0.3);  // car and moving-car
+  EXPECT_DOUBLE_EQ(cfg.learningShares()[9], 0.6);
+  EXPECT_DOUBLE_EQ(cfg.learningShares()[2], 0.0);
+  // The shipped file: road is far commoner than motorcyclist.
+  const auto shipped = LabelConfig::loadDefault();
+  ASSERT_EQ(shipped.learningShares().size(), 20u);
+  EXPECT_GT(shipped.learningShares()[9], 100 * shipped.learningShares()[8]);
+}
+
+TEST(LabelConfigTest, BadContentIsNamed) {
+  expectConfigError(std::string(kMinimal) + "content: {10: 1.5}\n", "content.10");
+  expectConfigError(std::string(kMinimal) + "content: {10: lots}\n", "content.10");
+  expectConfigError(std::string(kMinimal) + "content: {11: 0.1}\n", "unknown raw id 11");
+}
+
 TEST(LabelConfigTest, MissingSectionIsNamed) {
   expectConfigError(replaced(kMinimal, "learning_ignore", "learning_ignored"), "missing section 'learning_ignore'");
 }

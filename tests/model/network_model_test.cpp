@@ -15,6 +15,15 @@
 namespace pls4d::model {
 namespace {
 
+// Threads and device, the input subsampled by the network, no class bias.
+InferenceOptions inferenceOptions(int threads, const std::string& device) {
+  InferenceOptions o;
+  o.threads = threads;
+  o.device = device;
+  o.subsample_input = true;
+  return o;
+}
+
 using testing::makeSyntheticScene;
 using testing::sceneTensors;
 using testing::tinyArchitecture;
@@ -339,7 +348,7 @@ class InferenceTest : public CheckpointTest {
 };
 
 TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
-  const auto net = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  const auto net = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
   const auto out = net.infer(input_);
   const auto n = input_.size();
   ASSERT_EQ(out.size(), n);
@@ -364,8 +373,8 @@ TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
 
 // The warm-up pass before the first volume leaves nothing behind that the outputs depend on.
 TEST_F(InferenceTest, AWarmUpPassChangesNoOutput) {
-  const auto cold = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
-  const auto warm = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  const auto cold = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
+  const auto warm = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
   warm.warmUp(20000);
   const auto a = cold.infer(input_);
   const auto b = warm.infer(input_);
@@ -387,7 +396,7 @@ TEST_F(InferenceTest, IsDeterministic) {
 // One point far from the rest must leave every other point's outputs as they were: the centre
 // of the volume (and so every voxel border) used to move with the far point.
 TEST_F(InferenceTest, AFarPointChangesNoOtherPointsOutputs) {
-  const auto net = PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cpu", true});
+  const auto net = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
   const auto before = net.infer(input_);
   auto with_far = input_;
   with_far.xyzt.insert(with_far.xyzt.end(), {1000.0f + 600.0f, 3.0f, 0.5f, 0.0f});
@@ -410,14 +419,60 @@ TEST_F(InferenceTest, RejectsBadInputAndOptions) {
   bad = input_;
   bad.sensor_z[3] = std::nanf("");
   EXPECT_THROW(net.infer(bad), Error);
-  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), InferenceOptions{0, "cpu", true}), Error);
-  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "tpu", true}), Error);
+  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), inferenceOptions(0, "cpu")), Error);
+  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "tpu")), Error);
+}
+
+// The class prior's bias moves the class decision and nothing else; within_kind keeps the
+// network's thing-or-stuff choice.
+TEST_F(InferenceTest, ClassLogitBiasMovesOnlyTheClass) {
+  const auto plain = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
+  const auto classes = static_cast<std::size_t>(plain.architecture().num_classes);
+  const auto a = plain.infer(input_);
+  std::size_t thing_points = 0;
+  for (const auto c : a.semantic) thing_points += c <= 8 ? 1 : 0;
+  ASSERT_GT(thing_points, 0u);
+  ASSERT_LT(thing_points, a.semantic.size());  // both kinds, or the test below says nothing
+
+  InferenceOptions o = inferenceOptions(1, "cpu");
+  o.class_logit_bias.assign(classes, 0.0f);
+  o.class_logit_bias[2] = 1000.0f;  // learning class 3, a thing
+  o.bias_keeps_kind = false;
+  const auto all = PanopticNetwork::load(path("net.pt"), o).infer(input_);
+  ASSERT_EQ(all.semantic.size(), a.semantic.size());
+  for (const auto c : all.semantic) ASSERT_EQ(c, 3);
+  EXPECT_EQ(a.objectness, all.objectness);
+  EXPECT_EQ(a.embedding, all.embedding);
+
+  o.bias_keeps_kind = true;
+  const auto kind = PanopticNetwork::load(path("net.pt"), o).infer(input_);
+  for (std::size_t i = 0; i < a.semantic.size(); ++i) ASSERT_EQ(kind.semantic[i], a.semantic[i] <= 8 ? 3 : a.semantic[i]) << i;
+
+  // A zero bias is no bias.
+  o.class_logit_bias.assign(classes, 0.0f);
+  EXPECT_EQ(PanopticNetwork::load(path("net.pt"), o).infer(input_).semantic, a.semantic);
+}
+
+TEST_F(InferenceTest, ClassLogitBiasOfTheWrongSizeIsAClearError) {
+  InferenceOptions o = inferenceOptions(1, "cpu");
+  o.class_logit_bias.assign(7, 0.0f);
+  try {
+    PanopticNetwork::load(path("net.pt"), o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kMismatch);
+    EXPECT_NE(std::string(e.what()).find("class_logit_bias"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7 values"), std::string::npos) << e.what();
+  }
+  o.class_logit_bias.assign(static_cast<std::size_t>(PanopticNetwork::load(path("net.pt")).architecture().num_classes), 0.0f);
+  o.class_logit_bias[0] = std::nanf("");
+  EXPECT_THROW(PanopticNetwork::load(path("net.pt"), o), Error);
 }
 
 TEST_F(InferenceTest, CudaWithoutCudaIsAClearError) {
   if (torch::cuda::is_available()) GTEST_SKIP() << "CUDA is available here";
   try {
-    PanopticNetwork::load(path("net.pt"), InferenceOptions{1, "cuda", true});
+    PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cuda"));
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.where(), "device");

@@ -21,7 +21,7 @@ std::string shippedBody(const std::string& extra = "", const std::string& backen
   const std::string c = defaultConfigDir();
   return "pipeline:\n  labels: " + c + "/semantic-kitti.yaml\n  volume: " + c + "/volume.yaml\n  clustering: " + c +
          "/clustering.yaml\n  tracking: " + c + "/tracking.yaml\n  backend: " + backend +
-         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n" + extra;
+         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n  class_prior: 0.5\n  class_prior_scope: all\n" + extra;
 }
 
 }  // namespace
@@ -40,6 +40,32 @@ TEST(PipelineOptionsTest, RelativePathsResolveAgainstTheFilesFolder) {
   testing::TempDir dir;
   const auto o = loadPipelineOptions(writeConfig(dir, shippedBody()));
   EXPECT_EQ(o.checkpoint, (dir.path() / "model.pt").string());
+}
+
+TEST(PipelineOptionsTest, ClassPriorIsReadAndChecked) {
+  testing::TempDir dir;
+  const auto o = loadPipelineOptions(writeConfig(dir, shippedBody()));
+  EXPECT_DOUBLE_EQ(o.class_prior, 0.5);
+  EXPECT_FALSE(o.class_prior_keeps_kind);
+  EXPECT_TRUE(loadDefaultPipelineOptions().class_prior_keeps_kind);
+  std::string body = shippedBody();
+  body.replace(body.find("class_prior: 0.5"), 16, "class_prior: -1");
+  try {
+    loadPipelineOptions(writeConfig(dir, body));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("class_prior"), std::string::npos) << e.what();
+  }
+  body = shippedBody();
+  body.replace(body.find("scope: all"), 10, "scope: most");
+  try {
+    loadPipelineOptions(writeConfig(dir, body));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("class_prior_scope"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'most'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PipelineOptionsTest, UnknownKeyIsNamed) {

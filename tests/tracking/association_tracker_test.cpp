@@ -272,4 +272,39 @@ TEST(VolumeAssociationTest, IdsStartAtFirstTrackId) {
   EXPECT_EQ(idsOf(r), (std::set<std::uint32_t>{21, 22}));
 }
 
+// A volume whose past points hold none of an object (the sampler kept none: low objectness)
+// gives overlap nothing to match; the centroid gate then keeps the object's id, and only an
+// instance near a track's last centroid takes it.
+TEST(VolumeAssociationTest, TheCentroidGateKeepsIdsWhereOverlapHasNoPastPoints) {
+  std::vector<test::MovingObject> objects(3);
+  objects[0].start = {-20, -10, 0}, objects[0].velocity = {1.0f, 0, 0};
+  objects[1].start = {20, 10, 0}, objects[1].velocity = {-1.2f, 0, 0};
+  objects[2].start = {0, 30, 0}, objects[2].velocity = {0.5f, 0, 0}, objects[2].last = 9;
+  std::vector<test::Scan> scans;
+  for (int f = 0; f < 20; ++f) scans.push_back(test::makeScan(objects, f, 200, 3));
+  const auto run = [&](double gate) {
+    TrackerOptions o;
+    o.association.centroid_gate_m = gate;
+    auto tracker = association(o);
+    std::map<std::uint32_t, std::set<std::uint32_t>> ids;  // object -> ids it had
+    for (int f = 0; f < 20; ++f) {
+      const auto v = test::makeVolume(scans, f, 4, 0.0, 5);  // the current scan alone
+      const auto r = tracker->track(v.input("00", static_cast<FrameIndex>(f)));
+      bool consistent = true;
+      for (const auto& [object, id] : test::currentIds(v, r, static_cast<FrameIndex>(f), &consistent)) ids[object].insert(id);
+      EXPECT_TRUE(consistent);
+    }
+    return ids;
+  };
+  const auto overlap_only = run(0.0);
+  EXPECT_EQ(overlap_only.at(1).size(), 20u);  // a new id in every volume
+  const auto gated = run(3.0);
+  for (std::uint32_t object = 1; object <= 3; ++object) EXPECT_EQ(gated.at(object).size(), 1u) << "object " << object;
+  std::set<std::uint32_t> all;
+  for (const auto& [object, set] : gated) all.insert(set.begin(), set.end());
+  EXPECT_EQ(all.size(), 3u);  // and no two objects share one
+  // A gate shorter than the objects' motion per frame (1-1.2 m) matches nothing.
+  EXPECT_EQ(run(0.5).at(1).size(), 20u);
+}
+
 }  // namespace pls4d::tracking

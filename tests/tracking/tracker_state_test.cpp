@@ -20,16 +20,17 @@ std::vector<test::Scan> scene() {
   return scans;
 }
 
-void expectRestoredTrackerContinuesExactly(TrackerKind kind) {
+void expectRestoredTrackerContinuesExactly(TrackerKind kind, double centroid_gate_m = 0.0, double past_share = 0.4) {
   TrackerOptions o;
   o.tracker = kind;
+  o.association.centroid_gate_m = centroid_gate_m;
   const auto labels = LabelConfig::loadDefault();
   const auto scans = scene();
   auto straight = CreateTracker(o, labels);
   auto before = CreateTracker(o, labels);
   std::unique_ptr<TrackerInterface> after;
   for (int f = 0; f < 40; ++f) {
-    const auto v = test::makeVolume(scans, f, 4, 0.4, 5);
+    const auto v = test::makeVolume(scans, f, 4, past_share, 5);
     const auto input = v.input("00", static_cast<FrameIndex>(f));
     const auto expected = straight->track(input);
     if (f == 20) {  // the service dies here and restarts from the state it saved
@@ -46,6 +47,11 @@ void expectRestoredTrackerContinuesExactly(TrackerKind kind) {
 
 TEST(TrackerStateTest, ARestoredAssociationTrackerContinuesExactly) {
   expectRestoredTrackerContinuesExactly(TrackerKind::kAssociation);
+}
+
+// The centroids are state too: with no past points in the volumes only they carry the ids.
+TEST(TrackerStateTest, ARestoredAssociationTrackerWithItsCentroidsContinuesExactly) {
+  expectRestoredTrackerContinuesExactly(TrackerKind::kAssociation, 3.0, 0.0);
 }
 
 TEST(TrackerStateTest, ARestoredKalmanTrackerContinuesExactly) { expectRestoredTrackerContinuesExactly(TrackerKind::kKalman); }

@@ -15,7 +15,7 @@ tracking:
   tracker: kalman
   min_output_points: 10
   first_track_id: 5
-  association: {min_iou: 0.4, min_previous_points: 5, min_current_points: 6, max_age: 2}
+  association: {min_iou: 0.4, min_previous_points: 5, min_current_points: 6, centroid_gate_m: 1.5, max_age: 2}
   kalman:
     gate_m: 3.0
     min_hits: 3
@@ -66,6 +66,7 @@ TEST(TrackingOptionsTest, ParsesEveryField) {
   EXPECT_EQ(o.min_output_points, 10);
   EXPECT_EQ(o.first_track_id, 5);
   EXPECT_DOUBLE_EQ(o.association.min_iou, 0.4);
+  EXPECT_DOUBLE_EQ(o.association.centroid_gate_m, 1.5);
   EXPECT_EQ(o.association.min_previous_points, 5);
   EXPECT_EQ(o.association.min_current_points, 6);
   EXPECT_EQ(o.association.max_age, 2);
@@ -102,6 +103,7 @@ TEST(TrackingOptionsTest, RejectsMissingAndUnknownKeys) {
 TEST(TrackingOptionsTest, RejectsBadValues) {
   expectConfigError(replaced(kValid, "tracker: kalman", "tracker: sort"), "tracker");
   expectConfigError(replaced(kValid, "min_iou: 0.4", "min_iou: 1.5"), "min_iou");
+  expectConfigError(replaced(kValid, "centroid_gate_m: 1.5", "centroid_gate_m: -1"), "association.centroid_gate_m");
   expectConfigError(replaced(kValid, "min_output_points: 10", "min_output_points: -1"), "min_output_points");
   expectConfigError(replaced(kValid, "first_track_id: 5", "first_track_id: 0"), "first_track_id");
   expectConfigError(replaced(kValid, "first_track_id: 5", "first_track_id: 70000"), "first_track_id");

@@ -140,6 +140,19 @@ LabelConfig LabelConfig::parse(const std::string& yaml_text, const std::string& 
     cfg.ignored_[static_cast<std::size_t>(learning)] = scalar<bool>(kv.second, where);
   }
 
+  if (root["content"]) {
+    const auto content = section(root, "content", source);
+    cfg.learning_shares_.assign(num_classes, 0.0);
+    for (const auto& kv : content) {
+      const std::string where = source + ": content." + kv.first.Scalar();
+      const auto raw = rawKey(kv.first, where);
+      require_known(raw, where);
+      const double share = scalar<double>(kv.second, where);
+      if (!(share >= 0.0 && share <= 1.0)) throw Error(ErrorCode::kConfig, where, "share outside 0..1");
+      if (cfg.lut_[raw] != kUnknown) cfg.learning_shares_[cfg.lut_[raw]] += share;
+    }
+  }
+
   if (const auto split = root["split"]; split && split.IsMap()) {
     for (const auto& kv : split) {
       // A map here (fuzz_yaml_label_config: "valid: {-256: }") iterated as a list gave invalid

@@ -96,7 +96,11 @@ int main(int argc, char** argv) {
     model::saveCheckpoint(tmp.string(), net);
     int64_t params = 0;
     for (const auto& p : net->parameters()) params += p.numel();
-    const auto infer_net = model::PanopticNetwork::load(tmp.string(), model::InferenceOptions{args.threads, "cpu", true});
+    const auto infer_net = model::PanopticNetwork::load(tmp.string(), [&] {
+      model::InferenceOptions o;
+      o.threads = args.threads;
+      return o;
+    }());
     // Pieces, timed on their own: pyramid build and forward on the built pyramid.
     const auto pts = bench::relativePoints(input);
     const auto popt = model::pyramidOptions(net->architecture(), true, args.threads);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/core/label_config.hpp"
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/runtime.hpp"
 
@@ -47,6 +48,19 @@ PanopticNetwork PanopticNetwork::load(const std::string& checkpoint, const Infer
   impl->device = parseDevice(options.device);
   configureRuntime(options.threads);
   impl->net = loadCheckpoint(checkpoint);
+  const auto classes = static_cast<std::size_t>(impl->net->architecture().num_classes);
+  if (!options.class_logit_bias.empty() && options.class_logit_bias.size() != classes) {
+    throw Error(ErrorCode::kMismatch, "class_logit_bias",
+                std::to_string(options.class_logit_bias.size()) + " values, but " + checkpoint + " predicts " +
+                    std::to_string(classes) + " classes");
+  }
+  if (!options.class_logit_bias.empty() && options.bias_keeps_kind && classes <= LabelConfig::kLastThing) {
+    throw Error(ErrorCode::kMismatch, "class_logit_bias",
+                checkpoint + " predicts " + std::to_string(classes) + " classes, no stuff class besides the 8 things");
+  }
+  for (const float b : options.class_logit_bias) {
+    if (!std::isfinite(b)) throw Error(ErrorCode::kInvalidArgument, "class_logit_bias", "values must be finite");
+  }
   impl->net->eval();
   impl->net->foldBatchNorm();  // inference only: two memory passes fewer per block
   impl->net->to(impl->device);
@@ -124,7 +138,23 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const auto out = impl_->net->forward(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
   const auto index = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(n)}, torch::kLong)
                          .to(impl_->device);
-  const auto [prob, cls] = torch::softmax(out.semantic_logits, 1).max(1);
+  auto [prob, cls] = torch::softmax(out.semantic_logits, 1).max(1);
+  if (!impl_->options.class_logit_bias.empty()) {
+    const auto& bias = impl_->options.class_logit_bias;
+    const auto adjusted =
+        out.semantic_logits +
+        torch::from_blob(const_cast<float*>(bias.data()), {1, static_cast<int64_t>(bias.size())}, torch::kFloat).to(impl_->device);
+    if (impl_->options.bias_keeps_kind) {
+      // Thing or stuff as the network says (the instances come from that), the class within it biased.
+      const int64_t things = LabelConfig::kLastThing;  // learning classes 1..8 are logits 0..7
+      const auto thing_best = adjusted.slice(1, 0, things).argmax(1);
+      const auto stuff_best = adjusted.slice(1, things).argmax(1) + things;
+      cls = torch::where(cls < things, thing_best, stuff_best);
+    } else {
+      cls = adjusted.argmax(1);
+    }
+    prob = torch::softmax(adjusted, 1).gather(1, cls.unsqueeze(1)).squeeze(1);
+  }
   const auto cls_n = (cls.index_select(0, index) + 1).to(torch::kUInt8).cpu().contiguous();
   const auto prob_n = prob.index_select(0, index).cpu().contiguous();
   const auto obj_n = out.objectness.index_select(0, index).cpu().contiguous();

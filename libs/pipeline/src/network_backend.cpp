@@ -1,6 +1,7 @@
 #include "pls4d/pipeline/network_backend.hpp"
 
 #include "pls4d/model/inference.hpp"
+#include "pls4d/pipeline/class_prior.hpp"
 #include "pls4d/pipeline/oracle_backend.hpp"
 
 namespace pls4d::pipeline {
@@ -8,15 +9,17 @@ namespace {
 
 class NetworkBackend : public InferenceBackend {
  public:
-  explicit NetworkBackend(const PipelineOptions& options)
-      : network_(model::PanopticNetwork::load(options.checkpoint, inferenceOptions(options))) {}
+  NetworkBackend(const PipelineOptions& options, const LabelConfig& labels)
+      : network_(model::PanopticNetwork::load(options.checkpoint, inferenceOptions(options, labels))) {}
 
   model::NetworkOutput infer(const volume::Volume& volume) override { return network_.infer(networkInput(volume)); }
   void warmUp() override { network_.warmUp(); }
 
  private:
-  static model::InferenceOptions inferenceOptions(const PipelineOptions& options) {
+  static model::InferenceOptions inferenceOptions(const PipelineOptions& options, const LabelConfig& labels) {
     model::InferenceOptions o;
+    o.class_logit_bias = classPriorBias(labels, options.class_prior);
+    o.bias_keeps_kind = options.class_prior_keeps_kind;
     o.threads = options.threads;
     o.device = options.device;
     o.subsample_input = true;
@@ -29,7 +32,7 @@ class NetworkBackend : public InferenceBackend {
 class OracleHeadBackend : public InferenceBackend {
  public:
   OracleHeadBackend(const PipelineOptions& options, const LabelConfig& labels)
-      : head_(options.backend), network_(options), oracle_(CreateOracleBackend(labels)) {}
+      : head_(options.backend), network_(options, labels), oracle_(CreateOracleBackend(labels)) {}
   void warmUp() override { network_.warmUp(); }
 
   model::NetworkOutput infer(const volume::Volume& volume) override {
@@ -63,13 +66,13 @@ class OracleHeadBackend : public InferenceBackend {
 
 }  // namespace
 
-std::unique_ptr<InferenceBackend> CreateNetworkBackend(const PipelineOptions& options) {
-  return std::make_unique<NetworkBackend>(options);
+std::unique_ptr<InferenceBackend> CreateNetworkBackend(const PipelineOptions& options, const LabelConfig& labels) {
+  return std::make_unique<NetworkBackend>(options, labels);
 }
 
 std::unique_ptr<InferenceBackend> CreateInferenceBackend(const PipelineOptions& options, const LabelConfig& labels) {
   if (options.backend == BackendKind::kOracle) return CreateOracleBackend(labels);
-  if (options.backend == BackendKind::kNetwork) return CreateNetworkBackend(options);
+  if (options.backend == BackendKind::kNetwork) return CreateNetworkBackend(options, labels);
   return std::make_unique<OracleHeadBackend>(options, labels);
 }
 

@@ -64,6 +64,13 @@ PipelineOptions loadPipelineOptions(const std::string& path) {
   o.device = s.get<std::string>("device");
   o.threads = s.get<int>("threads");
   s.inRange("threads", o.threads, 1, 256);
+  o.class_prior = s.get<double>("class_prior");
+  s.inRange("class_prior", o.class_prior, 0.0, 10.0);
+  const auto scope = s.get<std::string>("class_prior_scope");
+  if (scope != "within_kind" && scope != "all") {
+    throw Error(ErrorCode::kConfig, s.where("class_prior_scope"), "'" + scope + "' is not one of within_kind, all");
+  }
+  o.class_prior_keeps_kind = scope == "within_kind";
   s.rejectUnknown();
   return o;
 }

@@ -24,6 +24,7 @@ void validate(const TrackerOptions& o, const std::string& where) {
   if (a.min_previous_points < 0) fail("association.min_previous_points", "must be >= 0");
   if (a.min_current_points < 0) fail("association.min_current_points", "must be >= 0");
   if (a.max_age < 0) fail("association.max_age", "must be >= 0");
+  if (!(a.centroid_gate_m >= 0.0) || !std::isfinite(a.centroid_gate_m)) fail("association.centroid_gate_m", "must be a number >= 0");
   const auto& k = o.kalman;
   positive(k.gate_m, "kalman.gate_m");
   if (k.min_hits < 1) fail("kalman.min_hits", "must be >= 1");
@@ -61,6 +62,7 @@ TrackerOptions parseTrackerOptions(const std::string& yaml_text, const std::stri
   o.association.min_previous_points = a.get<int>("min_previous_points");
   o.association.min_current_points = a.get<int>("min_current_points");
   o.association.max_age = a.get<int>("max_age");
+  o.association.centroid_gate_m = a.get<double>("centroid_gate_m");
   a.rejectUnknown();
 
   yaml::YamlSection k(root["tracking"]["kalman"], where + ".kalman");

@@ -19,6 +19,7 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   if (guard_.startsNewSequence(in)) {
     memory_.clear();
     misses_.clear();
+    centroid_.clear();
   }
   const std::size_t n = in.num_points;
   const auto& ao = options_.association;
@@ -108,10 +109,37 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
     }
   }
 
+  // Centroids of the instances' current-scan points (all their points when none is current).
+  std::vector<Eigen::Vector3d> centre;
+  if (ao.centroid_gate_m > 0.0 && in.xyz != nullptr) {
+    centre.assign(cols, Eigen::Vector3d::Zero());
+    std::vector<int> current(cols, 0);
+    std::vector<Eigen::Vector3d> all(cols, Eigen::Vector3d::Zero());
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto c = in.instance[i];
+      if (c == 0) continue;
+      const Eigen::Vector3d p(in.xyz[3 * i], in.xyz[3 * i + 1], in.xyz[3 * i + 2]);
+      all[c] += p;
+      if (in.source_frame[i] == in.current_frame) {
+        centre[c] += p;
+        ++current[c];
+      }
+    }
+    for (std::size_t c = 1; c < cols; ++c)
+      centre[c] = current[c] > 0 ? Eigen::Vector3d(centre[c] / current[c])
+                                 : Eigen::Vector3d(all[c] / std::max(volume_size[c], 1));
+    matchByCentroid(centre, volume_size, track_of_local, matched_local);
+  }
+
   // Ages: matched tracks restart, the others grow and end past max_age.
   for (auto it = misses_.begin(); it != misses_.end();) {
     ++it->second;
-    it = it->second > ao.max_age ? misses_.erase(it) : std::next(it);
+    if (it->second > ao.max_age) {
+      centroid_.erase(it->first);
+      it = misses_.erase(it);
+    } else {
+      ++it;
+    }
   }
   for (std::size_t c = 1; c < cols; ++c)
     if (matched_local[c]) misses_[track_of_local[c]] = 0;
@@ -123,7 +151,10 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
       track_of_local[c] = ids_.next([this](std::uint32_t id) { return misses_.count(id) > 0; });
       misses_[track_of_local[c]] = 0;
     }
-    if (track_of_local[c] != 0) result.assignment.emplace_back(static_cast<std::uint32_t>(c), track_of_local[c]);
+    if (track_of_local[c] != 0) {
+      result.assignment.emplace_back(static_cast<std::uint32_t>(c), track_of_local[c]);
+      if (!centre.empty()) centroid_[track_of_local[c]] = centre[c];
+    }
   }
 
   // Per-point ids, then remember them for the next volume; scans older than this volume's
@@ -150,13 +181,50 @@ TrackResult VolumeAssociationTracker::track(const TrackerInput& in) {
   return result;
 }
 
+void VolumeAssociationTracker::matchByCentroid(const std::vector<Eigen::Vector3d>& centre,
+                                               const std::vector<int>& volume_size,
+                                               std::vector<std::uint32_t>& track_of_local,
+                                               std::vector<char>& matched_local) const {
+  // Tracks overlap did not match this step, instances it left without one that are big enough
+  // ever to be written out (the ones that would start new tracks).
+  std::vector<std::uint32_t> tracks;
+  std::vector<char> taken(0x10000, 0);
+  for (std::size_t c = 1; c < track_of_local.size(); ++c)
+    if (matched_local[c]) taken[track_of_local[c] & 0xFFFFu] = 1;
+  for (const auto& [id, m] : misses_)
+    if (!taken[id & 0xFFFFu] && centroid_.count(id)) tracks.push_back(id);
+  std::sort(tracks.begin(), tracks.end());  // the same assignment whatever the hash order
+  std::vector<std::size_t> locals;
+  for (std::size_t c = 1; c < track_of_local.size(); ++c)
+    if (!matched_local[c] && volume_size[c] >= std::max(options_.min_output_points, 1)) locals.push_back(c);
+  if (tracks.empty() || locals.empty()) return;
+  const double gate = options_.association.centroid_gate_m;
+  // Cost distance - gate: negative inside the gate, nearer is cheaper; a pair outside costs 0,
+  // which gains nothing (filtered below).
+  Eigen::MatrixXd cost(static_cast<Eigen::Index>(tracks.size()), static_cast<Eigen::Index>(locals.size()));
+  for (std::size_t a = 0; a < tracks.size(); ++a)
+    for (std::size_t b = 0; b < locals.size(); ++b) {
+      const double d = (centroid_.at(tracks[a]) - centre[locals[b]]).norm();
+      cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = std::min(d - gate, 0.0);
+    }
+  const std::vector<int> match = solveAssignment(cost);
+  for (std::size_t a = 0; a < tracks.size(); ++a) {
+    if (match[a] < 0) continue;
+    const auto b = static_cast<std::size_t>(match[a]);
+    if (!(cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) < 0.0)) continue;
+    track_of_local[locals[b]] = tracks[a];
+    matched_local[locals[b]] = 1;
+  }
+}
+
 namespace {
-constexpr std::uint32_t kVolumeStateTag = 0x504C5641;  // "PLVA"
+constexpr std::uint32_t kVolumeStateTag = 0x504C5641;  // "PLVA": before the centroids
+constexpr std::uint32_t kVolumeStateTag2 = 0x504C5632;  // "PLV2"
 }  // namespace
 
 std::string VolumeAssociationTracker::saveState() const {
   detail::StateWriter w;
-  w.put(kVolumeStateTag);
+  w.put(kVolumeStateTag2);
   ids_.save(w);
   guard_.save(w);
   w.put<std::uint64_t>(memory_.size());
@@ -175,12 +243,23 @@ std::string VolumeAssociationTracker::saveState() const {
   }
   w.put(ids);
   w.put(steps);
+  std::vector<std::uint32_t> centre_ids;
+  std::vector<double> centres;
+  for (const auto& [id, m] : misses) {
+    const auto it = centroid_.find(id);
+    if (it == centroid_.end()) continue;
+    centre_ids.push_back(id);
+    centres.insert(centres.end(), {it->second.x(), it->second.y(), it->second.z()});
+  }
+  w.put(centre_ids);
+  w.put(centres);
   return w.take();
 }
 
 void VolumeAssociationTracker::restoreState(const std::string& state) {
   detail::StateReader r(state);
-  if (r.get<std::uint32_t>() != kVolumeStateTag) detail::StateReader::fail("not the state of an association tracker");
+  const auto tag = r.get<std::uint32_t>();
+  if (tag != kVolumeStateTag && tag != kVolumeStateTag2) detail::StateReader::fail("not the state of an association tracker");
   ids_.restore(r);
   guard_.restore(r);
   std::map<FrameIndex, std::vector<std::uint32_t>> memory;
@@ -197,9 +276,22 @@ void VolumeAssociationTracker::restoreState(const std::string& state) {
     if (ids[i] == 0 || ids[i] > 0xFFFFu) detail::StateReader::fail("track id " + std::to_string(ids[i]) + " out of range");
     misses[ids[i]] = steps[i];
   }
+  std::unordered_map<std::uint32_t, Eigen::Vector3d> centroid;
+  if (tag == kVolumeStateTag2) {
+    const auto centre_ids = r.vector<std::uint32_t>();
+    const auto centres = r.vector<double>();
+    if (centres.size() != 3 * centre_ids.size()) detail::StateReader::fail("track centroids and their ids differ in number");
+    for (std::size_t i = 0; i < centre_ids.size(); ++i) {
+      if (!misses.count(centre_ids[i])) detail::StateReader::fail("centroid of track " + std::to_string(centre_ids[i]) + ", which is not alive");
+      const Eigen::Vector3d p(centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]);
+      if (!p.allFinite()) detail::StateReader::fail("centroid of track " + std::to_string(centre_ids[i]) + " is not finite");
+      centroid[centre_ids[i]] = p;
+    }
+  }
   r.finish();
   memory_ = std::move(memory);
   misses_ = std::move(misses);
+  centroid_ = std::move(centroid);
 }
 
 }  // namespace pls4d::tracking

@@ -4,6 +4,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "pls4d/tracking/tracker_interface.hpp"
 #include "tracker_output.hpp"
 
@@ -17,7 +19,9 @@ namespace pls4d::tracking {
 // Merge (two tracks onto one instance): the higher-IoU track keeps it, the other goes unmatched.
 // Split (one track onto two instances): the higher-IoU part keeps the id, the other part is new.
 // A gap in an object's visibility is bridged only while one of its labelled scans is still in
-// the volume (no motion model: that is the Kalman baseline's job).
+// the volume (no motion model: that is the Kalman baseline's job). With centroid_gate_m > 0 an
+// instance that overlap left unmatched (its past points were not sampled into this volume, or
+// the clustering cut it differently) takes the nearest unmatched alive track by last centroid.
 class VolumeAssociationTracker : public TrackerInterface {
  public:
   VolumeAssociationTracker(const TrackerOptions& options, const LabelConfig& labels);
@@ -30,6 +34,10 @@ class VolumeAssociationTracker : public TrackerInterface {
  private:
   static constexpr std::uint32_t kAbsent = 0xFFFFFFFFu;
 
+  // The centroid fallback (centroid_gate_m > 0): assigns tracks to unmatched instances in place.
+  void matchByCentroid(const std::vector<Eigen::Vector3d>& centre, const std::vector<int>& volume_size,
+                       std::vector<std::uint32_t>& track_of_local, std::vector<char>& matched_local) const;
+
   TrackerOptions options_;
   std::vector<std::uint32_t> raw_lut_;
   detail::IdAllocator ids_;
@@ -38,6 +46,8 @@ class VolumeAssociationTracker : public TrackerInterface {
   std::map<FrameIndex, std::vector<std::uint32_t>> memory_;
   // alive track id -> steps since its last match
   std::unordered_map<std::uint32_t, int> misses_;
+  // alive track id -> centroid of its current-scan points when it was last given (world frame)
+  std::unordered_map<std::uint32_t, Eigen::Vector3d> centroid_;
   std::vector<std::int32_t> row_of_id_;  // scratch: track id -> row, -1 between calls
   std::vector<std::uint8_t> alive_;      // scratch: 1 for ids in misses_ during a call, else 0
 };

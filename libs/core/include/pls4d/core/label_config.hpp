@@ -41,6 +41,10 @@ class LabelConfig {
   std::array<std::uint8_t, 3> colorBgr(std::uint32_t raw) const;
   // Sequence names of a split ("train", "valid", "test"), zero-padded to two digits.
   std::vector<std::string> split(const std::string& name) const;
+  // Share of the points in each learning class (index 0..numClasses()-1), summed over the raw
+  // ids of the optional `content` section (the dev kit's point shares of all of SemanticKITTI);
+  // empty when the file has none.
+  const std::vector<double>& learningShares() const { return learning_shares_; }
   const std::string& source() const { return source_; }
 
  private:
@@ -51,6 +55,7 @@ class LabelConfig {
   std::vector<std::uint32_t> learning_to_raw_;
   std::vector<bool> ignored_;
   std::map<std::string, std::vector<std::string>> splits_;
+  std::vector<double> learning_shares_;
 };
 
 }  // namespace pls4d

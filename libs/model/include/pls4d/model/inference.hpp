@@ -18,6 +18,14 @@ struct InferenceOptions {
   // true: the network grid-subsamples the input at the architecture's first_grid itself and
   // maps the results back to every input point; false: the input already is that subsampling.
   bool subsample_input = true;
+  // Added to the semantic logits before the class is chosen, one per learning class 1..C
+  // (architecture num_classes), or empty for none: the logit adjustment of the class prior
+  // (pipeline::classPriorBias). The other heads do not read it.
+  std::vector<float> class_logit_bias;
+  // true: the bias picks the class among the things or among the stuff classes, whichever kind
+  // the unbiased logits chose (the instances, which come from the thing points, stay as they
+  // are); false: among all classes.
+  bool bias_keeps_kind = true;
 };
 
 class PanopticNetwork {

@@ -8,8 +8,9 @@
 
 namespace pls4d::pipeline {
 
-// The trained network of `options.checkpoint`. Throws pls4d::Error (checkpoint errors).
-std::unique_ptr<InferenceBackend> CreateNetworkBackend(const PipelineOptions& options);
+// The trained network of `options.checkpoint`, with the class prior of `labels` at
+// `options.class_prior`. Throws pls4d::Error (checkpoint errors, a prior without shares).
+std::unique_ptr<InferenceBackend> CreateNetworkBackend(const PipelineOptions& options, const LabelConfig& labels);
 // The backend `options.backend` names: the network or the oracle.
 std::unique_ptr<InferenceBackend> CreateInferenceBackend(const PipelineOptions& options, const LabelConfig& labels);
 

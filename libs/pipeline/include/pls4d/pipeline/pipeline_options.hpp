@@ -35,6 +35,8 @@ struct PipelineOptions {
   std::string checkpoint;    // network backend: the model file
   int threads{};             // torch/BLAS threads of the network
   std::string device;        // cpu, cuda or cuda:N
+  double class_prior{};      // network backend: strength of the class prior (class_prior.hpp)
+  bool class_prior_keeps_kind{};  // class_prior_scope within_kind (true) or all
   std::string source;        // the pipeline.yaml read
 };
 

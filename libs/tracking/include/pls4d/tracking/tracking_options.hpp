@@ -14,6 +14,10 @@ struct AssociationOptions {
   int min_previous_points = 25;     // previous instance needs more points than this on shared points
   int min_current_points = 50;      // current instance likewise
   int max_age = 5;                  // a track unmatched for more steps than this ends
+  // > 0: an instance that overlap left unmatched takes the nearest unmatched alive track whose
+  // last centroid (current-scan points, world frame) is within this many metres; 0: overlap
+  // alone, as the paper and the reference.
+  double centroid_gate_m = 0.0;
 };
 
 // Tracking-by-detection baseline in the style of AB3DMOT (Weng et al.), on instance centroids.
