@@ -12,6 +12,9 @@ clustering:
   # cross-validation folds (README, "Settings chosen on the folds"): the small CPU model's
   # objectness is low on real instances, and 0.7 left most of them unseeded (LSTQ 24.7 vs 28.0).
   seed_min_objectness: 0.3
+  # true: only current-scan points seed clusters (which still take in past points), so every
+  # instance is anchored in the scan that is written out; false: seeds from any scan (the paper).
+  seeds_from_current_scan: false
   # Candidates with p >= this join the seed's cluster and leave the pool.
   membership_threshold: 0.5
   # Spatial gate around the seed, metres (sqrt(20) as in the reference).

@@ -234,4 +234,34 @@ TEST(ClustererTest, BadSeedVarianceErrorNamesTheVolumeIndex) {
   }
 }
 
+// With seeds_from_current_scan a past point, however high its objectness, seeds nothing: an
+// object seen only in a past scan gets no instance, and a current object's cluster still takes
+// in its past points.
+TEST(ClustererTest, SeedsFromTheCurrentScanOnly) {
+  Tiny t;
+  t.add(0.0f, 0.0f, 0.9f);  // current object, its current point
+  t.add(0.1f, 0.0f, 0.5f);
+  t.add(0.2f, 0.0f, 0.99f);  // the same object in a past scan
+  t.time[2] = 1.0f;
+  t.add(0.0f, 5.0f, 0.95f);  // an object only in past scans
+  t.add(0.1f, 5.0f, 0.95f);
+  t.time[3] = t.time[4] = 2.0f;
+  ClusteringOptions o = embeddingOnly();
+  o.seed_min_objectness = 0.4f;
+  const auto any = Clusterer(o).cluster(t.input());
+  EXPECT_NE(any.instance[3], 0u);  // seeded from the past
+  EXPECT_EQ(any.instances.size(), 2u);
+  o.seeds_from_current_scan = true;
+  const auto current = Clusterer(o).cluster(t.input());
+  ASSERT_EQ(current.instances.size(), 1u);
+  EXPECT_EQ(current.instances[0].seed, 0u);  // the best current point, not the better past one
+  EXPECT_EQ(current.instance[0], current.instance[2]);  // its past point joined
+  EXPECT_EQ(current.instance[3], 0u);
+  EXPECT_EQ(current.instance[4], 0u);
+  // The option needs the points' scans.
+  auto in = t.input();
+  in.time = nullptr;
+  EXPECT_THROW(Clusterer(o).cluster(in), Error);
+}
+
 }  // namespace pls4d::clustering

@@ -18,6 +18,7 @@ clustering:
   use_xyz: true
   use_time: true
   seed_min_objectness: 0.6
+  seeds_from_current_scan: true
   membership_threshold: 0.4
   gate_radius_m: 3.0
   min_cluster_size: 5
@@ -50,6 +51,7 @@ TEST(ClusteringOptionsTest, ShippedConfigLoadsWithPaperValuesAndTheSeedThreshold
   EXPECT_FLOAT_EQ(o.membership_threshold, 0.5f);
   EXPECT_NEAR(o.gate_radius_m, 4.47f, 1e-6);
   EXPECT_EQ(o.min_cluster_size, 2);
+  EXPECT_FALSE(o.seeds_from_current_scan);
 }
 
 TEST(ClusteringOptionsTest, ParsesEveryField) {
@@ -57,6 +59,7 @@ TEST(ClusteringOptionsTest, ParsesEveryField) {
   EXPECT_EQ(o.membership, Membership::kReferenceSum);
   EXPECT_FALSE(o.use_embedding);
   EXPECT_FLOAT_EQ(o.seed_min_objectness, 0.6f);
+  EXPECT_TRUE(o.seeds_from_current_scan);
   EXPECT_FLOAT_EQ(o.membership_threshold, 0.4f);
   EXPECT_FLOAT_EQ(o.gate_radius_m, 3.0f);
   EXPECT_EQ(o.min_cluster_size, 5);

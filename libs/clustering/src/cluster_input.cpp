@@ -15,7 +15,7 @@ void validate(const ClusterInput& in, const ClusteringOptions& o) {
   need(in.objectness, "objectness");
   need(in.semantic, "semantic");
   if (in.row == nullptr) need(in.variance, "variance");
-  if (o.use_time) need(in.time, "time");
+  if (o.use_time || o.seeds_from_current_scan) need(in.time, "time");
   if (o.use_embedding) {
     if (in.embedding_dim == 0) throw Error(ErrorCode::kInvalidArgument, "ClusterInput.embedding_dim", "is 0 but use_embedding is on");
     if (in.row == nullptr) need(in.embedding, "embedding");

@@ -42,6 +42,7 @@ ClusteringOptions parseClusteringOptions(const std::string& yaml_text, const std
   o.use_xyz = s.get<bool>("use_xyz");
   o.use_time = s.get<bool>("use_time");
   o.seed_min_objectness = s.get<float>("seed_min_objectness");
+  o.seeds_from_current_scan = s.get<bool>("seeds_from_current_scan");
   o.membership_threshold = s.get<float>("membership_threshold");
   o.gate_radius_m = s.get<float>("gate_radius_m");
   o.min_cluster_size = s.get<int>("min_cluster_size");

@@ -24,6 +24,9 @@ struct ClusteringOptions {
   bool use_time = true;
   // Seeds are drawn while the best remaining candidate's objectness is at least this.
   float seed_min_objectness = 0.7f;
+  // true: only points of the current scan (time 0) seed clusters, which may still take in past
+  // points; every instance is then anchored where the output is. false: any scan (the paper).
+  bool seeds_from_current_scan = false;
   // A candidate with p >= this joins the seed's cluster and leaves the pool.
   float membership_threshold = 0.5f;
   // Only candidates within this 3-D distance of the seed are evaluated (reference: sqrt(20) m).
