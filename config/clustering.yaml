@@ -14,11 +14,13 @@ clustering:
   seed_min_objectness: 0.3
   # true: only current-scan points seed clusters (which still take in past points), so every
   # instance is anchored in the scan that is written out; false: seeds from any scan (the paper).
-  seeds_from_current_scan: false
+  # true chosen on the cross-validation folds (README, "Settings chosen on the folds").
+  seeds_from_current_scan: true
   # Candidates with p >= this join the seed's cluster and leave the pool.
   membership_threshold: 0.5
-  # Spatial gate around the seed, metres (sqrt(20) as in the reference).
-  gate_radius_m: 4.47
+  # Spatial gate around the seed, metres. 3.0 chosen on the cross-validation folds (the
+  # reference's sqrt(20) = 4.47 let this model's weak embeddings merge neighbouring objects).
+  gate_radius_m: 3.0
   # Smallest cluster kept, seed included.
   min_cluster_size: 2
   # Added to every variance (reference: 1e-5).

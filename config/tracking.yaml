@@ -16,7 +16,8 @@ tracking:
     max_age: 5                # steps a track survives without a match
     # > 0: an instance that overlap left unmatched takes the nearest unmatched track whose last
     # centroid is within this many metres (0: overlap alone, as the paper and the reference).
-    centroid_gate_m: 0.0
+    # 3 chosen on the cross-validation folds.
+    centroid_gate_m: 3.0
   kalman:
     gate_m: 3.0               # max centroid distance (m) prediction -> detection (3 chosen on the cross-validation folds)
     min_hits: 1               # updates before a track is confirmed (birth; 1 chosen on the cross-validation folds)

@@ -49,9 +49,9 @@ TEST(ClusteringOptionsTest, ShippedConfigLoadsWithPaperValuesAndTheSeedThreshold
   EXPECT_TRUE(o.use_embedding && o.use_xyz && o.use_time);
   EXPECT_FLOAT_EQ(o.seed_min_objectness, 0.3f);  // chosen on the cross-validation folds (README)
   EXPECT_FLOAT_EQ(o.membership_threshold, 0.5f);
-  EXPECT_NEAR(o.gate_radius_m, 4.47f, 1e-6);
+  EXPECT_NEAR(o.gate_radius_m, 3.0f, 1e-6);  // chosen on the folds (the reference: 4.47)
   EXPECT_EQ(o.min_cluster_size, 2);
-  EXPECT_FALSE(o.seeds_from_current_scan);
+  EXPECT_TRUE(o.seeds_from_current_scan);  // chosen on the folds
 }
 
 TEST(ClusteringOptionsTest, ParsesEveryField) {
