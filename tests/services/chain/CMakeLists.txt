@@ -26,7 +26,7 @@ if(PLS4D_ALL_SERVICES_BUILT)
   set_tests_properties(RecoveryTest.EachServiceKilledMidSequenceRecoversWithNothingLost PROPERTIES
     LABELS "integration;slow" TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
-# volume_sampler.max_backlog 1 with a 10 Hz replay the closed loop cannot keep up with: scans are
+# volume_sampler.max_backlog 1 with a 25 Hz replay the closed loop cannot keep up with: scans are
 # skipped, and each reaches the sink marked (report, label-0 prediction file); nothing is lost
 # (domain 49). The same at pipeline pace (--rate 0, domain 59): paced by scan_ingest's replay
 # window, the closed loop neither stands still nor loses a frame.

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # SkipWhenBehindTest: the six services with volume_sampler.max_backlog 1 and full-size synthetic
-# scans (HDL-64E, about 120k points) replayed at the sensor's 10 Hz. Each volume waits for the
-# predictions of the scan before it, a round trip through inference and tracker longer than the
-# 100 ms between scans, so the chain falls behind (about 20 of the 30 scans skipped): the sampler
+# scans (HDL-64E, about 120k points) replayed at 25 Hz. Each volume waits for the predictions of
+# the scan before it, a round trip through inference and tracker longer than the 40 ms between
+# scans, so the chain falls behind (18 of the 30 scans skipped on a quiet machine, more on a
+# loaded one; at 10 Hz the oracle chain, with the 3 m clustering gate, now keeps up on a quiet
+# machine and skipped none, which says nothing about the policy): the sampler
 # skips scans, and every skipped scan still reaches the sink marked (listed in its report, a
 # prediction file of label 0), nothing is lost, and every scan the chain processed has real
 # labels. public_output (a seventh reader a loaded machine can starve) is off and a reliable
@@ -15,7 +17,7 @@
 # a queue instead.
 # Usage: skip_when_behind.sh SOURCE_DIR BUILD_DIR OUT_DIR [RATE]
 set -euo pipefail
-src="$1" build="$2" out="$3" rate="${4:-10}"
+src="$1" build="$2" out="$3" rate="${4:-25}"
 domain=49; [ "$rate" = 0 ] && domain=59  # ctest may run both rates at once
 rm -rf "$out"; mkdir -p "$out"
 config="$out/config"
