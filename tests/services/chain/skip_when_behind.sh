@@ -3,8 +3,8 @@
 # scans (HDL-64E, about 120k points) replayed at 25 Hz. Each volume waits for the predictions of
 # the scan before it, a round trip through inference and tracker longer than the 40 ms between
 # scans, so the chain falls behind (18 of the 30 scans skipped on a quiet machine, more on a
-# loaded one; at 10 Hz the oracle chain, with the 3 m clustering gate, now keeps up on a quiet
-# machine and skipped none, which says nothing about the policy): the sampler
+# loaded one; at 10 Hz the oracle chain keeps up on a quiet machine of this kind and skipped
+# none, with the chain settings of now and of before alike, which says nothing about the policy): the sampler
 # skips scans, and every skipped scan still reaches the sink marked (listed in its report, a
 # prediction file of label 0), nothing is lost, and every scan the chain processed has real
 # labels. public_output (a seventh reader a loaded machine can starve) is off and a reliable
