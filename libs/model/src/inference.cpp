@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "pls4d/core/error.hpp"
 #include "pls4d/core/label_config.hpp"
@@ -138,9 +139,11 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const auto out = impl_->net->forward(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
   const auto index = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(n)}, torch::kLong)
                          .to(impl_->device);
-  auto [prob, cls] = torch::softmax(out.semantic_logits, 1).max(1);
-  if (!impl_->options.class_logit_bias.empty()) {
-    const auto& bias = impl_->options.class_logit_bias;
+  torch::Tensor prob, cls;
+  const auto& bias = impl_->options.class_logit_bias;
+  if (bias.empty()) {
+    std::tie(prob, cls) = torch::softmax(out.semantic_logits, 1).max(1);
+  } else {
     const auto adjusted =
         out.semantic_logits +
         torch::from_blob(const_cast<float*>(bias.data()), {1, static_cast<int64_t>(bias.size())}, torch::kFloat).to(impl_->device);
@@ -149,7 +152,7 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
       const int64_t things = LabelConfig::kLastThing;  // learning classes 1..8 are logits 0..7
       const auto thing_best = adjusted.slice(1, 0, things).argmax(1);
       const auto stuff_best = adjusted.slice(1, things).argmax(1) + things;
-      cls = torch::where(cls < things, thing_best, stuff_best);
+      cls = torch::where(out.semantic_logits.argmax(1) < things, thing_best, stuff_best);
     } else {
       cls = adjusted.argmax(1);
     }

@@ -187,12 +187,12 @@ void VolumeAssociationTracker::matchByCentroid(const std::vector<Eigen::Vector3d
                                                std::vector<char>& matched_local) const {
   // Tracks overlap did not match this step, instances it left without one that are big enough
   // ever to be written out (the ones that would start new tracks).
-  std::vector<std::uint32_t> tracks;
-  std::vector<char> taken(0x10000, 0);
+  std::vector<std::uint32_t> taken, tracks;  // a few dozen ids: sorted vectors, no id table
   for (std::size_t c = 1; c < track_of_local.size(); ++c)
-    if (matched_local[c]) taken[track_of_local[c] & 0xFFFFu] = 1;
+    if (matched_local[c]) taken.push_back(track_of_local[c]);
+  std::sort(taken.begin(), taken.end());
   for (const auto& [id, m] : misses_)
-    if (!taken[id & 0xFFFFu] && centroid_.count(id)) tracks.push_back(id);
+    if (centroid_.count(id) && !std::binary_search(taken.begin(), taken.end(), id)) tracks.push_back(id);
   std::sort(tracks.begin(), tracks.end());  // the same assignment whatever the hash order
   std::vector<std::size_t> locals;
   for (std::size_t c = 1; c < track_of_local.size(); ++c)
