@@ -21,6 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   s.current_scan_size = in.flag() ? in.u32() : static_cast<std::uint32_t>(in.lengthNear(current + invalid));
   storage.set(s.current_invalid, ascendingIndices(in, in.lengthNear(invalid), s.current_scan_size));
   storage.fill<std::uint32_t>(s.past_source_index, in, in.lengthNear(n - (current < n ? current : n)));
+  storage.fill<std::uint8_t>(s.remission, in, in.flag() ? 0 : in.lengthNear(n));
   poseValues(in, s.sensor_pose);
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
@@ -28,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto v = pls4d::service::toVolume(m);
     PLS4D_FUZZ_CHECK(v.xyz.size() == 3 * v.size() && v.z_sensor.size() == v.size());
     PLS4D_FUZZ_CHECK(v.source_frame.size() == v.size() && v.source_index.size() == v.size());
+    PLS4D_FUZZ_CHECK(v.remission.empty() || v.remission.size() == v.size());
     PLS4D_FUZZ_CHECK(v.scan_begin.size() == v.frames.size() + 1 && v.scan_begin.back() == v.size());
   });
   return 0;

@@ -21,8 +21,8 @@ struct Scan {
   std::vector<float> xyz;  // stride 4
   std::vector<std::uint32_t> labels;
   std::vector<float> objectness;
-  void add(float x, float y, float z, std::uint32_t label, float obj = 0.0f) {
-    xyz.insert(xyz.end(), {x, y, z, 0.0f});
+  void add(float x, float y, float z, std::uint32_t label, float obj = 0.0f, float remission = 0.0f) {
+    xyz.insert(xyz.end(), {x, y, z, remission});
     labels.push_back(label);
     objectness.push_back(obj);
   }
@@ -33,7 +33,7 @@ struct Scan {
 constexpr int kAcross = 67, kUp = 27;
 void addCarFace(Scan& s, std::uint32_t id) {
   for (int i = 0; i < kAcross; ++i)
-    for (int k = 0; k < kUp; ++k) s.add(10.0f, -1.0f + 0.03f * i, 0.2f + 0.05f * k, kCar | (id << 16), 0.5f);
+    for (int k = 0; k < kUp; ++k) s.add(10.0f, -1.0f + 0.03f * i, 0.2f + 0.05f * k, kCar | (id << 16), 0.5f, 0.42f);
 }
 
 InstanceBank carBank(const LabelConfig& classes, const CopyPasteOptions& o) {
@@ -54,7 +54,7 @@ void addRoad(VolumePoints& v, float radius, float t) {
     for (float y = -radius; y <= radius; y += 0.25f) {
       if (x * x + y * y > radius * radius) continue;
       v.xyz.insert(v.xyz.end(), {x, y, 0.0f});
-      v.features.insert(v.features.end(), {-1.73f, t, 0.0f});
+      v.features.insert(v.features.end(), {-1.73f, t, 0.0f, 0.2f});
       v.labels.push_back(kRoad);
     }
 }
@@ -64,7 +64,7 @@ void addRing(VolumePoints& v, float radius, float height, std::uint32_t label) {
   for (float a = 0; a < 6.2831853f; a += 0.001f) {  // a third of an azimuth bin
     for (float z = 0; z <= height; z += 0.03f) {
       v.xyz.insert(v.xyz.end(), {radius * std::cos(a), radius * std::sin(a), z});
-      v.features.insert(v.features.end(), {z - 1.73f, 0.0f, 0.0f});
+      v.features.insert(v.features.end(), {z - 1.73f, 0.0f, 0.0f, 0.3f});
       v.labels.push_back(label);
     }
   }
@@ -91,6 +91,7 @@ TEST_F(CopyPasteTest, TheBankKeepsThingInstancesWithEnoughPointsRelativeToTheirS
   EXPECT_EQ(bank[0].points.size(), static_cast<std::size_t>(kAcross * kUp));
   EXPECT_FLOAT_EQ(bank[0].points[0].z(), 0.2f - 1.73f);
   EXPECT_FLOAT_EQ(bank[0].objectness[0], 0.5f);
+  EXPECT_NEAR(bank[0].remission[0], 0.42f, 0.5f / 255.0f);  // in the volume's 1/255 steps
 }
 
 TEST_F(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWithANewId) {
@@ -113,13 +114,15 @@ TEST_F(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWi
   const Eigen::Vector3f z_axis = sensors.current_rotation.col(2);
   for (const auto i : pasted) {
     EXPECT_EQ(semanticOf(v.labels[i]), kCar);
-    EXPECT_FLOAT_EQ(v.features[3 * i + 2], 0.5f);
+    const float* f = &v.features[VolumePoints::kFeatures * i];
+    EXPECT_FLOAT_EQ(f[2], 0.5f);
+    EXPECT_FLOAT_EQ(f[3], bank[0].remission[0]);  // the instance's own remission
     const Eigen::Map<const Eigen::Vector3f> p(&v.xyz[3 * i]);
-    EXPECT_NEAR(v.features[3 * i], z_axis.dot(p - kSensor), 1e-5f);  // z in the current sensor frame
+    EXPECT_NEAR(f[0], z_axis.dot(p - kSensor), 1e-5f);  // z in the current sensor frame
     const float range = (p - kSensor).norm();
     EXPECT_GE(range, 10.0f - 0.3f);  // the face was 10 to 10.2 m away, and stays so (up to the ground shift)
     EXPECT_LE(range, 10.2f + 0.3f);
-    ++per_offset[static_cast<int>(v.features[3 * i + 1])];
+    ++per_offset[static_cast<int>(f[1])];
     lowest = std::min(lowest, p.z());
   }
   EXPECT_GT(per_offset[0], kAcross * kUp * 3 / 4);  // a few face points may hide behind the road
@@ -128,6 +131,10 @@ TEST_F(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWi
   // The road behind the car, seen from each sensor, is gone; elsewhere the road is kept.
   EXPECT_LT(v.size() - pasted.size(), before);
   EXPECT_GT(v.size() - pasted.size(), before * 9 / 10);
+  // The road kept its own features through the removal of the hidden points.
+  ASSERT_EQ(v.features.size(), VolumePoints::kFeatures * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (semanticOf(v.labels[i]) == kRoad) EXPECT_FLOAT_EQ(v.features[VolumePoints::kFeatures * i + 3], 0.2f);
 }
 
 TEST_F(CopyPasteTest, PastedInstancesNeverOverlap) {

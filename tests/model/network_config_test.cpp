@@ -133,6 +133,42 @@ TEST(ArchitectureTest, FirstDifferenceNamesTheField) {
   EXPECT_EQ(firstDifference(a, b), "embedding_dim");
 }
 
+TEST(ArchitectureTest, InputsAreNamedOrFollowFromTheirCount) {
+  const auto plain = parseArchitecture(kTiny, "a");  // the reference's [1, z]
+  EXPECT_EQ(plain.inputs, (std::vector<InputFeature>{InputFeature::kOne, InputFeature::kSensorZ}));
+  const auto one = parseArchitecture(replaced(kTiny, "first_grid", "in_features: 1\n  first_grid"), "one");
+  EXPECT_EQ(one.inputs, std::vector<InputFeature>{InputFeature::kOne});
+  const auto named = parseArchitecture(replaced(kTiny, "first_grid", "inputs: [one, z, remission, time]\n  first_grid"), "n");
+  EXPECT_EQ(named.in_features, 4);
+  EXPECT_TRUE(named.reads(InputFeature::kRemission));
+  EXPECT_FALSE(plain.reads(InputFeature::kRemission));
+  EXPECT_EQ(firstDifference(plain, named), "in_features");
+  const auto shipped = loadShippedArchitecture("cpu_small_remission");
+  EXPECT_EQ(shipped.inputs.back(), InputFeature::kRemission);
+  EXPECT_EQ(firstDifference(shipped, loadShippedArchitecture()), "in_features");
+}
+
+TEST(ArchitectureTest, RejectsInputsItCannotName) {
+  expectConfigError(replaced(kTiny, "first_grid", "inputs: [one, colour]\n  first_grid"), "inputs[1]");
+  expectConfigError(replaced(kTiny, "first_grid", "inputs: [one, z, z]\n  first_grid"), "inputs");
+  expectConfigError(replaced(kTiny, "first_grid", "inputs: []\n  first_grid"), "inputs");
+  expectConfigError(replaced(kTiny, "first_grid", "in_features: 2\n  inputs: [one]\n  first_grid"), "in_features");
+  expectConfigError(replaced(kTiny, "first_grid", "in_features: 3\n  first_grid"), "in_features");
+}
+
+TEST(ArchitectureTest, AppendedInputsWidenAnArchitectureAndNothingElseDoes) {
+  const auto plain = parseArchitecture(kTiny, "a");
+  const auto wide = parseArchitecture(replaced(kTiny, "first_grid", "inputs: [one, z, remission]\n  first_grid"), "w");
+  EXPECT_TRUE(inputsWiden(plain, wide));
+  EXPECT_FALSE(inputsWiden(wide, plain));
+  EXPECT_FALSE(inputsWiden(plain, plain));
+  // Another order is no widening: the stored columns would feed other inputs.
+  EXPECT_FALSE(inputsWiden(plain, parseArchitecture(replaced(kTiny, "first_grid", "inputs: [z, one, remission]\n  first_grid"), "o")));
+  // Nor is a network that differs in anything else.
+  EXPECT_FALSE(inputsWiden(plain, parseArchitecture(replaced(replaced(kTiny, "first_grid", "inputs: [one, z, time]\n  first_grid"),
+                                                             "embedding_dim: 4", "embedding_dim: 6"), "e")));
+}
+
 TEST(TrainConfigTest, ShippedTrainConfigLoadsAndNamesALoadableModel) {
   const auto c = loadTrainConfig(configPath("train.yaml"));
   EXPECT_GT(c.iterations, c.pretrain_iterations);

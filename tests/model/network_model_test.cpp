@@ -305,6 +305,42 @@ TEST_F(CheckpointTest, ConfigMismatchNamesTheField) {
   }
 }
 
+// The tiny architecture with the remission input appended.
+Architecture withRemission(const Architecture& a) {
+  auto yaml = a.yaml_text;
+  const std::string count = "in_features: 2";
+  const auto at = yaml.find(count);
+  EXPECT_NE(at, std::string::npos);
+  yaml.replace(at, count.size(), "inputs: [one, z, remission]");
+  return parseArchitecture(yaml, "tiny_test + remission");
+}
+
+// Fine-tuning with a new input starts from the old network: its first kernel's new column is 0,
+// so the widened network computes what the stored one did, whatever the new input holds.
+TEST_F(CheckpointTest, AnAppendedInputStartsAtZeroWeightAndChangesNothing) {
+  const auto a = tinyArchitecture();
+  torch::manual_seed(21);
+  PanopticNet net(a);
+  saveCheckpoint(path("a.pt"), net);
+  const auto wide_arch = withRemission(a);
+  PanopticNet wide(wide_arch);
+  EXPECT_THROW(loadCheckpointInto(path("a.pt"), wide), Error);  // only fine-tuning widens
+  loadCheckpointInto(path("a.pt"), wide, nullptr, /*widen_inputs=*/true);
+  const auto s = makeSyntheticScene(9);
+  const auto st = sceneTensors(s, a);
+  auto wide_features = torch::cat({st.features, torch::rand({st.features.size(0), 1})}, 1);
+  net->eval();
+  wide->eval();
+  const auto before = net->forward(st.pyramid, st.features);
+  const auto after = wide->forward(st.pyramid, wide_features);
+  EXPECT_TRUE(torch::allclose(before.semantic_logits, after.semantic_logits, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(before.embedding, after.embedding, 1e-5, 1e-6));
+  // A checkpoint with more inputs than the network, or with another architecture, never widens.
+  saveCheckpoint(path("wide.pt"), wide);
+  PanopticNet narrow(a);
+  EXPECT_THROW(loadCheckpointInto(path("wide.pt"), narrow, nullptr, true), Error);
+}
+
 TEST_F(CheckpointTest, WrongShapeNamesTheParameter) {
   // Parameters of a wider network stored under the tiny network's architecture.
   const auto a = tinyArchitecture();
@@ -421,6 +457,37 @@ TEST_F(InferenceTest, RejectsBadInputAndOptions) {
   EXPECT_THROW(net.infer(bad), Error);
   EXPECT_THROW(PanopticNetwork::load(path("net.pt"), inferenceOptions(0, "cpu")), Error);
   EXPECT_THROW(PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "tpu")), Error);
+}
+
+// A model that reads remission takes it from the input (a change moves its outputs), and refuses
+// an input without it by name; a model of [1, z] alone runs without it.
+TEST_F(InferenceTest, AModelThatReadsRemissionRefusesAVolumeWithout) {
+  torch::manual_seed(23);
+  PanopticNet wide(withRemission(tinyArchitecture()));
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : wide->named_parameters())
+      if (p.key() == "encoder0.conv.weights") p.value().select(1, 2).normal_(0.0, 1.0);
+  }
+  saveCheckpoint(path("wide.pt"), wide);
+  const auto net = PanopticNetwork::load(path("wide.pt"), inferenceOptions(1, "cpu"));
+  try {
+    net.infer(input_);
+    ADD_FAILURE() << "a volume without remission accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "NetworkInput.remission") << e.what();
+  }
+  auto dark = input_, bright = input_;
+  dark.remission.assign(input_.size(), 0.05f);
+  bright.remission.assign(input_.size(), 0.9f);
+  const auto a = net.infer(dark);
+  const auto b = net.infer(bright);
+  EXPECT_NE(a.objectness, b.objectness);
+  bright.remission[7] = std::nanf("");
+  EXPECT_THROW(net.infer(bright), Error);
+  // cpu_small's inputs: the remission is there or not, the outputs are the same.
+  const auto plain = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
+  EXPECT_EQ(plain.infer(input_).objectness, plain.infer(dark).objectness);
 }
 
 // The class prior's bias moves the class decision and nothing else; within_kind keeps the

@@ -73,9 +73,12 @@ TEST_F(RoundTripTest, Volume4DArrivesBitExact) {
   m.xyz = seededFloats(rng_, n * 3);
   m.current_invalid = seededUints(rng_, 300);
   m.past_source_index = seededUints(rng_, n / 2);
+  for (const auto u : seededUints(rng_, n)) m.remission.push_back(static_cast<std::uint8_t>(u));
   m.sensor_pose.linear() = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   m.sensor_pose.translation() = Eigen::Vector3d(1234.5678, -9.87654321, 0.125);
-  EXPECT_EQ(roundTrip(m, "volume"), m);
+  const auto back = roundTrip(m, "volume");
+  EXPECT_EQ(back.remission, m.remission);
+  EXPECT_EQ(back, m);
 }
 
 TEST_F(RoundTripTest, NetworkOutputArrivesBitExact) {

@@ -224,11 +224,28 @@ TEST(VolumeBuilderTest, EveryVolumePointMapsBackToItsRawPoint) {
       EXPECT_EQ(v.xyz[3 * j + 1], raw.y());
       EXPECT_EQ(v.xyz[3 * j + 2], raw.z());
       EXPECT_EQ(v.labels[j], d.labels[f][i]);
+      // The raw point's remission in 1/255 steps (the drive's are uniform in [0, 1)).
+      const float r = d.scans[f].world_points.remission(i);
+      EXPECT_NEAR(remissionValue(v.remission[j]), r, 0.5f / 255.0f + 1e-6f);
       // z in the current sensor frame, computed independently.
       const double z = (cur_inv * raw.cast<double>()).z();
       EXPECT_NEAR(v.z_sensor[j], z, 2e-4);
     }
   }
+}
+
+TEST(VolumeBuilderTest, RemissionKeepsItsStepsAndClampsToTheUnitRange) {
+  // KITTI's 0.01 steps survive the 1/255 steps: no two of its 100 values share a code.
+  std::set<std::uint8_t> codes;
+  for (int k = 0; k < 100; ++k) codes.insert(remissionCode(static_cast<float>(k) * 0.01f));
+  EXPECT_EQ(codes.size(), 100u);
+  EXPECT_EQ(remissionCode(0.0f), 0);
+  EXPECT_EQ(remissionCode(1.0f), 255);
+  EXPECT_EQ(remissionCode(0.5f), 128);
+  EXPECT_EQ(remissionCode(-0.2f), 0);  // a sensor's out-of-range values are clamped
+  EXPECT_EQ(remissionCode(37.0f), 255);
+  EXPECT_EQ(remissionCode(std::nanf("")), 0);
+  EXPECT_FLOAT_EQ(remissionValue(255), 1.0f);
 }
 
 // Invalid points (no position: outside the validity range) join no volume, neither from the

@@ -46,7 +46,7 @@ inline std::optional<int> parseFlags(CLI::App& app, int argc, char** argv) {
 }
 
 // Uniform 10% of each past scan (the benches time the network, not the sampler); z feature in
-// the current sensor frame. Throws pls4d::Error for a missing or bad sequence.
+// the current sensor frame, remission as the scan holds it. Throws pls4d::Error for a missing or bad sequence.
 inline model::NetworkInput realVolume(const VolumeArgs& args, std::size_t& current_points) {
   const auto seq = kitti::Sequence::open(std::filesystem::path(args.dataset) / "sequences" / args.sequence);
   model::NetworkInput in;
@@ -64,6 +64,7 @@ inline model::NetworkInput realVolume(const VolumeArgs& args, std::size_t& curre
       in.xyzt.insert(in.xyzt.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z()),
                                      static_cast<float>(o)});
       in.sensor_z.push_back(static_cast<float>((world_to_current * w).z()));
+      in.remission.push_back(cloud.remission(i));
     }
   }
   return in;

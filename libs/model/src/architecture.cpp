@@ -1,5 +1,6 @@
 #include "pls4d/model/architecture.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -20,7 +21,27 @@ BlockKind blockKind(const std::string& name, const std::string& where) {
   throw Error(ErrorCode::kConfig, where, "unknown block '" + name + "' (simple, resnetb, resnetb_strided)");
 }
 
+InputFeature inputFeature(const std::string& name, const std::string& where) {
+  if (name == "one") return InputFeature::kOne;
+  if (name == "z") return InputFeature::kSensorZ;
+  if (name == "remission") return InputFeature::kRemission;
+  if (name == "time") return InputFeature::kTime;
+  throw Error(ErrorCode::kConfig, where, "unknown input '" + name + "' (one, z, remission, time)");
+}
+
 }  // namespace
+
+const char* toString(InputFeature feature) {
+  switch (feature) {
+    case InputFeature::kOne: return "one";
+    case InputFeature::kSensorZ: return "z";
+    case InputFeature::kRemission: return "remission";
+    case InputFeature::kTime: return "time";
+  }
+  return "?";
+}
+
+bool Architecture::reads(InputFeature f) const { return std::find(inputs.begin(), inputs.end(), f) != inputs.end(); }
 
 const char* toString(BlockKind kind) {
   switch (kind) {
@@ -51,7 +72,10 @@ Architecture parseArchitecture(const std::string& yaml_text, const std::string& 
     throw Error(ErrorCode::kConfig, f.where("format_version"),
                 "unsupported version " + std::to_string(a.format_version) + " (this build reads 1)");
   }
-  a.in_features = f.get("in_features", a.in_features);
+  const int count = f.get("in_features", -1);
+  const bool has_count = count != -1;
+  a.in_features = has_count ? count : a.in_features;
+  const auto input_names = f.get("inputs", std::vector<std::string>{"-"});
   a.num_classes = f.get("num_classes", a.num_classes);
   a.first_grid = f.get<double>("first_grid");
   a.conv_radius = f.get("conv_radius", a.conv_radius);
@@ -69,6 +93,24 @@ Architecture parseArchitecture(const std::string& yaml_text, const std::string& 
   f.rejectUnknown();
 
   f.inRange("in_features", a.in_features, 1, 64);
+  if (input_names.empty()) {
+    throw Error(ErrorCode::kConfig, f.where("inputs"), "needs at least one input");
+  } else if (input_names != std::vector<std::string>{"-"}) {
+    a.inputs.clear();
+    for (std::size_t i = 0; i < input_names.size(); ++i) {
+      const auto feature = inputFeature(input_names[i], f.where("inputs[" + std::to_string(i) + "]"));
+      if (a.reads(feature)) throw Error(ErrorCode::kConfig, f.where("inputs"), "names '" + input_names[i] + "' twice");
+      a.inputs.push_back(feature);
+    }
+    if (has_count && a.in_features != static_cast<int>(a.inputs.size()))
+      throw Error(ErrorCode::kConfig, f.where("in_features"),
+                  std::to_string(a.in_features) + " but inputs names " + std::to_string(a.inputs.size()));
+    a.in_features = static_cast<int>(a.inputs.size());
+  } else if (a.in_features <= 2) {
+    a.inputs.resize(static_cast<std::size_t>(a.in_features));
+  } else {
+    throw Error(ErrorCode::kConfig, f.where("in_features"), "more than 2 needs 'inputs' to name them");
+  }
   f.inRange("num_classes", a.num_classes, 1, 1000);
   f.positive("first_grid", a.first_grid);
   f.positive("conv_radius", a.conv_radius);
@@ -119,6 +161,7 @@ std::string firstDifference(const Architecture& a, const Architecture& b) {
   if (a.field != b.field) return #field
   PLS4D_CMP(format_version);
   PLS4D_CMP(in_features);
+  PLS4D_CMP(inputs);
   PLS4D_CMP(num_classes);
   PLS4D_CMP(first_grid);
   PLS4D_CMP(conv_radius);
@@ -135,6 +178,16 @@ std::string firstDifference(const Architecture& a, const Architecture& b) {
   PLS4D_CMP(variance_epsilon);
 #undef PLS4D_CMP
   return "";
+}
+
+bool inputsWiden(const Architecture& stored, const Architecture& wider) {
+  if (stored.inputs.size() >= wider.inputs.size() ||
+      !std::equal(stored.inputs.begin(), stored.inputs.end(), wider.inputs.begin()))
+    return false;
+  Architecture same = stored;
+  same.inputs = wider.inputs;
+  same.in_features = wider.in_features;
+  return firstDifference(same, wider).empty();
 }
 
 }  // namespace pls4d::model

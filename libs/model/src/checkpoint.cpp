@@ -10,6 +10,7 @@
 
 #include <caffe2/serialize/inline_container.h>
 #include <torch/csrc/jit/serialization/import_read.h>
+#include <spdlog/spdlog.h>
 #include <torch/serialize.h>
 
 #include "child_process_read.hpp"
@@ -312,6 +313,12 @@ void loadState(const std::string& path, const Stored& s, PanopticNet& net) {
   }
 }
 
+std::string inputNames(const Architecture& a) {
+  std::string names;
+  for (const auto f : a.inputs) names += (names.empty() ? "" : ", ") + std::string(toString(f));
+  return names;
+}
+
 }  // namespace
 
 void saveCheckpoint(const std::string& path, PanopticNet& net, const std::string& metadata) {
@@ -358,10 +365,29 @@ PanopticNet loadCheckpoint(const std::string& path, CheckpointInfo* info) {
   return net;
 }
 
-void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInfo* info) {
-  const auto s = readStored(path);
+void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInfo* info, bool widen_inputs) {
+  auto s = readStored(path);
   const auto diff = firstDifference(s.info.architecture, net->architecture());
-  if (!diff.empty()) {
+  if (!diff.empty() && widen_inputs && inputsWiden(s.info.architecture, net->architecture())) {
+    // The first block's kernel weights [K, in, out] take the stored inputs' columns; the new
+    // inputs' start at 0, so the network computes what the stored one did until it learns them.
+    const auto old_in = s.info.architecture.in_features;
+    const auto new_in = net->architecture().in_features;
+    torch::NoGradGuard no_grad;
+    for (const auto& [name, tensor] : stateOf(*net)) {
+      const auto it = s.tensors.find(name);
+      if (it == s.tensors.end()) continue;
+      const auto stored = it->value();
+      if (stored.sizes() == tensor.sizes() || stored.dim() != 3 || tensor.dim() != 3 || stored.size(1) != old_in ||
+          tensor.size(1) != new_in || stored.size(0) != tensor.size(0) || stored.size(2) != tensor.size(2))
+        continue;
+      auto wide = torch::zeros_like(tensor);
+      wide.slice(1, 0, old_in).copy_(stored);
+      s.tensors.insert_or_assign(name, wide);
+    }
+    spdlog::info("{}: inputs [{}] widened to the network's [{}], the new ones' weights 0", path,
+                 inputNames(s.info.architecture), inputNames(net->architecture()));
+  } else if (!diff.empty()) {
     throw Error(ErrorCode::kMismatch, path + ": architecture." + diff,
                 "checkpoint was trained with another value than the configured network (" +
                     net->architecture().source + ")");

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "pls4d/core/ids.hpp"
+#include "pls4d/volume/volume.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -116,6 +117,7 @@ void InstanceBank::addScan(const float* xyz, std::size_t stride, std::size_t n, 
     s.semantic = semanticOf(raw);
     s.points.push_back(to_sensor * (p - sensor_position));
     s.objectness.push_back(objectness[i]);
+    s.remission.push_back(stride >= 4 ? volume::remissionValue(volume::remissionCode(xyz[i * stride + 3])) : 0.0f);
   }
   for (auto& [raw, s] : by_label) {
     if (static_cast<int>(s.points.size()) < options.min_points) continue;
@@ -133,7 +135,7 @@ int pasteInstances(VolumePoints& v, const VolumeSensors& sensors, const Instance
   Scene scene{v, std::vector<bool>(v.size(), false), std::vector<std::vector<std::size_t>>(sensors.positions.size()),
               classKinds(classes), &classes.learningLut()};
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const auto t = static_cast<std::size_t>(v.features[3 * i + 1]);
+    const auto t = static_cast<std::size_t>(v.features[VolumePoints::kFeatures * i + 1]);
     if (t < scene.by_offset.size()) scene.by_offset[t].push_back(i);
   }
   std::vector<Box> placed;
@@ -190,7 +192,8 @@ int pasteInstances(VolumePoints& v, const VolumeSensors& sensors, const Instance
         scene.removed.push_back(false);
         v.xyz.insert(v.xyz.end(), {p.x(), p.y(), p.z()});
         v.features.insert(v.features.end(),
-                          {z_axis.dot(p - sensors.positions[0]), static_cast<float>(t), s.objectness[mine[m]]});
+                          {z_axis.dot(p - sensors.positions[0]), static_cast<float>(t), s.objectness[mine[m]],
+                           s.remission[mine[m]]});
         v.labels.push_back(raw);
       }
       // ...and a scene return (an earlier pasted one too) behind the pasted instance is gone.
@@ -207,13 +210,15 @@ int pasteInstances(VolumePoints& v, const VolumeSensors& sensors, const Instance
     if (scene.removed[i]) continue;
     if (kept != i) {
       std::copy_n(v.xyz.begin() + 3 * i, 3, v.xyz.begin() + 3 * kept);
-      std::copy_n(v.features.begin() + 3 * i, 3, v.features.begin() + 3 * kept);
+      constexpr auto f = VolumePoints::kFeatures;
+      std::copy_n(v.features.begin() + static_cast<std::ptrdiff_t>(f * i), f,
+                  v.features.begin() + static_cast<std::ptrdiff_t>(f * kept));
       v.labels[kept] = v.labels[i];
     }
     ++kept;
   }
   v.xyz.resize(3 * kept);
-  v.features.resize(3 * kept);
+  v.features.resize(VolumePoints::kFeatures * kept);
   v.labels.resize(kept);
   return pasted;
 }

@@ -11,6 +11,41 @@
 
 namespace pls4d::model {
 
+namespace {
+
+// [n0, in_features]: each input column, averaged over the points of each level-0 voxel.
+torch::Tensor level0Features(const Architecture& arch, const NetworkInput& input, const std::vector<int64_t>& to0,
+                             std::size_t n0) {
+  const std::size_t n = input.size();
+  const auto cols = static_cast<std::size_t>(arch.in_features);
+  std::vector<float> sum(n0 * cols, 0.0f), count(n0, 0.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto j = static_cast<std::size_t>(to0[i]);
+    count[j] += 1.0f;
+    float* row = &sum[j * cols];
+    for (std::size_t c = 0; c < cols; ++c) {
+      switch (arch.inputs[c]) {
+        case InputFeature::kOne: row[c] += 1.0f; break;
+        case InputFeature::kSensorZ: row[c] += input.sensor_z[i]; break;
+        case InputFeature::kRemission: row[c] += input.remission[i]; break;
+        case InputFeature::kTime: row[c] += input.xyzt[4 * i + 3]; break;
+      }
+    }
+  }
+  auto features = torch::empty({static_cast<int64_t>(n0), static_cast<int64_t>(cols)});
+  float* f = features.data_ptr<float>();
+  for (std::size_t j = 0; j < n0; ++j) {
+    for (std::size_t c = 0; c < cols; ++c) {
+      // A voxel without members (none here: level 0 is built from these points) keeps [1, 0...].
+      f[j * cols + c] = count[j] > 0 ? sum[j * cols + c] / count[j] : (arch.inputs[c] == InputFeature::kOne ? 1.0f : 0.0f);
+    }
+  }
+  return features;
+}
+
+}  // namespace
+
+
 struct PanopticNetwork::Impl {
   InferenceOptions options;
   torch::Device device{torch::kCPU};
@@ -85,6 +120,7 @@ void PanopticNetwork::warmUp(std::size_t points) const {
     in.xyzt.insert(in.xyzt.end(), {static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
                                    static_cast<float>(z), static_cast<float>(i % 4)});
     in.sensor_z.push_back(static_cast<float>(z));
+    in.remission.push_back(wall ? 0.25f : 0.3f);
   }
   infer(in);
 }
@@ -92,6 +128,12 @@ void PanopticNetwork::warmUp(std::size_t points) const {
 NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const std::size_t n = input.size();
   if (n == 0) throw Error(ErrorCode::kInvalidArgument, "NetworkInput", "empty volume");
+  const bool remission = architecture().reads(InputFeature::kRemission);
+  if (remission && input.remission.size() != n) {
+    throw Error(ErrorCode::kInvalidArgument, "NetworkInput.remission",
+                std::to_string(input.remission.size()) + " values for " + std::to_string(n) +
+                    " points: this model reads the sensor's remission");
+  }
   if (input.xyzt.size() != 4 * n) {
     throw Error(ErrorCode::kInvalidArgument, "NetworkInput.xyzt",
                 std::to_string(input.xyzt.size()) + " values for " + std::to_string(n) + " points (need 4 per point)");
@@ -102,6 +144,8 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
         throw Error(ErrorCode::kInvalidArgument, "NetworkInput", "non-finite value at point " + std::to_string(i));
       }
     }
+    if (remission && !std::isfinite(input.remission[i]))
+      throw Error(ErrorCode::kInvalidArgument, "NetworkInput.remission", "non-finite value at point " + std::to_string(i));
   }
   const auto& arch = architecture();
   // Centred, so that float coordinates keep millimetres far from the origin, on the per-axis
@@ -124,17 +168,8 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const auto pyramid = buildPointPyramid(points, pyramidOptions(arch, impl_->options.subsample_input, impl_->options.threads));
   const auto& to0 = pyramid.input_to_level0;
   const std::size_t n0 = pyramid.levels[0].size();
-  // Level-0 features are voxel means of the members' [1, z], as the volume's barycentres are.
-  std::vector<float> z0(n0, 0.0f), count(n0, 0.0f);
-  for (std::size_t i = 0; i < n; ++i) {
-    z0[static_cast<std::size_t>(to0[i])] += input.sensor_z[i];
-    count[static_cast<std::size_t>(to0[i])] += 1.0f;
-  }
-  auto features = torch::ones({static_cast<int64_t>(n0), arch.in_features});
-  {
-    auto f = features.accessor<float, 2>();
-    for (std::size_t j = 0; j < n0; ++j) f[static_cast<int64_t>(j)][1] = count[j] > 0 ? z0[j] / count[j] : 0.0f;
-  }
+  // Level-0 features are voxel means of the members' inputs, as the volume's barycentres are.
+  const auto features = level0Features(arch, input, to0, n0);
   torch::InferenceMode guard;
   const auto out = impl_->net->forward(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
   const auto index = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(n)}, torch::kLong)

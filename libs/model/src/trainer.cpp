@@ -80,7 +80,7 @@ std::vector<LoadedSequence> loadSources(const std::vector<DataSource>& sources, 
 // A 4D volume as the network sees it: voxels (level 0) with features and targets.
 struct Voxels {
   volume::Volume volume;
-  volume::GridResult grid;  // features per voxel: z_sensor, t, objectness target
+  volume::GridResult grid;  // features per voxel (VolumePoints::kFeatures): z_sensor, t, objectness target, remission
   std::vector<std::int64_t> learning;
   std::vector<std::int64_t> instance;
 };
@@ -125,11 +125,13 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
   VolumePoints points;
   points.xyz = v.volume.xyz;
   points.labels = v.volume.labels;
-  points.features.resize(3 * n);
+  constexpr std::size_t kF = VolumePoints::kFeatures;
+  points.features.resize(kF * n);
   for (std::size_t i = 0; i < n; ++i) {
-    points.features[3 * i] = v.volume.z_sensor[i];
-    points.features[3 * i + 1] = v.volume.t[i];
-    points.features[3 * i + 2] = seq.frames[v.volume.source_frame[i]].truth.objectness[v.volume.source_index[i]];
+    points.features[kF * i] = v.volume.z_sensor[i];
+    points.features[kF * i + 1] = v.volume.t[i];
+    points.features[kF * i + 2] = seq.frames[v.volume.source_frame[i]].truth.objectness[v.volume.source_index[i]];
+    points.features[kF * i + 3] = volume::remissionValue(v.volume.remission[i]);
   }
   if (paste.bank && paste.count > 0)
     *paste.pasted += pasteInstances(points, sensors, *paste.bank, labels, paste.options, paste.count, *paste.rng);
@@ -137,7 +139,7 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
   in.xyz = points.xyz.data();
   in.count = points.size();
   in.features = points.features.data();
-  in.num_features = 3;
+  in.num_features = kF;
   in.labels = points.labels.data();
   v.grid = volume::gridSubsample(in, builder.options().voxel_size);
   std::unordered_map<std::uint32_t, std::int64_t> ids;
@@ -162,7 +164,8 @@ Batch toBatch(const Voxels& v, const std::vector<std::size_t>& keep, const Archi
               const Eigen::Matrix3f& transform, const Eigen::Vector3f& centre, float noise, std::mt19937_64* rng) {
   const std::size_t m = keep.size();
   std::vector<Eigen::Vector3f> pts(m);
-  auto features = torch::ones({static_cast<int64_t>(m), 2});
+  const auto& inputs = arch.inputs;
+  auto features = torch::ones({static_cast<int64_t>(m), static_cast<int64_t>(inputs.size())});
   auto coords = torch::empty({static_cast<int64_t>(m), 4});
   auto objectness = torch::empty({static_cast<int64_t>(m)});
   std::vector<std::int64_t> learning(m), instance(m);
@@ -176,10 +179,19 @@ Batch toBatch(const Voxels& v, const std::vector<std::size_t>& keep, const Archi
     if (rng && noise > 0) p += Eigen::Vector3f(jitter(*rng), jitter(*rng), jitter(*rng));
     pts[j] = p;
     const auto jj = static_cast<int64_t>(j);
-    fa[jj][1] = v.grid.features[3 * i] * transform(2, 2);
+    const float* vf = &v.grid.features[VolumePoints::kFeatures * i];
+    for (std::size_t c = 0; c < inputs.size(); ++c) {
+      const auto col = static_cast<int64_t>(c);
+      switch (inputs[c]) {
+        case InputFeature::kOne: break;  // ones already
+        case InputFeature::kSensorZ: fa[jj][col] = vf[0] * transform(2, 2); break;  // the scaling moves z too
+        case InputFeature::kTime: fa[jj][col] = vf[1]; break;
+        case InputFeature::kRemission: fa[jj][col] = vf[3]; break;
+      }
+    }
     for (int d = 0; d < 3; ++d) ca[jj][d] = p[d];
-    ca[jj][3] = v.grid.features[3 * i + 1];
-    oa[jj] = v.grid.features[3 * i + 2];
+    ca[jj][3] = vf[1];
+    oa[jj] = vf[2];
     learning[j] = v.learning[i];
     instance[j] = v.instance[i];
   }
@@ -254,7 +266,7 @@ std::vector<std::uint32_t> clusterVolume(const clustering::Clusterer& clusterer,
                                          const torch::Tensor& classes, const Voxels& v) {
   const auto n = v.grid.size();
   std::vector<float> time(n);
-  for (std::size_t i = 0; i < n; ++i) time[i] = v.grid.features[3 * i + 1];
+  for (std::size_t i = 0; i < n; ++i) time[i] = v.grid.features[VolumePoints::kFeatures * i + 1];
   std::vector<std::uint8_t> semantic(n);
   const auto ca = classes.accessor<int64_t, 1>();
   for (std::size_t i = 0; i < n; ++i) semantic[i] = static_cast<std::uint8_t>(ca[static_cast<int64_t>(i)]);
@@ -412,7 +424,7 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   } else if (!req.init_checkpoint.empty()) {
     // Fine-tuning (the curriculum's second stage): the weights of another run, a fresh optimiser
     // and schedule.
-    loadCheckpointInto(req.init_checkpoint, net);
+    loadCheckpointInto(req.init_checkpoint, net, nullptr, /*widen_inputs=*/true);
     spdlog::info("train: weights initialised from {}", req.init_checkpoint);
   }
   std::ofstream log((fs::path(req.out_dir) / "train_log.jsonl").string(), std::ios::app);

@@ -13,6 +13,8 @@ model::NetworkInput networkInput(const volume::Volume& volume) {
     in.xyzt[i * 4 + 3] = volume.t[i];
   }
   in.sensor_z = volume.z_sensor;
+  in.remission.resize(volume.remission.size());
+  for (std::size_t i = 0; i < volume.remission.size(); ++i) in.remission[i] = volume::remissionValue(volume.remission[i]);
   return in;
 }
 

@@ -129,6 +129,7 @@ void toIdl(const Volume4D& m, pls4d_msg_Volume4D& out, Scratch& scratch) {
   borrow(out.xyz, m.xyz, "xyz");
   borrow(out.current_invalid, m.current_invalid, "current_invalid");
   borrow(out.past_source_index, m.past_source_index, "past_source_index");
+  borrow(out.remission, m.remission, "remission");
   const auto pose = poseToRowMajor3x4(m.sensor_pose);
   std::memcpy(out.sensor_pose, pose.data(), sizeof(out.sensor_pose));
   out.current_scan_size = m.current_scan_size;
@@ -144,6 +145,7 @@ void fromIdl(const pls4d_msg_Volume4D& in, Volume4D& out, const std::string& whe
   out.xyz = copyOut<float>(in.xyz);
   out.current_invalid = copyOut<std::uint32_t>(in.current_invalid);
   out.past_source_index = copyOut<std::uint32_t>(in.past_source_index);
+  out.remission = copyOut<std::uint8_t>(in.remission);
   std::array<double, 12> pose{};
   std::memcpy(pose.data(), in.sensor_pose, sizeof(in.sensor_pose));
   out.sensor_pose = poseFromRowMajor3x4(pose);

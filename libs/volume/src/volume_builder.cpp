@@ -232,6 +232,7 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window, const Prepare
   for (const auto& c : chosen) total += c.size();
   v.xyz.reserve(total * 3);
   v.t.reserve(total);
+  v.remission.reserve(total);
   v.source_frame.reserve(total);
   v.source_index.reserve(total);
   if (with_labels) v.labels.reserve(total);
@@ -241,6 +242,7 @@ Volume VolumeBuilder::build(const std::vector<WindowScan>& window, const Prepare
     const float* p = s.world_points.data() + static_cast<std::size_t>(i) * PointCloud::kStride;
     v.xyz.insert(v.xyz.end(), p, p + 3);
     v.t.push_back(static_cast<float>(o));
+    v.remission.push_back(remissionCode(p[3]));
     v.source_frame.push_back(s.id.frame);
     v.source_index.push_back(i);
     if (with_labels) v.labels.push_back((*w.labels)[i]);

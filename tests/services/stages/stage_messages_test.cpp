@@ -30,6 +30,7 @@ volume::Volume randomVolume(std::uint32_t seed) {
       v.t.push_back(static_cast<float>(o));
       v.source_frame.push_back(7 - o);
       v.source_index.push_back(static_cast<std::uint32_t>(i * 3));
+      v.remission.push_back(static_cast<std::uint8_t>(rng() % 256));
     }
     v.scan_begin.push_back(v.t.size());
   }
@@ -62,6 +63,7 @@ TEST(StageMessagesTest, VolumeSurvivesTheVolumeMessageExactly) {
   EXPECT_EQ(back.xyz, v.xyz);
   EXPECT_EQ(back.t, v.t);
   EXPECT_EQ(back.z_sensor, v.z_sensor);
+  EXPECT_EQ(back.remission, v.remission);
   EXPECT_EQ(back.source_frame, v.source_frame);
   EXPECT_EQ(back.source_index, v.source_index);
   EXPECT_EQ(back.frames, v.frames);
@@ -453,6 +455,24 @@ TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
   msg.num_scans = 2;
   msg.scan_frames.pop_back();  // points at offset 2 beyond the window
   EXPECT_THROW(toVolume(msg), Error);
+  msg = toVolumeMessage(randomVolume(5), header());
+  msg.remission.pop_back();  // one point without its remission
+  try {
+    toVolume(msg);
+    ADD_FAILURE() << "a short remission array accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "Volume4D.remission") << e.what();
+  }
+}
+
+// A sensor without remission sends none; the volume then has none, and only a model that reads
+// it refuses the volume (InferenceTest.AModelThatReadsRemissionRefusesAVolumeWithout).
+TEST(StageMessagesTest, AVolumeWithoutRemissionStaysWithout) {
+  auto v = randomVolume(6);
+  v.remission.clear();
+  const auto back = toVolume(toVolumeMessage(v, header()));
+  EXPECT_TRUE(back.remission.empty());
+  EXPECT_EQ(back.xyz, v.xyz);
 }
 
 TEST(StageMessagesTest, RejectsOutputAndLabelMessagesWithMismatchedArrays) {

@@ -159,6 +159,7 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
   m.xyz = volume.xyz;
   m.current_invalid = currentInvalid(volume);
   m.past_source_index = pastSourceIndex(volume);
+  m.remission = volume.remission;
   m.sensor_pose = volume.sensor_pose;
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
@@ -175,6 +176,9 @@ volume::Volume toVolume(const transport::Volume4D& msg) {
   rebuildWindow(v, msg.scan_frames, msg.scan_points, n, msg.header.frame, "Volume4D");
   rebuildSourceIndex(v, msg.current_invalid, msg.past_source_index, msg.current_scan_size, "Volume4D");
   v.xyz = msg.xyz;
+  // Empty: a volume without remission (a sensor that gives none); a model that reads it refuses it.
+  if (!msg.remission.empty()) expectSize(msg.remission.size(), n, "Volume4D.remission");
+  v.remission = msg.remission;
   v.sensor_pose = msg.sensor_pose;
   v.z_sensor = volume::sensorHeights(v.xyz, v.sensor_pose);
   return v;

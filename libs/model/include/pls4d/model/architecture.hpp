@@ -11,11 +11,19 @@ namespace pls4d::model {
 // nearest_upsample + unary (with skip concatenation) per strided block.
 enum class BlockKind { kSimple, kResnetb, kResnetbStrided };
 
+// What one input column of a level-0 voxel holds (its members' mean): the constant 1 (KPConv's),
+// the height in the current scan's sensor frame (the reference's [1, z]), the sensor's remission
+// (0..1, the KITTI .bin's fourth value, in 1/255 steps as the volume keeps it) or the scan offset
+// t (0 current, 1.. older: the network can tell the current scan from the past ones).
+enum class InputFeature { kOne, kSensorZ, kRemission, kTime };
+
 struct Architecture {
   // Version of the YAML schema; a checkpoint stores it and refuses another.
   int format_version = 1;
-  // Input features per point: [1, z] (z in the current scan's sensor frame).
+  // Input features per point; `inputs` names them (YAML `inputs: [one, z, remission]`; without
+  // it 1 means [one] and 2 [one, z], the reference's).
   int in_features = 2;
+  std::vector<InputFeature> inputs{InputFeature::kOne, InputFeature::kSensorZ};
   // Semantic logits over learning classes 1..num_classes (class 0 is ignored, never predicted).
   int num_classes = 19;
   // Grid of level 0 in metres; each strided block doubles it.
@@ -40,6 +48,7 @@ struct Architecture {
   // Added to the ReLU variance so that the membership Gaussian never divides by zero.
   double variance_epsilon = 1e-3;
 
+  bool reads(InputFeature f) const;
   int numLevels() const { return static_cast<int>(max_neighbors.size()); }
   int numStrided() const;
   // Grid, convolution radius and extent of level l, in metres.
@@ -61,6 +70,11 @@ Architecture loadShippedArchitecture(const std::string& name = "cpu_small");
 // The first field in which two architectures differ ("" when equal); checkpoints use it to
 // name a mismatch.
 std::string firstDifference(const Architecture& a, const Architecture& b);
+// Whether a checkpoint of `stored` can start a network of `wider`: the same but for inputs that
+// `wider` appends after `stored`'s (fine-tuning with a new input, whose weights start at 0).
+bool inputsWiden(const Architecture& stored, const Architecture& wider);
+
+const char* toString(InputFeature feature);
 
 const char* toString(BlockKind kind);
 

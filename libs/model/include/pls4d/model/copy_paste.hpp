@@ -30,13 +30,14 @@ struct CopyPasteOptions {
 struct InstanceSample {
   std::vector<Eigen::Vector3f> points;  // in the frame of the sensor that saw it
   std::vector<float> objectness;        // ground-truth objectness per point
+  std::vector<float> remission;         // per point, 0..1 (as volume::remissionValue gives it)
   std::uint32_t semantic = 0;           // raw semantic id
 };
 
 class InstanceBank {
  public:
   // Cuts out every thing instance of one scan (`n` world points of `stride` floats, x y z first,
-  // NaN = no position) with at least min_points points within max_range of the sensor, whose
+  // then remission when stride >= 4; NaN = no position) with at least min_points points within max_range of the sensor, whose
   // pose (sensor to world) is `sensor_rotation`, `sensor_position`.
   void addScan(const float* xyz, std::size_t stride, std::size_t n, const std::uint32_t* labels,
                const float* objectness, const Eigen::Matrix3f& sensor_rotation, const Eigen::Vector3f& sensor_position,
@@ -51,7 +52,9 @@ class InstanceBank {
 // A training volume's points before grid subsampling.
 struct VolumePoints {
   std::vector<float> xyz;             // 3 per point, origin-relative world
-  std::vector<float> features;        // 3 per point: z in the current sensor frame, scan offset t, objectness
+  static constexpr std::size_t kFeatures = 4;
+  // kFeatures per point: z in the current sensor frame, scan offset t, objectness, remission (0..1)
+  std::vector<float> features;
   std::vector<std::uint32_t> labels;  // raw
   std::size_t size() const { return labels.size(); }
 };

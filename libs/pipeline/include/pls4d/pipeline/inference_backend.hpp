@@ -17,7 +17,8 @@ class InferenceBackend {
   virtual void warmUp() {}
 };
 
-// The network's input for a volume: x, y, z, t and the current-sensor z of each point.
+// The network's input for a volume: x, y, z, t, the current-sensor z and the remission (0..1)
+// of each point.
 model::NetworkInput networkInput(const volume::Volume& volume);
 
 }  // namespace pls4d::pipeline

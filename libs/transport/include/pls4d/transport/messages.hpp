@@ -13,7 +13,7 @@
 namespace pls4d::transport {
 
 // Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
-inline constexpr std::uint32_t kSchemaVersion = 6;
+inline constexpr std::uint32_t kSchemaVersion = 7;
 
 // One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
 struct StageStamp {
@@ -72,14 +72,16 @@ struct Volume4D {
   std::vector<float> xyz;                        // 3 per point
   std::vector<std::uint32_t> current_invalid;    // current-scan raw indices not in the volume, ascending
   std::vector<std::uint32_t> past_source_index;  // 1 per past-scan point
+  std::vector<std::uint8_t> remission;           // 1 per point, 1/255 steps (volume::remissionCode)
   Pose sensor_pose = Pose::Identity();  // the current scan's sensor to origin-relative world
   std::uint32_t current_scan_size = 0;  // raw points of the current scan, invalid ones included
   bool skipped = false;  // the sampler skipped the scan (the chain was behind): no points, no window
   bool operator==(const Volume4D& o) const {
     return header == o.header && num_scans == o.num_scans && scan_frames == o.scan_frames &&
            scan_points == o.scan_points && xyz == o.xyz && current_invalid == o.current_invalid &&
-           past_source_index == o.past_source_index && sensor_pose.matrix() == o.sensor_pose.matrix() &&
-           current_scan_size == o.current_scan_size && skipped == o.skipped;
+           past_source_index == o.past_source_index && remission == o.remission &&
+           sensor_pose.matrix() == o.sensor_pose.matrix() && current_scan_size == o.current_scan_size &&
+           skipped == o.skipped;
   }
 };
 

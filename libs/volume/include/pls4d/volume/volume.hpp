@@ -19,6 +19,9 @@ struct Volume {
   std::vector<float> xyz;           // N x 3, origin-relative world coordinates (AlignedScan)
   std::vector<float> t;             // N: scan offset, 0 = current, 1..tau-1 older (not normalised)
   std::vector<float> z_sensor;      // N: z in the CURRENT scan's sensor frame (feature [1, z]), sensorHeights
+  // N: the sensor's remission in 1/255 steps (remissionCode), so that the volume message carries
+  // one byte a point and the services' network sees what the in-process one sees.
+  std::vector<std::uint8_t> remission;
   Pose sensor_pose = Pose::Identity();  // the current scan's sensor to origin-relative world
   std::vector<FrameIndex> source_frame;     // N: frame the point comes from
   std::vector<std::uint32_t> source_index;  // N: index of the raw point in that frame
@@ -38,6 +41,15 @@ struct Volume {
   // Raw points of the current scan: the size of its labels.
   std::size_t currentScanSize() const { return current_scan_size > 0 ? current_scan_size : currentSize(); }
 };
+
+// A remission (KITTI's 0..1, 0.01 steps) as the volume keeps it: clamped to [0, 1], 1/255 steps.
+// NaN gives 0.
+inline std::uint8_t remissionCode(float remission) {
+  if (!(remission > 0.0f)) return 0;
+  if (remission >= 1.0f) return 255;
+  return static_cast<std::uint8_t>(remission * 255.0f + 0.5f);
+}
+inline float remissionValue(std::uint8_t code) { return static_cast<float>(code) * (1.0f / 255.0f); }
 
 // Joint grid subsampling of a volume into the network input: voxel barycentres, features
 // [z_sensor, t] averaged (2 per voxel), majority raw label when the volume has labels, and the

@@ -14,6 +14,9 @@ struct NetworkInput {
   std::vector<float> xyzt;
   // Per point its z in the current scan's sensor frame (the input feature [1, z]).
   std::vector<float> sensor_z;
+  // Per point the sensor's remission, 0..1 (volume::Volume::remission / 255); only a model whose
+  // inputs name it reads it, and refuses an input without it.
+  std::vector<float> remission;
   std::size_t size() const { return sensor_z.size(); }
 };
 
