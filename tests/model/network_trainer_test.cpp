@@ -126,5 +126,36 @@ TEST(TrainerTest, InitStartsFromAnotherRunsWeightsWithClassWeightsAndDropout) {
   EXPECT_GT(parameterDistance(scratch.checkpoint, first.checkpoint), 1e-4);
 }
 
+// Fine-tuning a network with the remission input from one without: the first kernel's
+// remission column starts at 0 and moves only if the trainer feeds the points' remission.
+TEST(TrainerTest, FineTuningWithRemissionLearnsItsWeightsFromZero) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  pls4d::testing::TempDir pre("pls4d-pretrain"), tuned("pls4d-remission");
+  TrainRequest req;
+  req.train.push_back({root.string(), {"04"}, {}});
+  auto c = quickConfig();
+  c.validation_volumes = 0;
+  c.iterations = 2;
+  c.pretrain_iterations = 1;
+  req.out_dir = pre.path().string();
+  const auto first = train(c, req);
+  auto yaml = loadArchitecture(configPath("model/tiny_test.yaml")).yaml_text;
+  yaml.replace(yaml.find("in_features: 2"), 14, "inputs: [one, z, remission]");
+  const auto model = (tuned.path() / "tiny_remission.yaml").string();
+  std::ofstream(model) << yaml;
+  c.model = model;
+  c.iterations = 4;
+  req.out_dir = (tuned.path() / "run").string();
+  req.init_checkpoint = first.checkpoint;
+  const auto second = train(c, req);
+  ASSERT_TRUE(std::isfinite(second.last_loss));
+  const auto net = loadCheckpoint(second.checkpoint);
+  EXPECT_TRUE(net->architecture().reads(InputFeature::kRemission));
+  for (const auto& p : net->named_parameters()) {
+    if (p.key() != "encoder0.conv.weights") continue;
+    EXPECT_GT(p.value().select(1, 2).abs().max().item<double>(), 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace pls4d::model
