@@ -3,7 +3,10 @@
 crossval:
   dataset: ../shared/data/semantickitti-mini   # the 8 real sequences
   train_config: config/train.yaml
-  model: cpu_small
+  model: cpu_small_remission
+  # Stage 1's architecture: cpu_small's committed pre-training (synthetic remission is drawn per
+  # material, not measured), which the folds widen by the remission input (its weights start at 0).
+  pretrain_model: cpu_small
   # Stage 1, shared by every fold: synthetic pre-training (no real frame, so no fold leaks).
   synthetic:
     sequences: 4          # seeds seed .. seed + 3

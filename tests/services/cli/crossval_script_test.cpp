@@ -141,6 +141,29 @@ TEST_F(CrossvalScriptTest, EachModelStartsFromItsOwnCommittedPretrainingOrFromSc
   EXPECT_EQ(same.out.find("starts from scratch"), std::string::npos) << same.out;
 }
 
+// Stage 1 may train another architecture than the folds: the folds start from it with the
+// inputs their model adds at zero weight (cpu_small_remission from cpu_small's pre-training).
+TEST_F(CrossvalScriptTest, TheFoldsWidenAStage1OfAnotherArchitecture) {
+  auto yaml = testing::readFile(fs::path(PLS4D_SOURCE_DIR) / "config" / "model" / "tiny_test.yaml");
+  yaml.replace(yaml.find("in_features: 2"), 14, "inputs: [one, z, remission]");
+  const auto wide = tmp_.path() / "tiny_remission.yaml";
+  std::ofstream(wide) << yaml;
+  const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n");
+  std::ofstream(cfg, std::ios::app) << "  pretrain_model: tiny_test\n";
+  const auto r = crossval("--config " + cfg.string() + " --model " + wide.string() + " --pretrain-model tiny_test --stage train",
+                          "widen.log");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto commands = testing::readFile(out() / "commands.txt");
+  EXPECT_NE(commands.find("--model tiny_test --dataset " + (out() / "synth").string()), std::string::npos) << commands;
+  EXPECT_NE(commands.find("--model " + wide.string() + " --dataset " + data().string()), std::string::npos) << commands;
+  const auto fold = testing::readFile(out() / "fold_a.log");
+  EXPECT_NE(fold.find("inputs [one, z] widened to the network's [one, z, remission]"), std::string::npos) << fold;
+  // Without --pretrain-model, --model names stage 1's architecture too.
+  const auto own = crossval("--config " + cfg.string() + " --model cpu_small --stage train --dry-run", "own.log");
+  ASSERT_EQ(own.rc, 0) << own.out;
+  EXPECT_EQ(own.out.find("--model tiny_test"), std::string::npos) << own.out;
+}
+
 TEST_F(CrossvalScriptTest, ASettingThatIsMalformedOrNamesNoKeyIsRefused) {
   const auto cfg = config("    - {name: a, held_out: [\"00\"]}\n");
   const auto bad = crossval("--config " + cfg.string() + " --stage evaluate --variant v --set seed_min_objectness=0.5", "bad.log");
