@@ -8,7 +8,7 @@ pipeline:
   # network: the trained model below; oracle: outputs made from ground truth (an upper bound
   # of everything but the network, for diagnosis; needs labelled input).
   backend: network
-  checkpoint: model/cpu_small.pt
+  checkpoint: model/cpu_small_remission.pt
   # Strength of the class prior in the network's semantic decision: each class's logit plus
   # class_prior x log(its share of SemanticKITTI's points, the labels' content). Training is
   # class-balanced, so without it the network paints rare classes that are not in the scene.

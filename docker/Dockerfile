@@ -32,7 +32,7 @@ RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends $(grep -vE '^\s*(#|$)' /tmp/runtime-packages.txt) > /dev/null \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /tmp/runtime-packages.txt
 COPY --from=build /opt/pls4d/bin/ /opt/pls4d/bin/
-# config/ includes the shipped model (config/model/cpu_small.pt, named by config/pipeline.yaml).
+# config/ includes the shipped model (config/model/cpu_small_remission.pt, named by config/pipeline.yaml).
 COPY config/ /opt/pls4d/config/
 # The compose file mounts its own config folder over this one.
 ENV PATH=/opt/pls4d/bin:$PATH \

@@ -25,6 +25,7 @@ volume::Volume carOnRoad() {
                                car ? -1.f + 0.7f * (u(rng) + 1.f) : -1.73f});
     v.t.push_back(0.f);
     v.z_sensor.push_back(v.xyz.back());
+    v.remission.push_back(volume::remissionCode(car ? 0.35f : 0.2f));  // paint, asphalt
     v.source_frame.push_back(0);
     v.source_index.push_back(static_cast<std::uint32_t>(i));
     v.labels.push_back(car ? encodeLabel(10, 1) : encodeLabel(40, 0));  // car | road

@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       const auto t1 = Clock::now();
       level0 = pyr.levels[0].size();
       const auto pt = model::toTensors(pyr);
-      auto feats = torch::ones({static_cast<int64_t>(level0), 2});
+      auto feats = torch::ones({static_cast<int64_t>(level0), net->architecture().in_features});  // the timing does not depend on the values
       const auto t2 = Clock::now();
       {
         torch::InferenceMode guard;

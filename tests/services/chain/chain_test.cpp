@@ -183,7 +183,8 @@ TEST_F(ChainTest, ABadGroundTruthFrameSpoilsNoOther) {
 
 TEST_F(ChainTest, NetworkBackendGivesBitIdenticalPredictionsToo) {
   synth(1);
-  std::string checkpoint = (fs::path(defaultConfigDir()) / "model" / "cpu_small.pt").string();
+  // The shipped model, which reads the remission: the volume message carries it to the service.
+  std::string checkpoint = (fs::path(defaultConfigDir()) / "model" / "cpu_small_remission.pt").string();
   if (!fs::exists(checkpoint)) {
     // A tiny random-weight model: one training step through the trainer's checkpoint writer.
     const auto model_dir = tmp_.path() / "model";
