@@ -465,6 +465,16 @@ TEST(StageMessagesTest, RejectsVolumeMessagesWithMismatchedArrays) {
   }
 }
 
+// The payload count (bench_pipeline's bytes per scan) is every array the message carries.
+TEST(StageMessagesTest, ThePayloadCountsEveryArrayOfTheVolumeMessage) {
+  const auto msg = toVolumeMessage(randomVolume(7), header());
+  const std::size_t expected = 4 * (msg.scan_frames.size() + msg.scan_points.size() + msg.xyz.size() +
+                                    msg.current_invalid.size() + msg.past_source_index.size()) +
+                               msg.remission.size() + 12 * 8;
+  EXPECT_EQ(payloadBytes(msg), expected);
+  EXPECT_EQ(msg.remission.size(), 180u);  // one byte per point
+}
+
 // A sensor without remission sends none; the volume then has none, and only a model that reads
 // it refuses the volume (InferenceTest.AModelThatReadsRemissionRefusesAVolumeWithout).
 TEST(StageMessagesTest, AVolumeWithoutRemissionStaysWithout) {

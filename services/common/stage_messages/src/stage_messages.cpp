@@ -328,7 +328,7 @@ static std::size_t bytes(const std::vector<T>& v) {
 
 std::size_t payloadBytes(const transport::Volume4D& m) {
   return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.xyz) + bytes(m.current_invalid) +
-         bytes(m.past_source_index) + 12 * sizeof(double);  // the pose
+         bytes(m.past_source_index) + bytes(m.remission) + 12 * sizeof(double);  // the pose
 }
 
 std::size_t payloadBytes(const transport::NetworkOutput& m) {
