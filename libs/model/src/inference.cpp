@@ -11,6 +11,12 @@
 
 namespace pls4d::model {
 
+struct PanopticNetwork::Impl {
+  InferenceOptions options;
+  torch::Device device{torch::kCPU};
+  PanopticNet net{nullptr};
+};
+
 namespace {
 
 // [n0, in_features]: each input column, averaged over the points of each level-0 voxel.
@@ -42,17 +48,6 @@ torch::Tensor level0Features(const Architecture& arch, const NetworkInput& input
   }
   return features;
 }
-
-}  // namespace
-
-
-struct PanopticNetwork::Impl {
-  InferenceOptions options;
-  torch::Device device{torch::kCPU};
-  PanopticNet net{nullptr};
-};
-
-namespace {
 
 torch::Device parseDevice(const std::string& name) {
   if (name == "cpu") return torch::Device(torch::kCPU);
