@@ -133,8 +133,11 @@ TEST_F(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWi
   EXPECT_GT(v.size() - pasted.size(), before * 9 / 10);
   // The road kept its own features through the removal of the hidden points.
   ASSERT_EQ(v.features.size(), VolumePoints::kFeatures * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (semanticOf(v.labels[i]) == kRoad) EXPECT_FLOAT_EQ(v.features[VolumePoints::kFeatures * i + 3], 0.2f);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (semanticOf(v.labels[i]) == kRoad) {
+      EXPECT_FLOAT_EQ(v.features[VolumePoints::kFeatures * i + 3], 0.2f);
+    }
+  }
 }
 
 TEST_F(CopyPasteTest, PastedInstancesNeverOverlap) {
