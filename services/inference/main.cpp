@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     const bool oracle = pipeline::needsGroundTruth(options.backend);  // reads pls4d/ground_truth
+    // Variance rows go to the tracker for its seed candidates alone (the same clustering.yaml).
+    const service::SeedCandidates seeds = service::seedCandidatesOf(options.clustering);
 
     if (!stage_options.inference_release_heap) {  // the model runtime's policy (stage_services.yaml)
       common.mmap_threshold_kb = 0;
@@ -136,7 +138,7 @@ int main(int argc, char** argv) {
               // The sampler first: the next volume waits for it; the tracker does not.
               const auto fb = service::toFeedbackMessage(pipeline::currentScanPredictions(volume, result), msg.header);
               feedback_publisher.publishUntimed(fb, service::payloadBytes(fb));
-              auto out = service::toOutputMessage(volume, result, msg.header);
+              auto out = service::toOutputMessage(volume, result, msg.header, seeds);
               const auto timing = timer.finish(out.header);
               publisher.publish(out, timing, service::payloadBytes(out));
               log.markDone(service::frameOf(out.header));

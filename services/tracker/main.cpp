@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
     const auto stage_options = service::loadStageServiceOptions(stage_file);
     const LabelConfig labels = LabelConfig::load(options.label_config);
     pipeline::TrackStage stage(options.clustering, options.tracking, labels);
+    const service::SeedCandidates seeds = service::seedCandidatesOf(options.clustering);
 
     service::ServiceNode node(common);
     auto& inputs = node.reader<transport::NetworkOutput>("network_output");
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
               } else {
                 const volume::Volume volume = service::toVolume(msg);
                 const double stamp = static_cast<double>(msg.header.sensor_stamp_ns) * 1e-9;
-                const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg), stamp);
+                const pipeline::TrackOutput result = stage.process(volume, service::toNetworkOutput(msg, seeds), stamp);
                 out = service::toLabelledMessage(result, std::move(msg.header));
               }
               const auto timing = timer.finish(out.header);

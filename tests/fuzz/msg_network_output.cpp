@@ -22,14 +22,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   storage.set(s.current_invalid, ascendingIndices(in, in.lengthNear(invalid), s.current_scan_size));
   storage.fill<std::uint32_t>(s.past_source_index, in, in.lengthNear(n - (current < n ? current : n)));
   storage.fill<std::uint8_t>(s.semantic_class, in, in.lengthNear(n));
-  storage.fill<float>(s.objectness, in, in.lengthNear(n));
-  // Positions, embedding and variance rows come for the thing points only (classes 1..8).
+  // Objectness, positions and embedding rows come for the thing points only (classes 1..8),
+  // variance rows for the seed candidates among them.
   std::size_t things = 0;
   for (std::uint32_t i = 0; i < s.semantic_class._length; ++i)
     things += s.semantic_class._buffer[i] >= 1 && s.semantic_class._buffer[i] <= 8;
+  storage.fill<float>(s.objectness, in, in.lengthNear(things));
   storage.fill<float>(s.xyz, in, in.lengthNear(things * 3));
   storage.fill<float>(s.embedding, in, in.lengthNear(things * dim(s.embedding_dim)));
-  storage.fill<float>(s.variance, in, in.lengthNear(things * dim(s.variance_dim)));
+  storage.fill<float>(s.variance, in, in.lengthNear((things - in.u8() % (things + 1)) * dim(s.variance_dim)));
+  s.seed_min_objectness = in.flag() ? static_cast<float>(in.u8()) / 255.0f : in.take<float>();
+  s.seeds_current_scan_only = in.flag();
+  pls4d::service::SeedCandidates reader;
+  reader.min_objectness = in.flag() ? s.seed_min_objectness : in.take<float>();
+  reader.current_scan_only = in.flag();
   s.skipped = in.flag();
   expectOnlyPls4dErrors([&] {
     const auto m = fromSample<pls4d::transport::NetworkOutput>(s, "pls4d/network_output");
@@ -40,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       PLS4D_FUZZ_CHECK(v.scan_begin.size() == v.frames.size() + 1 && v.scan_begin.back() == v.size());
     });
     expectOnlyPls4dErrors([&] {
-      const auto out = pls4d::service::toNetworkOutput(m);
+      const auto out = pls4d::service::toNetworkOutput(m, reader);
       PLS4D_FUZZ_CHECK(out.semantic.size() == out.objectness.size() && out.embedding_dim >= 0);
       // What the tracker's clustering reads: a row of embedding_dim and one of embedding_dim + 4
       // for each thing point, which names a row inside them.

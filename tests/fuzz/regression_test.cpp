@@ -86,8 +86,8 @@ TEST(FuzzRegressionTest, NetworkOutputWithAnEmbeddingDimPastIntIsAnError) {
 // other than embedding_dim + 4 passed too, so the tracker's clustering read past the variance.
 TEST(FuzzRegressionTest, NetworkOutputDimsAreBoundedAndAgree) {
   transport::NetworkOutput m = outputMessage(1, 1);
-  m.semantic_class = {9};  // road: not a thing, so no embedding or variance row comes
-  m.objectness = {0.f};
+  m.semantic_class = {9};  // road: not a thing, so no objectness, embedding or variance row comes
+  m.objectness = {};
   m.embedding_dim = model::kMaxEmbeddingDim + 1;
   m.variance_dim = m.embedding_dim + 4;
   EXPECT_THROW(toNetworkOutput(m), Error);

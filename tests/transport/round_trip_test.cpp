@@ -90,16 +90,22 @@ TEST_F(RoundTripTest, NetworkOutputArrivesBitExact) {
   m.current_invalid = seededUints(rng_, 200);
   m.past_source_index = seededUints(rng_, n / 2);
   m.semantic_class = seededBytes(rng_, n);
-  m.objectness = seededFloats(rng_, n);
-  // Positions, embedding and variance rows come for the thing points (classes 1..8) only.
+  // Objectness, positions and embedding rows come for the thing points (classes 1..8) only,
+  // variance rows for the seed candidates among them.
   std::size_t things = 0;
   for (const auto c : m.semantic_class) things += c >= 1 && c <= 8;
+  m.objectness = seededFloats(rng_, things);
   m.xyz = seededFloats(rng_, things * 3);
   m.embedding_dim = 8;
   m.embedding = seededFloats(rng_, things * 8);
-  m.variance_dim = 8;
-  m.variance = seededFloats(rng_, things * 8);
+  m.variance_dim = 12;
+  m.variance = seededFloats(rng_, (things / 3) * 12);
+  m.seed_min_objectness = 0.3f;
+  m.seeds_current_scan_only = true;
   EXPECT_EQ(roundTrip(m, "netout"), m);
+  // Variance rows that are no whole rows, or more than the things, are refused on arrival.
+  m.variance.push_back(1.f);
+  EXPECT_THROW(roundTrip(m, "netout_bad"), Error);
 }
 
 TEST_F(RoundTripTest, LabelledScanArrivesBitExact) {

@@ -166,23 +166,29 @@ void toIdl(const NetworkOutput& m, pls4d_msg_NetworkOutput& out, Scratch& scratc
   borrow(out.embedding, m.embedding, "embedding");
   out.variance_dim = m.variance_dim;
   borrow(out.variance, m.variance, "variance");
+  out.seed_min_objectness = m.seed_min_objectness;
+  out.seeds_current_scan_only = m.seeds_current_scan_only;
   out.current_scan_size = m.current_scan_size;
   out.skipped = m.skipped;
 }
 
 void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::string& where) {
   out.header = fromIdl(in.header, in.sensor_id);
-  const std::size_t n = in.semantic_class._length;
-  checkSize(in.objectness._length, n, where, "objectness");
-  // Positions, embedding and variance rows come for the thing points only (idl/pls4d.idl).
+  // Objectness, positions and embedding rows come for the thing points only, variance rows for
+  // some of them (idl/pls4d.idl; which ones, service::toNetworkOutput checks).
   std::size_t things = 0;
   for (std::uint32_t i = 0; i < in.semantic_class._length; ++i) {
     const int c = in.semantic_class._buffer[i];
     things += c >= LabelConfig::kFirstThing && c <= LabelConfig::kLastThing;
   }
+  checkSize(in.objectness._length, things, where, "objectness");
   checkSize(in.xyz._length, things * 3, where, "xyz");
   checkSize(in.embedding._length, things * in.embedding_dim, where, "embedding");
-  checkSize(in.variance._length, things * in.variance_dim, where, "variance");
+  if (in.variance_dim == 0 ? in.variance._length != 0
+                           : in.variance._length % in.variance_dim != 0 || in.variance._length / in.variance_dim > things)
+    throw Error(ErrorCode::kFormat, where + ".variance",
+                std::to_string(in.variance._length) + " values are not whole rows of variance_dim " +
+                    std::to_string(in.variance_dim) + " for at most " + std::to_string(things) + " thing points");
   out.scan_frames = copyOut<std::uint32_t>(in.scan_frames);
   out.scan_points = copyOut<std::uint32_t>(in.scan_points);
   out.current_invalid = copyOut<std::uint32_t>(in.current_invalid);
@@ -194,6 +200,8 @@ void fromIdl(const pls4d_msg_NetworkOutput& in, NetworkOutput& out, const std::s
   out.embedding = copyOut<float>(in.embedding);
   out.variance_dim = in.variance_dim;
   out.variance = copyOut<float>(in.variance);
+  out.seed_min_objectness = in.seed_min_objectness;
+  out.seeds_current_scan_only = in.seeds_current_scan_only;
   out.current_scan_size = in.current_scan_size;
   out.skipped = in.skipped;
 }

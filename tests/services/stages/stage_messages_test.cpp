@@ -112,14 +112,17 @@ TEST(StageMessagesTest, NetworkOutputCarriesEveryOutputAndTheThingPointsGeometry
   for (const auto c : out.semantic) things += isThing(c);
   ASSERT_GT(things, 0u);
   ASSERT_LT(things, v.size());
+  EXPECT_EQ(msg.objectness.size(), things);
   EXPECT_EQ(msg.xyz.size(), things * 3);
   EXPECT_EQ(msg.embedding.size(), things * 3);
-  EXPECT_EQ(msg.variance.size(), things * 7);
+  EXPECT_EQ(msg.variance.size(), things * 7);  // by default every thing point is a seed candidate
   EXPECT_EQ(msg.scan_points, (std::vector<std::uint32_t>{50, 60, 70}));
 
   const auto back = toNetworkOutput(msg);
   EXPECT_EQ(back.semantic, out.semantic);
-  EXPECT_EQ(back.objectness, out.objectness);
+  ASSERT_EQ(back.objectness.size(), v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)  // the others' objectness is not the tracker's
+    EXPECT_EQ(back.objectness[i], isThing(out.semantic[i]) ? out.objectness[i] : 0.f) << i;
   const auto geometry = toVolume(msg);
   EXPECT_EQ(geometry.frames, v.frames);
   EXPECT_EQ(geometry.scan_begin, v.scan_begin);
@@ -196,27 +199,105 @@ Street street(std::uint32_t frame, std::uint32_t seed) {
 }
 
 // What makes the lean message safe: the tracker labels the current scan from it exactly as from
-// the whole volume (the runner's path), over consecutive volumes so that association runs too.
+// the whole volume (the runner's path), over consecutive volumes so that association runs too,
+// with the variance rows of the seed candidates alone, for seeds from every scan or the current.
 TEST(StageMessagesTest, TheTrackerLabelsTheLeanMessageAsTheWholeVolume) {
   const LabelConfig labels = LabelConfig::loadDefault();
-  pipeline::TrackStage whole({}, {}, labels);
-  pipeline::TrackStage lean({}, {}, labels);
-  std::size_t instances = 0;
-  for (std::uint32_t frame = 7; frame < 10; ++frame) {
-    const Street s = street(frame, frame);
-    transport::Header h = header();
-    h.frame = frame;
-    const auto msg = toOutputMessage(s.volume, s.out, h);
-    ASSERT_LT(msg.xyz.size(), s.volume.xyz.size());
-    const auto a = whole.process(s.volume, s.out);
-    const auto b = lean.process(toVolume(msg), toNetworkOutput(msg));
-    EXPECT_EQ(a.scan.labels, b.scan.labels) << frame;
-    EXPECT_EQ(a.scan.objectness, b.scan.objectness) << frame;
-    EXPECT_EQ(a.scan.invalid_points, b.scan.invalid_points) << frame;
-    EXPECT_EQ(a.feedback.learning_class, b.feedback.learning_class) << frame;
-    for (auto l : a.scan.labels) instances += instanceOf(l) != 0;
+  for (const bool current_only : {false, true}) {
+    clustering::ClusteringOptions clustering;
+    clustering.seed_min_objectness = 0.8f;  // some car points seed, the rest only join
+    clustering.seeds_from_current_scan = current_only;
+    const SeedCandidates seeds = seedCandidatesOf(clustering);
+    pipeline::TrackStage whole(clustering, {}, labels);
+    pipeline::TrackStage lean(clustering, {}, labels);
+    std::size_t instances = 0;
+    for (std::uint32_t frame = 7; frame < 10; ++frame) {
+      const Street s = street(frame, frame);
+      transport::Header h = header();
+      h.frame = frame;
+      const auto msg = toOutputMessage(s.volume, s.out, h, seeds);
+      ASSERT_LT(msg.xyz.size(), s.volume.xyz.size());
+      ASSERT_LT(msg.variance.size() / 6, msg.objectness.size());  // fewer variance rows than things
+      ASSERT_GT(msg.variance.size(), 0u);
+      const auto a = whole.process(s.volume, s.out);
+      const auto b = lean.process(toVolume(msg), toNetworkOutput(msg, seeds));
+      EXPECT_EQ(a.scan.labels, b.scan.labels) << frame << " current only " << current_only;
+      EXPECT_EQ(a.scan.invalid_points, b.scan.invalid_points) << frame;
+      EXPECT_EQ(a.feedback.learning_class, b.feedback.learning_class) << frame;
+      for (auto l : a.scan.labels) instances += instanceOf(l) != 0;
+    }
+    EXPECT_GT(instances, 0u);  // the cars were found, so the comparison covers instances
   }
-  EXPECT_GT(instances, 0u);  // the cars were found, so the comparison covers instances
+}
+
+// Variance rows come for the seed candidates only, in point order; the other thing rows are NaN
+// on arrival, so that a clustering that read one would refuse it instead of using a made-up value.
+// A tracker that seeds below the message's threshold, or from every scan when the rows are the
+// current scan's, is refused by field before it reads anything; so is a row too few or too many.
+TEST(StageMessagesTest, VarianceRowsComeForTheSeedCandidatesOnly) {
+  const Street s = street(7, 1);
+  const SeedCandidates seeds{0.8f, true};
+  const auto msg = toOutputMessage(s.volume, s.out, header(), seeds);
+  EXPECT_EQ(msg.seed_min_objectness, 0.8f);
+  EXPECT_TRUE(msg.seeds_current_scan_only);
+  const std::size_t current = s.volume.currentSize();
+  std::size_t candidates = 0;
+  for (std::size_t i = 0; i < s.volume.size(); ++i)
+    candidates += isThing(s.out.semantic[i]) && s.out.objectness[i] >= 0.8f && i < current;
+  ASSERT_GT(candidates, 0u);
+  EXPECT_EQ(msg.variance.size(), candidates * 6);
+  const auto full = toOutputMessage(s.volume, s.out, header());
+  EXPECT_LT(payloadBytes(msg), payloadBytes(full));
+
+  const auto back = toNetworkOutput(msg, seeds);
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < s.volume.size(); ++i) {
+    if (!isThing(s.out.semantic[i])) continue;
+    const bool candidate = s.out.objectness[i] >= 0.8f && i < current;
+    seen += candidate;
+    for (std::size_t k = 0; k < 6; ++k) {
+      const float got = back.variance[back.row[i] * 6 + k];
+      if (candidate) {
+        EXPECT_EQ(got, s.out.variance[i * 6 + k]) << i;
+      } else {
+        EXPECT_TRUE(std::isnan(got)) << i;
+      }
+    }
+  }
+  EXPECT_EQ(seen, candidates);
+
+  const auto expectRefused = [](const transport::NetworkOutput& m, const SeedCandidates& reader,
+                                const std::string& field) {
+    try {
+      toNetworkOutput(m, reader);
+      ADD_FAILURE() << "accepted; expected an error naming " << field;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kMismatch);
+      EXPECT_EQ(e.where(), field) << e.what();
+    }
+  };
+  expectRefused(msg, {0.7f, true}, "NetworkOutput.seed_min_objectness");
+  expectRefused(msg, {0.8f, false}, "NetworkOutput.seeds_current_scan_only");
+  expectRefused(msg, {}, "NetworkOutput.seed_min_objectness");  // a reader that seeds from anything
+  EXPECT_NO_THROW(toNetworkOutput(msg, {0.9f, true}));  // fewer seeds than the rows cover
+  auto short_rows = msg;
+  short_rows.variance.resize(short_rows.variance.size() - 6);
+  expectRefused(short_rows, seeds, "NetworkOutput.variance");
+  auto extra_row = msg;
+  extra_row.variance.insert(extra_row.variance.end(), 6, 1.f);
+  expectRefused(extra_row, seeds, "NetworkOutput.variance");
+  // The clustering itself refuses a NaN row, should a seed ever read one: here no point is a
+  // candidate (objectness >= 2), and the tracker is then given the rows of a reader that is.
+  const SeedCandidates none{2.f, false};
+  const auto no_rows = toOutputMessage(s.volume, s.out, header(), none);
+  EXPECT_TRUE(no_rows.variance.empty());
+  pipeline::TrackStage stage({}, {}, LabelConfig::loadDefault());  // seeds from 0.7, every scan
+  try {
+    stage.process(toVolume(no_rows), toNetworkOutput(no_rows, none));
+    ADD_FAILURE() << "a NaN variance row was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("variance"), std::string::npos) << e.what();
+  }
 }
 
 // The thing rows are not expanded to a row per point: each thing names its row, and a row named

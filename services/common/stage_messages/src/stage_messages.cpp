@@ -194,8 +194,12 @@ void appendRow(std::vector<T>& to, const std::vector<T>& from, std::size_t i, st
 
 }  // namespace
 
+SeedCandidates seedCandidatesOf(const clustering::ClusteringOptions& options) {
+  return {options.seed_min_objectness, options.seeds_from_current_scan};
+}
+
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
-                                         transport::Header header) {
+                                         transport::Header header, const SeedCandidates& seeds) {
   const std::size_t n = volume.size();
   expectSize(out.size(), n, "NetworkOutput.objectness");
   expectSize(out.semantic.size(), n, "NetworkOutput.semantic_class");
@@ -221,22 +225,26 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
   m.current_invalid = currentInvalid(volume);
   m.past_source_index = pastSourceIndex(volume);
   m.semantic_class = out.semantic;
-  m.objectness = out.objectness;
   m.embedding_dim = static_cast<std::uint32_t>(dim);
   m.variance_dim = static_cast<std::uint32_t>(variance_dim);
-  const std::size_t things = thingCount(out.semantic);
+  m.seed_min_objectness = seeds.min_objectness;
+  m.seeds_current_scan_only = seeds.current_scan_only;
+  const std::size_t things = thingCount(out.semantic), current = volume.currentSize();
+  m.objectness.reserve(things);
   m.xyz.reserve(things * 3);
   m.embedding.reserve(things * dim);
-  m.variance.reserve(things * variance_dim);
   for (std::size_t i = 0; i < n; ++i) {
     if (!isThingClass(out.semantic[i])) continue;
     const std::size_t r = out.rowOf(i);
     if (r >= rows)
       throw Error(ErrorCode::kMismatch, "NetworkOutput.row",
                   "thing point " + std::to_string(i) + " names row " + std::to_string(r) + " of " + std::to_string(rows));
+    m.objectness.push_back(out.objectness[i]);
     appendRow(m.xyz, volume.xyz, i, 3);
     appendRow(m.embedding, out.embedding, r, dim);
-    appendRow(m.variance, out.variance, r, variance_dim);
+    // The same test as the clusterer's, on the same value.
+    if (out.objectness[i] >= seeds.min_objectness && (!seeds.current_scan_only || i < current))
+      appendRow(m.variance, out.variance, r, variance_dim);
   }
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
@@ -259,12 +267,24 @@ volume::Volume toVolume(const transport::NetworkOutput& msg) {
   return v;
 }
 
-model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
-  const std::size_t n = msg.objectness.size();
-  expectSize(msg.semantic_class.size(), n, "NetworkOutput.semantic_class");
+model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg, const SeedCandidates& reader) {
+  const std::size_t n = msg.semantic_class.size();
   const std::size_t things = thingCount(msg.semantic_class);
+  expectSize(msg.objectness.size(), things, "NetworkOutput.objectness");
   expectSize(msg.embedding.size(), things * msg.embedding_dim, "NetworkOutput.embedding");
-  expectSize(msg.variance.size(), things * msg.variance_dim, "NetworkOutput.variance");
+  // A seed the tracker may draw must have its variance row in the message.
+  if (!(reader.min_objectness >= msg.seed_min_objectness))
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.seed_min_objectness",
+                "variance rows come for objectness >= " + std::to_string(msg.seed_min_objectness) +
+                    ", but this tracker seeds from " + std::to_string(reader.min_objectness) +
+                    ": give the inference worker and the tracker the same clustering.yaml");
+  if (msg.seeds_current_scan_only && !reader.current_scan_only)
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.seeds_current_scan_only",
+                "variance rows come for the current scan's points only, but this tracker seeds from every scan: give "
+                "the inference worker and the tracker the same clustering.yaml");
+  if (n > 0 && msg.scan_points.empty())
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.scan_points", "no scans for " + std::to_string(n) + " points");
+  const std::size_t current = msg.scan_points.empty() ? 0 : msg.scan_points[0];
   // The dims size the dense arrays below (points x dim): with no thing points every size check
   // passes, so they are bounded by themselves. The clustering reads variance rows of dim + 4.
   if (msg.embedding_dim > static_cast<std::uint32_t>(model::kMaxEmbeddingDim))
@@ -278,15 +298,32 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg) {
   model::NetworkOutput out;
   out.embedding_dim = static_cast<int>(msg.embedding_dim);
   out.semantic = msg.semantic_class;
-  out.objectness = msg.objectness;
+  out.objectness.assign(n, 0.0f);
   // The thing rows as they came, each point naming its own: expanding them to one row per point
   // (12 MB per real volume) took the tracker 16-42 ms.
   out.embedding = msg.embedding;
-  out.variance = msg.variance;
+  const std::size_t vdim = msg.variance_dim;
+  out.variance.assign(things * vdim, std::numeric_limits<float>::quiet_NaN());
   out.row.assign(n, model::NetworkOutput::kNoRow);
-  std::uint32_t r = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (isThingClass(msg.semantic_class[i])) out.row[i] = r++;
+  std::size_t r = 0, sent = 0;
+  const std::size_t sent_rows = vdim > 0 ? msg.variance.size() / vdim : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!isThingClass(msg.semantic_class[i])) continue;
+    const float objectness = msg.objectness[r];
+    out.objectness[i] = objectness;
+    if (objectness >= msg.seed_min_objectness && (!msg.seeds_current_scan_only || i < current)) {
+      if (sent == sent_rows) break;  // too few rows: counted and refused below
+      std::copy_n(msg.variance.begin() + static_cast<std::ptrdiff_t>(sent * vdim), vdim,
+                  out.variance.begin() + static_cast<std::ptrdiff_t>(r * vdim));
+      ++sent;
+    }
+    out.row[i] = static_cast<std::uint32_t>(r++);
+  }
+  if (r != things || sent * vdim != msg.variance.size())
+    throw Error(ErrorCode::kMismatch, "NetworkOutput.variance",
+                std::to_string(msg.variance.size()) + " values, not variance_dim " + std::to_string(vdim) +
+                    " for each seed candidate (objectness >= " + std::to_string(msg.seed_min_objectness) +
+                    (msg.seeds_current_scan_only ? ", current scan)" : ")"));
   return out;
 }
 
@@ -333,7 +370,8 @@ std::size_t payloadBytes(const transport::Volume4D& m) {
 
 std::size_t payloadBytes(const transport::NetworkOutput& m) {
   return bytes(m.scan_frames) + bytes(m.scan_points) + bytes(m.current_invalid) + bytes(m.past_source_index) +
-         bytes(m.xyz) + bytes(m.semantic_class) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance);
+         bytes(m.xyz) + bytes(m.semantic_class) + bytes(m.objectness) + bytes(m.embedding) + bytes(m.variance) +
+         sizeof(m.seed_min_objectness) + sizeof(m.seeds_current_scan_only);
 }
 
 std::size_t payloadBytes(const transport::LabelledScan& m) { return bytes(m.semantic_class) + bytes(m.instance_id); }

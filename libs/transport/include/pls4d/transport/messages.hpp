@@ -2,6 +2,7 @@
 // C++ counterparts of the DDS messages in idl/pls4d.idl. Services build and read these; only
 // libs/transport converts them to and from the generated C types (src/convert.cpp).
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,7 @@
 namespace pls4d::transport {
 
 // Must equal SCHEMA_VERSION in idl/pls4d.idl (a static_assert in src/convert.cpp checks it).
-inline constexpr std::uint32_t kSchemaVersion = 7;
+inline constexpr std::uint32_t kSchemaVersion = 8;
 
 // One stage's visit of a frame, CLOCK_REALTIME nanoseconds.
 struct StageStamp {
@@ -85,7 +86,8 @@ struct Volume4D {
   }
 };
 
-// Positions and embedding rows for the thing points only (idl/pls4d.idl).
+// Objectness, positions and embedding rows for the thing points only, variance rows for the seed
+// candidates only (idl/pls4d.idl).
 struct NetworkOutput {
   Header header;
   std::vector<std::uint32_t> scan_frames;        // as Volume4D
@@ -93,12 +95,14 @@ struct NetworkOutput {
   std::vector<std::uint32_t> current_invalid;    // as Volume4D
   std::vector<std::uint32_t> past_source_index;  // as Volume4D
   std::vector<std::uint8_t> semantic_class;
-  std::vector<float> objectness;
-  std::vector<float> xyz;  // 3 per thing point
+  std::vector<float> objectness;  // 1 per thing point
+  std::vector<float> xyz;         // 3 per thing point
   std::uint32_t embedding_dim = 0;
   std::vector<float> embedding;
   std::uint32_t variance_dim = 0;
-  std::vector<float> variance;
+  std::vector<float> variance;  // variance_dim per seed candidate
+  float seed_min_objectness = -std::numeric_limits<float>::infinity();  // every thing point
+  bool seeds_current_scan_only = false;
   std::uint32_t current_scan_size = 0;
   bool skipped = false;  // as Volume4D: no network pass, no points
   bool operator==(const NetworkOutput& o) const {
@@ -106,6 +110,7 @@ struct NetworkOutput {
            current_invalid == o.current_invalid && past_source_index == o.past_source_index && xyz == o.xyz &&
            semantic_class == o.semantic_class && objectness == o.objectness && embedding_dim == o.embedding_dim &&
            embedding == o.embedding && variance_dim == o.variance_dim && variance == o.variance &&
+           seed_min_objectness == o.seed_min_objectness && seeds_current_scan_only == o.seeds_current_scan_only &&
            current_scan_size == o.current_scan_size && skipped == o.skipped;
   }
 };

@@ -4,10 +4,12 @@
 // (pls4d::pipeline::Pipeline): the conversions are lossless (float stays float), which is what
 // makes the six-process chain give bit-identical predictions.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "pls4d/alignment/aligned_scan.hpp"
 #include "pls4d/alignment/alignment_options.hpp"
+#include "pls4d/clustering/clustering_options.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/metrics/evaluator.hpp"
 #include "pls4d/model/network_io.hpp"
@@ -39,16 +41,29 @@ transport::Volume4D toVolumeMessage(const volume::Volume& volume, transport::Hea
 // rigid motion (kFormat).
 volume::Volume toVolume(const transport::Volume4D& msg);
 
+// The thing points that may seed a cluster, the only ones whose variance row the clustering
+// reads: objectness >= min_objectness, and of the current scan when current_scan_only. The
+// defaults take every thing point.
+struct SeedCandidates {
+  float min_objectness = -std::numeric_limits<float>::infinity();
+  bool current_scan_only = false;
+};
+// clustering.yaml's seed_min_objectness and seeds_from_current_scan.
+SeedCandidates seedCandidatesOf(const clustering::ClusteringOptions& options);
+
 // Network outputs with the geometry the tracker reads, so that it needs only this one message:
-// every point's class and objectness; positions and embedding rows for the predicted things
-// only (TrackStage clusters nothing else). Its predictions are the same as from the volume.
+// every point's class; objectness, positions and embedding rows for the predicted things only
+// (TrackStage clusters nothing else), variance rows for the seed candidates of `seeds` only.
+// Its predictions are the same as from the volume, for a tracker that seeds within `seeds`.
 transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const model::NetworkOutput& out,
-                                         transport::Header header);
+                                         transport::Header header, const SeedCandidates& seeds = {});
 // The volume back (the other points' positions 0, no z_sensor and labels) and the outputs, whose
-// embedding and variance stay the thing rows alone (model::NetworkOutput::row names each point's).
-// Throws pls4d::Error (kMismatch) naming the field.
+// embedding and variance stay the thing rows alone (model::NetworkOutput::row names each point's);
+// the other points' objectness is 0 and the rows of things that are no seed candidates NaN (the
+// clustering refuses to read one). `reader`: the seeds the tracker draws, which must lie within
+// the message's candidates. Throws pls4d::Error (kMismatch) naming the field.
 volume::Volume toVolume(const transport::NetworkOutput& msg);
-model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg);
+model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg, const SeedCandidates& reader = {});
 
 // The tracker's answer: semantic_class = the predicted learning class of each raw point (which
 // the labels encode as learning_map_inv of it) and instance_id = the persistent id.
