@@ -11,6 +11,7 @@ train:
   pretrain_iterations: 1500 # cross-entropy + objectness only
   tau: 4                    # scans per 4D volume
   objectness_sigma: 1.0     # m, ground-truth objectness Gaussian
+  past_scan_sampling: ground_truth  # what past scans are sampled by: ground_truth (reference) | own_predictions (the network's, as the chain)
   sphere_radius: 25.0       # m, class-balanced crop: ~14k voxels of a 4-scan volume (batch norm sees volume-like statistics)
   max_points: 20000         # per crop after subsampling
   rotate_z: true

@@ -13,12 +13,13 @@ pls4d_add_library(model_config
   DEPS pls4d::core
   PRIVATE_DEPS pls4d::model_io yaml-cpp nlohmann_json::nlohmann_json)
 
-# Kernel points, the point pyramid (subsampling, neighbourhoods, pools) of every layer, and the
-# training crops' augmentation.
+# Kernel points, the point pyramid (subsampling, neighbourhoods, pools) of every layer, the
+# training crops' augmentation and what their past scans are sampled by.
 pls4d_add_library(model_geometry
   SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp src/augmentation.cpp src/copy_paste.cpp
-  DEPS pls4d::core pls4d::model_config Eigen3::Eigen
-  PRIVATE_DEPS pls4d::volume nanoflann::nanoflann Threads::Threads)
+    src/own_predictions.cpp
+  DEPS pls4d::core pls4d::model_config pls4d::volume Eigen3::Eigen
+  PRIVATE_DEPS nanoflann::nanoflann Threads::Threads)
 
 find_package(Torch REQUIRED)
 # oneDNN (libdnnl, which LibTorch already loads): the KPConv operator's block GEMMs (src/block_gemm.hpp).

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "pls4d/core/error.hpp"
 #include "pls4d/core/ids.hpp"
 #include "pls4d/core/label_config.hpp"
 #include "pls4d/model/copy_paste.hpp"
@@ -137,6 +138,45 @@ TEST_F(CopyPasteTest, APastedInstanceKeepsItsRangeStandsOnTheGroundInEveryScanWi
     if (semanticOf(v.labels[i]) == kRoad) {
       EXPECT_FLOAT_EQ(v.features[VolumePoints::kFeatures * i + 3], 0.2f);
     }
+  }
+}
+
+// A point's origin (its index before pasting) stays with it through the removal of the hidden
+// points, and a pasted point has none: the trainer maps predictions back to the scans by it.
+TEST_F(CopyPasteTest, EachPointKeepsItsOriginAndPastedPointsHaveNone) {
+  VolumePoints v;
+  addRoad(v, 20.0f, 0.0f);
+  const VolumePoints before = v;
+  v.origin.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v.origin[i] = static_cast<std::uint32_t>(i);
+  VolumeSensors sensors;
+  sensors.positions = {kSensor};
+  sensors.thing_keep_rate = {1.0f};
+  std::mt19937_64 rng(5);
+  ASSERT_EQ(pasteInstances(v, sensors, bank, classes, o, 1, rng), 1);
+  ASSERT_EQ(v.origin.size(), v.size());
+  std::size_t pasted = 0, kept = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v.origin[i] == VolumePoints::kPasted) {
+      ++pasted;
+      EXPECT_EQ(instanceOf(v.labels[i]), 0xF000u) << i;
+      continue;
+    }
+    ++kept;
+    const std::size_t j = v.origin[i];
+    ASSERT_LT(j, before.size());
+    EXPECT_EQ(v.labels[i], before.labels[j]) << i;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(v.xyz[3 * i + k], before.xyz[3 * j + k]) << i;
+  }
+  EXPECT_GT(pasted, 0u);
+  EXPECT_LT(kept, before.size());  // the road behind the car was removed
+  // An origin that is not one per point is refused by name.
+  v.origin.pop_back();
+  try {
+    pasteInstances(v, sensors, bank, classes, o, 1, rng);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "VolumePoints.origin");
   }
 }
 

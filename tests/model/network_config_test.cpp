@@ -223,6 +223,18 @@ TEST(TrainConfigTest, ClassWeightingAndPointDropoutAreReadAndChecked) {
                    "losses.max_class_weight");
 }
 
+TEST(TrainConfigTest, PastScanSamplingIsReadAndChecked) {
+  // Absent, the reference's: ground truth.
+  EXPECT_EQ(parseTrainConfig(replaced(shippedTrainText(), "  past_scan_sampling: ", "  # "), "old.yaml").past_scan_sampling,
+            PastScanSampling::kGroundTruth);
+  const auto own = parseTrainConfig(
+      replaced(shippedTrainText(), "  past_scan_sampling: ground_truth", "  past_scan_sampling: own_predictions"), "t.yaml");
+  EXPECT_EQ(own.past_scan_sampling, PastScanSampling::kOwnPredictions);
+  EXPECT_STREQ(toString(own.past_scan_sampling), "own_predictions");
+  expectTrainError(replaced(shippedTrainText(), "  past_scan_sampling: ground_truth", "  past_scan_sampling: predicted"),
+                   "train.past_scan_sampling");
+}
+
 TEST(ClassWeightsTest, RareClassesWeighMoreAndALabelledPointWeighsOneOnAverage) {
   // Class 1: 100 points, class 2: 10000, class 3: none.
   const std::vector<std::uint64_t> counts{5000, 100, 10000, 0};

@@ -157,5 +157,33 @@ TEST(TrainerTest, FineTuningWithRemissionLearnsItsWeightsFromZero) {
   }
 }
 
+// Sampled by the network's own predictions, the past scans of a volume are drawn from where the
+// network put objects when it last held that scan as the current one, not from the true objects:
+// the same seed then trains on other points, so the run ends elsewhere.
+TEST(TrainerTest, PastScansSampledByOwnPredictionsTrainOnOtherVolumes) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  pls4d::testing::TempDir truth_dir("pls4d-truth"), own_dir("pls4d-own");
+  TrainRequest req;
+  req.train.push_back({root.string(), {"04"}, {}});
+  auto c = quickConfig();
+  c.validation_volumes = 0;
+  c.iterations = 16;
+  c.pretrain_iterations = 0;
+  c.copy_paste_instances = 0;
+  req.out_dir = truth_dir.path().string();
+  const auto truth = train(c, req);
+  c.past_scan_sampling = PastScanSampling::kOwnPredictions;
+  req.out_dir = own_dir.path().string();
+  const auto own = train(c, req);
+  ASSERT_TRUE(std::isfinite(truth.last_loss));
+  ASSERT_TRUE(std::isfinite(own.last_loss));
+  EXPECT_NE(truth.last_loss, own.last_loss);
+  const auto a = loadCheckpoint(truth.checkpoint), b = loadCheckpoint(own.checkpoint);
+  double differ = 0.0;
+  const auto pa = a->named_parameters(), pb = b->named_parameters();
+  for (const auto& p : pa) differ += (p.value() - pb[p.key()]).abs().sum().item<double>();
+  EXPECT_GT(differ, 0.0);
+}
+
 }  // namespace
 }  // namespace pls4d::model

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "pls4d/core/error.hpp"
 #include "pls4d/core/ids.hpp"
 #include "pls4d/volume/volume.hpp"
 
@@ -132,6 +133,9 @@ void InstanceBank::addScan(const float* xyz, std::size_t stride, std::size_t n, 
 int pasteInstances(VolumePoints& v, const VolumeSensors& sensors, const InstanceBank& bank, const LabelConfig& classes,
                    const CopyPasteOptions& o, int wanted, std::mt19937_64& rng) {
   if (wanted <= 0 || bank.size() == 0 || sensors.positions.empty()) return 0;
+  if (!v.origin.empty() && v.origin.size() != v.size())
+    throw Error(ErrorCode::kInvalidArgument, "VolumePoints.origin",
+                std::to_string(v.origin.size()) + " values for " + std::to_string(v.size()) + " points");
   Scene scene{v, std::vector<bool>(v.size(), false), std::vector<std::vector<std::size_t>>(sensors.positions.size()),
               classKinds(classes), &classes.learningLut()};
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -195,6 +199,7 @@ int pasteInstances(VolumePoints& v, const VolumeSensors& sensors, const Instance
                           {z_axis.dot(p - sensors.positions[0]), static_cast<float>(t), s.objectness[mine[m]],
                            s.remission[mine[m]]});
         v.labels.push_back(raw);
+        if (!v.origin.empty()) v.origin.push_back(VolumePoints::kPasted);
       }
       // ...and a scene return (an earlier pasted one too) behind the pasted instance is gone.
       for (const auto& [i, r] : behind) {
@@ -214,12 +219,14 @@ int pasteInstances(VolumePoints& v, const VolumeSensors& sensors, const Instance
       std::copy_n(v.features.begin() + static_cast<std::ptrdiff_t>(f * i), f,
                   v.features.begin() + static_cast<std::ptrdiff_t>(f * kept));
       v.labels[kept] = v.labels[i];
+      if (!v.origin.empty()) v.origin[kept] = v.origin[i];
     }
     ++kept;
   }
   v.xyz.resize(3 * kept);
   v.features.resize(VolumePoints::kFeatures * kept);
   v.labels.resize(kept);
+  if (!v.origin.empty()) v.origin.resize(kept);
   return pasted;
 }
 

@@ -11,6 +11,16 @@
 
 namespace pls4d::model {
 
+PastScanSampling parsePastScanSampling(const std::string& text, const std::string& where) {
+  if (text == "ground_truth") return PastScanSampling::kGroundTruth;
+  if (text == "own_predictions") return PastScanSampling::kOwnPredictions;
+  throw Error(ErrorCode::kConfig, where, "'" + text + "' is not ground_truth or own_predictions");
+}
+
+const char* toString(PastScanSampling sampling) {
+  return sampling == PastScanSampling::kOwnPredictions ? "own_predictions" : "ground_truth";
+}
+
 TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& source) {
   const YAML::Node root = yaml::parseYaml(yaml_text, source);
   auto top = yaml::YamlSection::topLevel(root, source);
@@ -30,6 +40,8 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   c.pretrain_iterations = f.get<int>("pretrain_iterations");
   c.tau = f.get<int>("tau");
   c.objectness_sigma = f.get<double>("objectness_sigma");
+  c.past_scan_sampling =
+      parsePastScanSampling(f.get<std::string>("past_scan_sampling", "ground_truth"), f.where("past_scan_sampling"));
   c.sphere_radius = f.get<double>("sphere_radius");
   c.max_points = f.get<int>("max_points");
   c.rotate_z = f.get<bool>("rotate_z");

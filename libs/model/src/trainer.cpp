@@ -1,6 +1,7 @@
 #include "pls4d/model/trainer.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -22,6 +23,7 @@
 #include "pls4d/model/class_weights.hpp"
 #include "pls4d/model/copy_paste.hpp"
 #include "pls4d/model/losses.hpp"
+#include "pls4d/model/own_predictions.hpp"
 #include "pls4d/model/point_pyramid.hpp"
 #include "pls4d/model/runtime.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
@@ -83,7 +85,10 @@ struct Voxels {
   volume::GridResult grid;  // features per voxel (VolumePoints::kFeatures): z_sensor, t, objectness target, remission
   std::vector<std::int64_t> learning;
   std::vector<std::int64_t> instance;
+  // Per point of the grid's input: its index in `volume`, or VolumePoints::kPasted.
+  std::vector<std::uint32_t> origin;
 };
+
 
 // Copy-paste for one training volume: the bank to draw from and how many instances to try.
 struct Paste {
@@ -94,14 +99,17 @@ struct Paste {
   long* pasted = nullptr;  // running total
 };
 
+// `sampled_by`: the predictions of the sequence's frames that sample its past scans (nullptr:
+// ground truth). The targets are ground truth either way.
 Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::VolumeBuilder& builder,
-                const LabelConfig& labels, const Paste& paste = {}) {
+                const LabelConfig& labels, const Paste& paste = {},
+                const std::vector<volume::ScanPredictions>* sampled_by = nullptr) {
   std::vector<volume::WindowScan> window;
   VolumeSensors sensors;
   const auto tau = static_cast<std::size_t>(builder.options().tau);
   for (std::size_t o = 0; o < tau && o <= frame; ++o) {
     const auto& s = seq.frames[frame - o];
-    window.push_back({&s.scan, &s.truth, &s.labels});
+    window.push_back({&s.scan, sampled_by ? &(*sampled_by)[frame - o] : &s.truth, &s.labels});
     sensors.positions.push_back(s.scan.sensorPosition().cast<float>());
   }
   sensors.current_rotation = seq.frames[frame].scan.pose_in_origin.linear().cast<float>();
@@ -125,6 +133,8 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
   VolumePoints points;
   points.xyz = v.volume.xyz;
   points.labels = v.volume.labels;
+  points.origin.resize(n);
+  std::iota(points.origin.begin(), points.origin.end(), 0u);
   constexpr std::size_t kF = VolumePoints::kFeatures;
   points.features.resize(kF * n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -142,6 +152,7 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
   in.num_features = kF;
   in.labels = points.labels.data();
   v.grid = volume::gridSubsample(in, builder.options().voxel_size);
+  v.origin = std::move(points.origin);
   std::unordered_map<std::uint32_t, std::int64_t> ids;
   for (const auto raw : v.grid.labels) {
     const int c = labels.toLearning(semanticOf(raw));
@@ -357,8 +368,8 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
                     std::to_string(labels.numClasses() - 1) + " learning classes besides the ignored one");
   volume::VolumeOptions vo;
   vo.mode = volume::Mode::kTraining;
-  // Training volumes sample past scans by ground-truth objectness (the paper's importance
-  // sampling), whatever the inference chain's strategy.
+  // Training volumes sample past scans by objectness (the paper's importance sampling), whatever
+  // the inference chain's strategy: ground truth's or the network's own (past_scan_sampling).
   vo.strategy = volume::Strategy::kImportance;
   vo.tau = c.tau;
   vo.voxel_size = static_cast<float>(arch.first_grid);
@@ -436,6 +447,17 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
     saveCheckpoint(model_path, net, meta.dump());
     torch::save(opt, opt_path);
   };
+  // Past scans sampled by the network's own predictions: ground truth until a crop predicts them.
+  const bool own_sampling = c.past_scan_sampling == PastScanSampling::kOwnPredictions;
+  OwnPredictions own;
+  if (own_sampling) {
+    for (const auto& s : train_seqs) {
+      std::vector<volume::ScanPredictions> truth;
+      for (const auto& f : s.frames) truth.push_back(f.truth);
+      own.addSequence(std::move(truth));
+    }
+    spdlog::info("train: past scans sampled by the network's own predictions");
+  }
   const auto t0 = Clock::now();
   double loss_sum = 0, ce_sum = 0, obj_sum = 0, inst_sum = 0, var_sum = 0, points_sum = 0;
   int window = 0;
@@ -445,7 +467,7 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
       paste.count = std::uniform_int_distribution<int>(0, c.copy_paste_instances)(rng);
       paste.rng = &rng;
     }
-    const auto v = voxelize(train_seqs[si], fi, builder, labels, paste);
+    const auto v = voxelize(train_seqs[si], fi, builder, labels, paste, own_sampling ? &own.frames(si) : nullptr);
     Eigen::Vector3f centre;
     auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
     if (keep.size() < 16) continue;  // an unlabelled volume: nothing to learn from
@@ -457,6 +479,12 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
       static_cast<torch::optim::SGDOptions&>(g.options()).lr(c.learning_rate * std::pow(c.lr_decay_per_1000, it / 1000.0));
     opt.zero_grad();
     const auto out = net->forward(b.pyramid, b.features);
+    if (own_sampling) {
+      const auto objectness = out.objectness.detach().contiguous();
+      const auto classes = (out.semantic_logits.detach().argmax(1) + 1).contiguous();
+      own.remember(si, fi, v.volume, v.origin, v.grid.point_to_voxel, v.grid.size(),
+                   {&keep, objectness.data_ptr<float>(), classes.data_ptr<std::int64_t>()});
+    }
     const auto l = computeLosses(out, b.targets, losses, it < c.pretrain_iterations, rng());
     l.total.backward();
     torch::nn::utils::clip_grad_value_(net->parameters(), c.gradient_clip);

@@ -56,6 +56,10 @@ struct VolumePoints {
   // kFeatures per point: z in the current sensor frame, scan offset t, objectness, remission (0..1)
   std::vector<float> features;
   std::vector<std::uint32_t> labels;  // raw
+  // Optional (empty, or one per point): what each point was before pasting, e.g. its index in
+  // the volume; pasteInstances keeps it in step and gives a pasted point kPasted.
+  std::vector<std::uint32_t> origin;
+  static constexpr std::uint32_t kPasted = 0xFFFFFFFFu;
   std::size_t size() const { return labels.size(); }
 };
 

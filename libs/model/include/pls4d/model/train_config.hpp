@@ -8,6 +8,17 @@
 
 namespace pls4d::model {
 
+// What a training volume's past scans are sampled by (importance sampling: p ~ objectness + 0.1).
+enum class PastScanSampling {
+  // Ground-truth objectness (the reference code): past points lie on the true objects.
+  kGroundTruth,
+  // The network's own objectness and classes of that scan, from the last training crop that held
+  // it as the current scan (ground truth until one did): past points lie where the network
+  // believes objects are, as in the inference chain, whose sampler reads the predictions made
+  // when a scan was current.
+  kOwnPredictions,
+};
+
 struct TrainConfig {
   // Architecture YAML: a path, or a name under config/model/ ("cpu_small").
   std::string model = "cpu_small";
@@ -28,6 +39,7 @@ struct TrainConfig {
   // 4D volumes as in training: tau scans, past points drawn with p ~ ground-truth objectness + 0.1.
   int tau = 4;
   double objectness_sigma = 1.0;  // m
+  PastScanSampling past_scan_sampling = PastScanSampling::kGroundTruth;
   // Class-balanced crops: a sphere of this radius around a point of a class drawn uniformly
   // among the classes present in the volume.
   double sphere_radius = 6.0;  // m
@@ -56,6 +68,10 @@ struct TrainConfig {
 
   std::string source;  // file it came from
 };
+
+// "ground_truth" | "own_predictions"; throws pls4d::Error (kConfig) naming `where` otherwise.
+PastScanSampling parsePastScanSampling(const std::string& text, const std::string& where);
+const char* toString(PastScanSampling sampling);
 
 // Throws pls4d::Error (kIo, kConfig naming the file and the field).
 TrainConfig loadTrainConfig(const std::string& path);
