@@ -85,7 +85,8 @@ struct Voxels {
   volume::GridResult grid;  // features per voxel (VolumePoints::kFeatures): z_sensor, t, objectness target, remission
   std::vector<std::int64_t> learning;
   std::vector<std::int64_t> instance;
-  // Per point of the grid's input: its index in `volume`, or VolumePoints::kPasted.
+  // Per point of the grid's input: its index in `volume`, or VolumePoints::kPasted (only when
+  // the volume was sampled by own predictions; empty otherwise).
   std::vector<std::uint32_t> origin;
 };
 
@@ -133,8 +134,10 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
   VolumePoints points;
   points.xyz = v.volume.xyz;
   points.labels = v.volume.labels;
-  points.origin.resize(n);
-  std::iota(points.origin.begin(), points.origin.end(), 0u);
+  if (sampled_by) {  // only own-prediction sampling maps the crop's outputs back to the scans
+    points.origin.resize(n);
+    std::iota(points.origin.begin(), points.origin.end(), 0u);
+  }
   constexpr std::size_t kF = VolumePoints::kFeatures;
   points.features.resize(kF * n);
   for (std::size_t i = 0; i < n; ++i) {

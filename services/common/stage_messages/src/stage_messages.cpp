@@ -242,9 +242,7 @@ transport::NetworkOutput toOutputMessage(const volume::Volume& volume, const mod
     m.objectness.push_back(out.objectness[i]);
     appendRow(m.xyz, volume.xyz, i, 3);
     appendRow(m.embedding, out.embedding, r, dim);
-    // The same test as the clusterer's, on the same value.
-    if (out.objectness[i] >= seeds.min_objectness && (!seeds.current_scan_only || i < current))
-      appendRow(m.variance, out.variance, r, variance_dim);
+    if (seeds.holds(out.objectness[i], i < current)) appendRow(m.variance, out.variance, r, variance_dim);
   }
   m.current_scan_size = static_cast<std::uint32_t>(volume.currentScanSize());
   return m;
@@ -285,6 +283,7 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg, const 
   if (n > 0 && msg.scan_points.empty())
     throw Error(ErrorCode::kMismatch, "NetworkOutput.scan_points", "no scans for " + std::to_string(n) + " points");
   const std::size_t current = msg.scan_points.empty() ? 0 : msg.scan_points[0];
+  const SeedCandidates sent_seeds{msg.seed_min_objectness, msg.seeds_current_scan_only};
   // The dims size the dense arrays below (points x dim): with no thing points every size check
   // passes, so they are bounded by themselves. The clustering reads variance rows of dim + 4.
   if (msg.embedding_dim > static_cast<std::uint32_t>(model::kMaxEmbeddingDim))
@@ -311,7 +310,7 @@ model::NetworkOutput toNetworkOutput(const transport::NetworkOutput& msg, const 
     if (!isThingClass(msg.semantic_class[i])) continue;
     const float objectness = msg.objectness[r];
     out.objectness[i] = objectness;
-    if (objectness >= msg.seed_min_objectness && (!msg.seeds_current_scan_only || i < current)) {
+    if (sent_seeds.holds(objectness, i < current)) {
       if (sent == sent_rows) break;  // too few rows: counted and refused below
       std::copy_n(msg.variance.begin() + static_cast<std::ptrdiff_t>(sent * vdim), vdim,
                   out.variance.begin() + static_cast<std::ptrdiff_t>(r * vdim));

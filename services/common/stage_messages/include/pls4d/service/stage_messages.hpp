@@ -47,6 +47,10 @@ volume::Volume toVolume(const transport::Volume4D& msg);
 struct SeedCandidates {
   float min_objectness = -std::numeric_limits<float>::infinity();
   bool current_scan_only = false;
+  // The clusterer's own test (clustering::Clusterer), on the same value.
+  bool holds(float objectness, bool in_current_scan) const {
+    return objectness >= min_objectness && (!current_scan_only || in_current_scan);
+  }
 };
 // clustering.yaml's seed_min_objectness and seeds_from_current_scan.
 SeedCandidates seedCandidatesOf(const clustering::ClusteringOptions& options);
