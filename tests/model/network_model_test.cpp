@@ -51,6 +51,24 @@ TEST(BlocksTest, MaxPoolTakesTheMaximumOverNeighboursAndIgnoresShadows) {
   EXPECT_TRUE(torch::equal(maxPool(x, nb), y.detach()));
 }
 
+// Inference's gather-free max pooling against the gather and max of training, on a level-sized
+// random case with padded rows, a row of padding alone, and negative values everywhere.
+TEST(BlocksTest, InferenceMaxPoolEqualsTheGatheredMaximum) {
+  torch::manual_seed(7);
+  const int64_t n = 300, m = 120, h = 16, c = 24;
+  const auto x = torch::randn({n, c}) - 0.5;
+  auto nb = torch::randint(0, n + 1, {m, h}, torch::kLong);  // n = padding, now and then
+  nb[5].fill_(n);
+  const auto reference = maxPool(x, nb);  // with gradients on: gather, then max
+  torch::InferenceMode guard;
+  const auto fast = maxPool(x, nb);
+  EXPECT_TRUE(torch::equal(fast, reference));
+  EXPECT_TRUE(torch::equal(fast[5], torch::zeros({c})));
+  auto bad = nb.clone();
+  bad[3][2] = n + 1;
+  EXPECT_THROW(maxPool(x, bad), std::exception);
+}
+
 TEST(BlocksTest, NearestUpsampleCopiesTheCoarseRow) {
   const auto x = torch::randn({3, 4});
   const auto up = torch::tensor({2, 0, 0, 1}, torch::kLong);
@@ -58,6 +76,10 @@ TEST(BlocksTest, NearestUpsampleCopiesTheCoarseRow) {
   ASSERT_EQ(y.size(0), 4);
   EXPECT_TRUE(torch::equal(y[0], x[2]));
   EXPECT_TRUE(torch::equal(y[2], x[0]));
+  // A padding index (the row count) still reads the zero shadow row.
+  const auto padded = nearestUpsample(x, torch::tensor({1, 3}, torch::kLong));
+  EXPECT_TRUE(torch::equal(padded[0], x[1]));
+  EXPECT_TRUE(torch::equal(padded[1], torch::zeros({4})));
 }
 
 TEST(BlocksTest, StridedResnetbGivesOneRowPerCoarsePoint) {
@@ -384,7 +406,9 @@ class InferenceTest : public CheckpointTest {
 };
 
 TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
-  const auto net = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
+  InferenceOptions everywhere = inferenceOptions(1, "cpu");
+  everywhere.instance_heads_on_things = false;
+  const auto net = PanopticNetwork::load(path("net.pt"), everywhere);
   const auto out = net.infer(input_);
   const auto n = input_.size();
   ASSERT_EQ(out.size(), n);
@@ -405,6 +429,45 @@ TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
     EXPECT_LE(out.semantic[i], 19);
     EXPECT_GT(out.semantic_probability[i], 1.0f / 19.0f - 1e-6f);
   }
+}
+
+// By default the objectness, embedding and variance heads run on the thing voxels alone: the thing
+// points get what the heads on every voxel give them, the others objectness 0 and no row.
+TEST_F(InferenceTest, InstanceHeadsRunOnTheThingVoxelsAlone) {
+  InferenceOptions everywhere = inferenceOptions(1, "cpu");
+  everywhere.instance_heads_on_things = false;
+  const auto all = PanopticNetwork::load(path("net.pt"), everywhere).infer(input_);
+  const auto things = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu")).infer(input_);
+  const std::size_t n = input_.size();
+  ASSERT_EQ(things.size(), n);
+  ASSERT_EQ(things.row.size(), n);
+  EXPECT_EQ(things.semantic, all.semantic);
+  EXPECT_EQ(things.semantic_probability, all.semantic_probability);
+  const std::size_t rows = things.variance.size() / 8;
+  ASSERT_EQ(things.embedding.size(), rows * 4);
+  std::vector<bool> named(rows, false);
+  std::size_t thing_points = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (things.semantic[i] > 8) {
+      EXPECT_EQ(things.objectness[i], 0.0f) << i;
+      EXPECT_EQ(things.row[i], NetworkOutput::kNoRow) << i;
+      continue;
+    }
+    ++thing_points;
+    ASSERT_LT(things.row[i], rows) << i;
+    named[things.row[i]] = true;
+    EXPECT_NEAR(things.objectness[i], all.objectness[i], 1e-5f) << i;
+    for (std::size_t d = 0; d < 4; ++d) {
+      EXPECT_NEAR(things.embedding[4 * things.row[i] + d], all.embedding[4 * all.row[i] + d], 1e-5f) << i;
+    }
+    for (std::size_t d = 0; d < 8; ++d) {
+      EXPECT_NEAR(things.variance[8 * things.row[i] + d], all.variance[8 * all.row[i] + d], 1e-5f) << i;
+    }
+  }
+  ASSERT_GT(thing_points, 0u);
+  ASSERT_LT(thing_points, n);  // both kinds, or the test says nothing
+  EXPECT_EQ(std::count(named.begin(), named.end(), false), 0);  // a row for thing voxels alone
+  EXPECT_LT(rows, all.variance.size() / 8);
 }
 
 // The warm-up pass before the first volume leaves nothing behind that the outputs depend on.
@@ -493,7 +556,10 @@ TEST_F(InferenceTest, AModelThatReadsRemissionRefusesAVolumeWithout) {
 // The class prior's bias moves the class decision and nothing else; within_kind keeps the
 // network's thing-or-stuff choice.
 TEST_F(InferenceTest, ClassLogitBiasMovesOnlyTheClass) {
-  const auto plain = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
+  // The instance heads on every voxel: by default they follow the class (test above).
+  InferenceOptions everywhere = inferenceOptions(1, "cpu");
+  everywhere.instance_heads_on_things = false;
+  const auto plain = PanopticNetwork::load(path("net.pt"), everywhere);
   const auto classes = static_cast<std::size_t>(plain.architecture().num_classes);
   const auto a = plain.infer(input_);
   std::size_t thing_points = 0;
@@ -501,7 +567,7 @@ TEST_F(InferenceTest, ClassLogitBiasMovesOnlyTheClass) {
   ASSERT_GT(thing_points, 0u);
   ASSERT_LT(thing_points, a.semantic.size());  // both kinds, or the test below says nothing
 
-  InferenceOptions o = inferenceOptions(1, "cpu");
+  InferenceOptions o = everywhere;
   o.class_logit_bias.assign(classes, 0.0f);
   o.class_logit_bias[2] = 1000.0f;  // learning class 3, a thing
   o.bias_keeps_kind = false;

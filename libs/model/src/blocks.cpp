@@ -1,6 +1,11 @@
 #include "pls4d/model/blocks.hpp"
 
+#include <ATen/Parallel.h>
+
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "pls4d/model/kernel_points.hpp"
 #include "pls4d/model/kpconv_op.hpp"
@@ -16,6 +21,39 @@ torch::nn::BatchNorm1d batchNorm(int channels, const BlockOptions& o) {
 }
 
 torch::Tensor withShadowRow(const torch::Tensor& x) { return torch::cat({x, torch::zeros({1, x.size(1)}, x.options())}, 0); }
+
+// Inference's max pooling on the CPU: each query's channel-wise maximum over its neighbours'
+// rows of x, a padding index (x's row count) reading as the zero shadow row. The same values as
+// gathering [M, H, C] and taking amax, without writing and reading back that tensor (18 MB at
+// level 0 of a real volume, where the gather and amax were 10% of the forward).
+torch::Tensor gatherMax(const torch::Tensor& x, const torch::Tensor& neighbors) {
+  const auto xc = x.contiguous();
+  const auto nb = neighbors.contiguous();
+  const int64_t n = xc.size(0), c = xc.size(1), m = nb.size(0), h = nb.size(1);
+  if (m > 0 && (nb.min().item<int64_t>() < 0 || nb.max().item<int64_t>() > n))
+    throw std::out_of_range("maxPool: a neighbour index outside [0, " + std::to_string(n) + "]");
+  auto out = torch::empty({m, c}, xc.options());
+  const float* xp = xc.data_ptr<float>();
+  const int64_t* np = nb.data_ptr<int64_t>();
+  float* op = out.data_ptr<float>();
+  const std::vector<float> zeros(static_cast<std::size_t>(c), 0.0f);
+  at::parallel_for(0, m, 256, [&](int64_t begin, int64_t end) {
+    for (int64_t q = begin; q < end; ++q) {
+      float* o = op + q * c;
+      const int64_t* row = np + q * h;
+      for (int64_t k = 0; k < h; ++k) {
+        const int64_t idx = row[k];
+        const float* src = idx < n ? xp + idx * c : zeros.data();
+        if (k == 0) {
+          std::copy_n(src, c, o);
+        } else {
+          for (int64_t ch = 0; ch < c; ++ch) o[ch] = std::max(o[ch], src[ch]);
+        }
+      }
+    }
+  });
+  return out;
+}
 
 }  // namespace
 
@@ -130,6 +168,10 @@ void ResnetBottleneckImpl::foldBatchNorm() {
 }
 
 torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors) {
+  if (!torch::GradMode::is_enabled() && x.device().is_cpu() && x.scalar_type() == torch::kFloat && x.dim() == 2 &&
+      neighbors.scalar_type() == torch::kLong && neighbors.dim() == 2 && neighbors.size(1) > 0) {
+    return gatherMax(x, neighbors);
+  }
   const auto gathered =
       withShadowRow(x).index_select(0, neighbors.reshape({-1})).reshape({neighbors.size(0), neighbors.size(1), x.size(1)});
   // Without gradients the values alone: max(dim) also finds every argmax, which only its
@@ -140,6 +182,9 @@ torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors) {
 
 torch::Tensor nearestUpsample(const torch::Tensor& x, const torch::Tensor& upsample) {
   const auto idx = upsample.dim() == 2 ? upsample.select(1, 0) : upsample;
+  // The pyramid's upsampling indices name a point each (padding only in hand-made ones): then
+  // no shadow row, which was a copy of x per level.
+  if (idx.numel() > 0 && idx.max().item<int64_t>() < x.size(0)) return x.index_select(0, idx);
   return withShadowRow(x).index_select(0, idx);
 }
 

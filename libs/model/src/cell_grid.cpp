@@ -163,6 +163,7 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
         cursor[k] = static_cast<std::size_t>(std::lower_bound(cell_keys_.begin(), cell_keys_.end(), lo) - cell_keys_.begin());
       }
     }
+    const std::size_t cap_rows = h;  // a local: stores into `hit` could alias a captured one
     std::vector<float> cx, cy, cz, d2;
     std::vector<uint32_t> cid;
     std::vector<uint64_t> hit;
@@ -209,19 +210,29 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
           hit[hits] = (static_cast<uint64_t>(floatBits(d2[j])) << 32) | cid[j];
           hits += d2[j] < r2 ? 1 : 0;
         }
-        // The nearest `cap`, by insertion into a sorted prefix (hits are a few dozen).
         std::size_t count = 0;
-        for (std::size_t j = 0; j < hits; ++j) {
-          const uint64_t v = hit[j];
-          if (count == h && v >= hit[h - 1]) continue;
-          std::size_t i = count < h ? count++ : h - 1;
-          while (i > 0 && hit[i - 1] > v) {
-            hit[i] = hit[i - 1];
-            --i;
+        if (cap_rows == 1) {
+          // The nearest alone (upsampling): one pass of minima, not an insertion per hit.
+          if (hits > 0) {
+            uint64_t best = hit[0];
+            for (std::size_t j = 1; j < hits; ++j) best = std::min(best, hit[j]);
+            hit[0] = best;
+            count = 1;
           }
-          hit[i] = v;
+        } else {
+          // The nearest `cap`, by insertion into a sorted prefix (hits are a few dozen).
+          for (std::size_t j = 0; j < hits; ++j) {
+            const uint64_t v = hit[j];
+            if (count == cap_rows && v >= hit[cap_rows - 1]) continue;
+            std::size_t i = count < cap_rows ? count++ : cap_rows - 1;
+            while (i > 0 && hit[i - 1] > v) {
+              hit[i] = hit[i - 1];
+              --i;
+            }
+            hit[i] = v;
+          }
         }
-        int64_t* row = out.data() + static_cast<std::size_t>(q) * h;
+        int64_t* row = out.data() + static_cast<std::size_t>(q) * cap_rows;
         for (std::size_t k = 0; k < count; ++k) row[k] = static_cast<int64_t>(hit[k] & 0xffffffffu);
       }
     }

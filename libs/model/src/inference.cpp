@@ -166,36 +166,63 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   // Level-0 features are voxel means of the members' inputs, as the volume's barycentres are.
   const auto features = level0Features(arch, input, to0, n0);
   torch::InferenceMode guard;
-  const auto out = impl_->net->forward(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
+  auto& net = impl_->net;
+  const auto f = net->decoderFeature(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
+  const auto logits = net->semanticLogits(f);
   const auto index = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(n)}, torch::kLong)
                          .to(impl_->device);
+  const int64_t things = LabelConfig::kLastThing;  // learning classes 1..8 are logits 0..7
   torch::Tensor prob, cls;
   const auto& bias = impl_->options.class_logit_bias;
   if (bias.empty()) {
-    std::tie(prob, cls) = torch::softmax(out.semantic_logits, 1).max(1);
+    std::tie(prob, cls) = torch::softmax(logits, 1).max(1);
   } else {
     const auto adjusted =
-        out.semantic_logits +
+        logits +
         torch::from_blob(const_cast<float*>(bias.data()), {1, static_cast<int64_t>(bias.size())}, torch::kFloat).to(impl_->device);
     if (impl_->options.bias_keeps_kind) {
       // Thing or stuff as the network says (the instances come from that), the class within it biased.
-      const int64_t things = LabelConfig::kLastThing;  // learning classes 1..8 are logits 0..7
       const auto thing_best = adjusted.slice(1, 0, things).argmax(1);
       const auto stuff_best = adjusted.slice(1, things).argmax(1) + things;
-      cls = torch::where(out.semantic_logits.argmax(1) < things, thing_best, stuff_best);
+      cls = torch::where(logits.argmax(1) < things, thing_best, stuff_best);
     } else {
       cls = adjusted.argmax(1);
     }
     prob = torch::softmax(adjusted, 1).gather(1, cls.unsqueeze(1)).squeeze(1);
   }
+  // The instance heads, on the voxels whose class is a thing (or on all of them): embedding and
+  // variance one row per such voxel, named by each point's `row` (spread to every point they
+  // were 20 floats x 160k points, 13 MB written per volume for the clustering to read back the
+  // thing points' rows alone).
+  std::vector<std::uint32_t> voxel_row(n0);
+  torch::Tensor objectness, embedding, variance;
+  if (impl_->options.instance_heads_on_things) {
+    const auto thing_voxels = (cls < things).nonzero().squeeze(1);
+    objectness = torch::zeros({static_cast<int64_t>(n0)}, f.options());
+    if (thing_voxels.numel() > 0) {
+      const auto ft = f.index_select(0, thing_voxels);
+      embedding = net->embedding(ft);
+      variance = net->variance(ft);
+      objectness.index_copy_(0, thing_voxels, net->objectness(ft));
+    } else {
+      embedding = torch::empty({0, arch.embedding_dim}, f.options());
+      variance = torch::empty({0, arch.embedding_dim + 4}, f.options());
+    }
+    std::fill(voxel_row.begin(), voxel_row.end(), NetworkOutput::kNoRow);
+    const auto tv = thing_voxels.cpu().contiguous();
+    const int64_t* t = tv.data_ptr<int64_t>();
+    for (int64_t k = 0; k < tv.numel(); ++k) voxel_row[static_cast<std::size_t>(t[k])] = static_cast<std::uint32_t>(k);
+  } else {
+    embedding = net->embedding(f);
+    variance = net->variance(f);
+    objectness = net->objectness(f);
+    for (std::size_t v = 0; v < n0; ++v) voxel_row[v] = static_cast<std::uint32_t>(v);
+  }
   const auto cls_n = (cls.index_select(0, index) + 1).to(torch::kUInt8).cpu().contiguous();
   const auto prob_n = prob.index_select(0, index).cpu().contiguous();
-  const auto obj_n = out.objectness.index_select(0, index).cpu().contiguous();
-  // Embedding and variance stay one row per level-0 voxel, named by each point's `row`: spread
-  // to every point they were 20 floats x 160k points, 13 MB written per volume (several ms) for
-  // the clustering to read back the thing points' rows alone.
-  const auto emb_n = out.embedding.cpu().contiguous();
-  const auto var_n = out.variance.cpu().contiguous();
+  const auto obj_n = objectness.index_select(0, index).cpu().contiguous();
+  const auto emb_n = embedding.cpu().contiguous();
+  const auto var_n = variance.cpu().contiguous();
 
   NetworkOutput r;
   r.embedding_dim = arch.embedding_dim;
@@ -204,7 +231,8 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   r.objectness.assign(obj_n.data_ptr<float>(), obj_n.data_ptr<float>() + n);
   r.embedding.assign(emb_n.data_ptr<float>(), emb_n.data_ptr<float>() + emb_n.numel());
   r.variance.assign(var_n.data_ptr<float>(), var_n.data_ptr<float>() + var_n.numel());
-  r.row.assign(to0.begin(), to0.end());
+  r.row.resize(n);
+  for (std::size_t i = 0; i < n; ++i) r.row[i] = voxel_row[static_cast<std::size_t>(to0[i])];
   return r;
 }
 

@@ -106,6 +106,23 @@ void PanopticNetImpl::foldBatchNorm() {
 }
 
 NetworkTensors PanopticNetImpl::forward(const PyramidTensors& p, const torch::Tensor& features) {
+  const auto f = decoderFeature(p, features);
+  NetworkTensors out;
+  out.semantic_logits = semanticLogits(f);
+  out.objectness = objectness(f);
+  out.embedding = embedding(f);
+  out.variance = variance(f);
+  return out;
+}
+
+torch::Tensor PanopticNetImpl::semanticLogits(const torch::Tensor& f) { return semantic_(f); }
+torch::Tensor PanopticNetImpl::objectness(const torch::Tensor& f) { return torch::sigmoid(objectness_(f)).squeeze(1); }
+torch::Tensor PanopticNetImpl::embedding(const torch::Tensor& f) { return embedding_(f); }
+torch::Tensor PanopticNetImpl::variance(const torch::Tensor& f) {
+  return torch::relu(variance_(f)) + architecture_.variance_epsilon;
+}
+
+torch::Tensor PanopticNetImpl::decoderFeature(const PyramidTensors& p, const torch::Tensor& features) {
   const auto& a = architecture_;
   if (p.numLevels() != a.numLevels()) {
     throw Error(ErrorCode::kInvalidArgument, "PanopticNet::forward",
@@ -134,13 +151,7 @@ NetworkTensors PanopticNetImpl::forward(const PyramidTensors& p, const torch::Te
     x = decoder_[u](torch::cat({nearestUpsample(x, p.upsamples[u]), skips[u]}, 1));
   }
   if (project_) x = project_(x);
-
-  NetworkTensors out;
-  out.semantic_logits = semantic_(x);
-  out.objectness = torch::sigmoid(objectness_(x)).squeeze(1);
-  out.embedding = embedding_(x);
-  out.variance = torch::relu(variance_(x)) + a.variance_epsilon;
-  return out;
+  return x;
 }
 
 }  // namespace pls4d::model

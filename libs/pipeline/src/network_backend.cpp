@@ -9,15 +9,20 @@ namespace {
 
 class NetworkBackend : public InferenceBackend {
  public:
-  NetworkBackend(const PipelineOptions& options, const LabelConfig& labels)
-      : network_(model::PanopticNetwork::load(options.checkpoint, inferenceOptions(options, labels))) {}
+  // instance_heads_everywhere: the objectness, embedding and variance of every point, not only of
+  // those the network classes as things (for an oracle that replaces the classes).
+  NetworkBackend(const PipelineOptions& options, const LabelConfig& labels, bool instance_heads_everywhere = false)
+      : network_(model::PanopticNetwork::load(options.checkpoint,
+                                              inferenceOptions(options, labels, instance_heads_everywhere))) {}
 
   model::NetworkOutput infer(const volume::Volume& volume) override { return network_.infer(networkInput(volume)); }
   void warmUp() override { network_.warmUp(); }
 
  private:
-  static model::InferenceOptions inferenceOptions(const PipelineOptions& options, const LabelConfig& labels) {
+  static model::InferenceOptions inferenceOptions(const PipelineOptions& options, const LabelConfig& labels,
+                                                  bool instance_heads_everywhere) {
     model::InferenceOptions o;
+    o.instance_heads_on_things = !instance_heads_everywhere;
     o.class_logit_bias = classPriorBias(labels, options.class_prior);
     o.bias_keeps_kind = options.class_prior_keeps_kind;
     o.threads = options.threads;
@@ -32,7 +37,9 @@ class NetworkBackend : public InferenceBackend {
 class OracleHeadBackend : public InferenceBackend {
  public:
   OracleHeadBackend(const PipelineOptions& options, const LabelConfig& labels)
-      : head_(options.backend), network_(options, labels), oracle_(CreateOracleBackend(labels)) {}
+      : head_(options.backend),
+        network_(options, labels, head_ == BackendKind::kOracleSemantic),
+        oracle_(CreateOracleBackend(labels)) {}
   void warmUp() override { network_.warmUp(); }
 
   model::NetworkOutput infer(const volume::Volume& volume) override {

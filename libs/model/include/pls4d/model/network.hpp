@@ -30,8 +30,15 @@ PyramidOptions pyramidOptions(const Architecture& a, bool subsample_input, int t
 class PanopticNetImpl : public torch::nn::Module {
  public:
   explicit PanopticNetImpl(const Architecture& architecture);
-  // features [N_0, in_features] for the points of level 0.
+  // features [N_0, in_features] for the points of level 0. Every head on every level-0 point.
   NetworkTensors forward(const PyramidTensors& pyramid, const torch::Tensor& features);
+  // forward() in parts, for inference that runs the instance heads on some points alone: the
+  // shared decoder feature f [N_0, feature_dim], then each head on rows of it.
+  torch::Tensor decoderFeature(const PyramidTensors& pyramid, const torch::Tensor& features);
+  torch::Tensor semanticLogits(const torch::Tensor& f);  // [rows, num_classes]
+  torch::Tensor objectness(const torch::Tensor& f);      // [rows], in (0, 1)
+  torch::Tensor embedding(const torch::Tensor& f);       // [rows, D]
+  torch::Tensor variance(const torch::Tensor& f);        // [rows, D + 4], > 0
   const Architecture& architecture() const { return architecture_; }
   // Width of the encoder at a level.
   int width(int level) const;

@@ -29,13 +29,17 @@ struct NetworkOutput {
   int embedding_dim = 0;                      // D
   std::vector<std::uint8_t> semantic;         // learning class 1..num_classes (never 0)
   std::vector<float> semantic_probability;    // softmax probability of that class
-  std::vector<float> objectness;              // (0, 1)
+  // (0, 1); the network's is 0 for the points it classes as stuff (InferenceOptions::
+  // instance_heads_on_things), as the tracker's message has it: no seed is drawn there, and the
+  // importance sampling of past scans weighs them by its offset alone, in-process as in the services.
+  std::vector<float> objectness;
   std::vector<float> embedding;               // rows x D, row-major
   std::vector<float> variance;                // rows x (D + 4), row-major, > 0
   // Empty: N rows, point i's embedding and variance are row i (the oracles). Otherwise N entries
-  // naming each point's row: every point's, one row per level-0 voxel (the network), or the thing
-  // points' (classes 1..8) alone, kNoRow elsewhere (the tracker's message carries those rows
-  // only, which are all the clustering reads).
+  // naming each point's row: one row per level-0 voxel (the network with its instance heads on
+  // every voxel), or rows for the thing points (classes 1..8) alone, kNoRow elsewhere (the
+  // network's: one per thing voxel; the tracker's message: one per thing point), which are all
+  // the clustering reads.
   std::vector<std::uint32_t> row;
   static constexpr std::uint32_t kNoRow = 0xFFFFFFFFu;
   std::size_t size() const { return objectness.size(); }
