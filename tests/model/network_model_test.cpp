@@ -431,9 +431,9 @@ TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
   }
 }
 
-// By default the objectness, embedding and variance heads run on the thing voxels alone: the thing
-// points get what the heads on every voxel give them, the others objectness 0 and no row.
-TEST_F(InferenceTest, InstanceHeadsRunOnTheThingVoxelsAlone) {
+// By default the embedding and variance heads run on the thing voxels alone: the thing points get
+// what the heads on every voxel give them, the others no row; objectness is everyone's.
+TEST_F(InferenceTest, EmbeddingHeadsRunOnTheThingVoxelsAlone) {
   InferenceOptions everywhere = inferenceOptions(1, "cpu");
   everywhere.instance_heads_on_things = false;
   const auto all = PanopticNetwork::load(path("net.pt"), everywhere).infer(input_);
@@ -443,20 +443,19 @@ TEST_F(InferenceTest, InstanceHeadsRunOnTheThingVoxelsAlone) {
   ASSERT_EQ(things.row.size(), n);
   EXPECT_EQ(things.semantic, all.semantic);
   EXPECT_EQ(things.semantic_probability, all.semantic_probability);
+  EXPECT_EQ(things.objectness, all.objectness);
   const std::size_t rows = things.variance.size() / 8;
   ASSERT_EQ(things.embedding.size(), rows * 4);
   std::vector<bool> named(rows, false);
   std::size_t thing_points = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (things.semantic[i] > 8) {
-      EXPECT_EQ(things.objectness[i], 0.0f) << i;
       EXPECT_EQ(things.row[i], NetworkOutput::kNoRow) << i;
       continue;
     }
     ++thing_points;
     ASSERT_LT(things.row[i], rows) << i;
     named[things.row[i]] = true;
-    EXPECT_NEAR(things.objectness[i], all.objectness[i], 1e-5f) << i;
     for (std::size_t d = 0; d < 4; ++d) {
       EXPECT_NEAR(things.embedding[4 * things.row[i] + d], all.embedding[4 * all.row[i] + d], 1e-5f) << i;
     }
@@ -556,7 +555,7 @@ TEST_F(InferenceTest, AModelThatReadsRemissionRefusesAVolumeWithout) {
 // The class prior's bias moves the class decision and nothing else; within_kind keeps the
 // network's thing-or-stuff choice.
 TEST_F(InferenceTest, ClassLogitBiasMovesOnlyTheClass) {
-  // The instance heads on every voxel: by default they follow the class (test above).
+  // The embedding heads on every voxel: by default they follow the class (test above).
   InferenceOptions everywhere = inferenceOptions(1, "cpu");
   everywhere.instance_heads_on_things = false;
   const auto plain = PanopticNetwork::load(path("net.pt"), everywhere);

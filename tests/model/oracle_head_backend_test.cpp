@@ -51,24 +51,20 @@ TEST(OracleHeadBackendTest, EachReplacesExactlyItsHeadWithTheOracles) {
   const auto sem = infer(options, BackendKind::kOracleSemantic, v);
   EXPECT_EQ(sem.semantic, truth.semantic);
   EXPECT_EQ(sem.semantic_probability, truth.semantic_probability);
-  // The true classes may call things what the network calls stuff, so the instance heads ran on
-  // every voxel there: the network's thing points get the same values, the others theirs.
+  EXPECT_EQ(sem.objectness, net.objectness);
+  // The true classes may call things what the network calls stuff, so the embedding heads ran on
+  // every voxel there: the network's thing points get the same rows, the others rows of their own.
   ASSERT_EQ(sem.row.size(), v.size());
-  std::size_t net_things = 0, more = 0;
+  std::size_t net_things = 0;
   const auto dim = static_cast<std::size_t>(net.embedding_dim);
   for (std::size_t i = 0; i < v.size(); ++i) {
     ASSERT_NE(sem.row[i], model::NetworkOutput::kNoRow) << i;
-    if (net.row[i] == model::NetworkOutput::kNoRow) {
-      more += sem.objectness[i] > 0.0f ? 1 : 0;
-      continue;
-    }
+    if (net.row[i] == model::NetworkOutput::kNoRow) continue;
     ++net_things;
-    EXPECT_NEAR(sem.objectness[i], net.objectness[i], 1e-5f) << i;
     for (std::size_t d = 0; d < dim; ++d) {
       EXPECT_NEAR(sem.embedding[dim * sem.row[i] + d], net.embedding[dim * net.row[i] + d], 1e-5f) << i;
     }
   }
-  EXPECT_GT(more, 0u);  // objectness where the network saw stuff
   EXPECT_LT(net_things, v.size());
 
   const auto obj = infer(options, BackendKind::kOracleObjectness, v);

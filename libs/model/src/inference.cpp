@@ -190,20 +190,21 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
     }
     prob = torch::softmax(adjusted, 1).gather(1, cls.unsqueeze(1)).squeeze(1);
   }
-  // The instance heads, on the voxels whose class is a thing (or on all of them): embedding and
-  // variance one row per such voxel, named by each point's `row` (spread to every point they
-  // were 20 floats x 160k points, 13 MB written per volume for the clustering to read back the
-  // thing points' rows alone).
+  // Objectness everywhere: the importance sampling of past scans weighs every point by it, and
+  // where the semantic head errs it still marks the things (with 0 for stuff, LSTQ on the unseen
+  // 01, 02, 09, 10 fell from 24.0 to 22.5). Embedding and variance on the voxels whose class is
+  // a thing (or on all of them), one row per such voxel, named by each point's `row` (spread to
+  // every point they were 20 floats x 160k points, 13 MB written per volume for the clustering
+  // to read back the thing points' rows alone).
+  const torch::Tensor objectness = net->objectness(f);
   std::vector<std::uint32_t> voxel_row(n0);
-  torch::Tensor objectness, embedding, variance;
+  torch::Tensor embedding, variance;
   if (impl_->options.instance_heads_on_things) {
     const auto thing_voxels = (cls < things).nonzero().squeeze(1);
-    objectness = torch::zeros({static_cast<int64_t>(n0)}, f.options());
     if (thing_voxels.numel() > 0) {
       const auto ft = f.index_select(0, thing_voxels);
       embedding = net->embedding(ft);
       variance = net->variance(ft);
-      objectness.index_copy_(0, thing_voxels, net->objectness(ft));
     } else {
       embedding = torch::empty({0, arch.embedding_dim}, f.options());
       variance = torch::empty({0, arch.embedding_dim + 4}, f.options());
@@ -215,7 +216,6 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   } else {
     embedding = net->embedding(f);
     variance = net->variance(f);
-    objectness = net->objectness(f);
     for (std::size_t v = 0; v < n0; ++v) voxel_row[v] = static_cast<std::uint32_t>(v);
   }
   const auto cls_n = (cls.index_select(0, index) + 1).to(torch::kUInt8).cpu().contiguous();

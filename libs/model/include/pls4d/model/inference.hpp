@@ -26,10 +26,10 @@ struct InferenceOptions {
   // the unbiased logits chose (the instances, which come from the thing points, stay as they
   // are); false: among all classes.
   bool bias_keeps_kind = true;
-  // true: the objectness, embedding and variance heads run only on the level-0 voxels whose class
-  // is a thing (learning classes 1..8), which is all the clustering and the tracker's message
-  // read: the other points get objectness 0 and NetworkOutput::kNoRow. false: on every voxel
-  // (the oracle of the semantic head replaces the classes, so it needs them everywhere).
+  // true: the embedding and variance heads run only on the level-0 voxels whose class is a thing
+  // (learning classes 1..8), which is all the clustering and the tracker's message read: the
+  // other points get NetworkOutput::kNoRow. false: on every voxel (the oracle of the semantic
+  // head replaces the classes, so it needs them everywhere). Objectness is every point's either way.
   bool instance_heads_on_things = true;
 };
 

@@ -29,10 +29,7 @@ struct NetworkOutput {
   int embedding_dim = 0;                      // D
   std::vector<std::uint8_t> semantic;         // learning class 1..num_classes (never 0)
   std::vector<float> semantic_probability;    // softmax probability of that class
-  // (0, 1); the network's is 0 for the points it classes as stuff (InferenceOptions::
-  // instance_heads_on_things), as the tracker's message has it: no seed is drawn there, and the
-  // importance sampling of past scans weighs them by its offset alone, in-process as in the services.
-  std::vector<float> objectness;
+  std::vector<float> objectness;              // (0, 1)
   std::vector<float> embedding;               // rows x D, row-major
   std::vector<float> variance;                // rows x (D + 4), row-major, > 0
   // Empty: N rows, point i's embedding and variance are row i (the oracles). Otherwise N entries
