@@ -33,7 +33,7 @@ struct NetworkOutput {
   std::vector<float> embedding;               // rows x D, row-major
   std::vector<float> variance;                // rows x (D + 4), row-major, > 0
   // Empty: N rows, point i's embedding and variance are row i (the oracles). Otherwise N entries
-  // naming each point's row: one row per level-0 voxel (the network with its instance heads on
+  // naming each point's row: one row per level-0 voxel (the network with its embedding heads on
   // every voxel), or rows for the thing points (classes 1..8) alone, kNoRow elsewhere (the
   // network's: one per thing voxel; the tracker's message: one per thing point), which are all
   // the clustering reads.
