@@ -66,7 +66,7 @@ TEST(BlocksTest, InferenceMaxPoolEqualsTheGatheredMaximum) {
   EXPECT_TRUE(torch::equal(fast[5], torch::zeros({c})));
   auto bad = nb.clone();
   bad[3][2] = n + 1;
-  EXPECT_THROW(maxPool(x, bad), std::exception);
+  EXPECT_THROW(maxPool(x, bad), Error);
 }
 
 TEST(BlocksTest, NearestUpsampleCopiesTheCoarseRow) {
@@ -407,7 +407,7 @@ class InferenceTest : public CheckpointTest {
 
 TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
   InferenceOptions everywhere = inferenceOptions(1, "cpu");
-  everywhere.instance_heads_on_things = false;
+  everywhere.embedding_heads_on_things = false;
   const auto net = PanopticNetwork::load(path("net.pt"), everywhere);
   const auto out = net.infer(input_);
   const auto n = input_.size();
@@ -435,7 +435,7 @@ TEST_F(InferenceTest, GivesEveryInputPointAClassAndItsOutputs) {
 // what the heads on every voxel give them, the others no row; objectness is everyone's.
 TEST_F(InferenceTest, EmbeddingHeadsRunOnTheThingVoxelsAlone) {
   InferenceOptions everywhere = inferenceOptions(1, "cpu");
-  everywhere.instance_heads_on_things = false;
+  everywhere.embedding_heads_on_things = false;
   const auto all = PanopticNetwork::load(path("net.pt"), everywhere).infer(input_);
   const auto things = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu")).infer(input_);
   const std::size_t n = input_.size();
@@ -557,7 +557,7 @@ TEST_F(InferenceTest, AModelThatReadsRemissionRefusesAVolumeWithout) {
 TEST_F(InferenceTest, ClassLogitBiasMovesOnlyTheClass) {
   // The embedding heads on every voxel: by default they follow the class (test above).
   InferenceOptions everywhere = inferenceOptions(1, "cpu");
-  everywhere.instance_heads_on_things = false;
+  everywhere.embedding_heads_on_things = false;
   const auto plain = PanopticNetwork::load(path("net.pt"), everywhere);
   const auto classes = static_cast<std::size_t>(plain.architecture().num_classes);
   const auto a = plain.infer(input_);

@@ -167,8 +167,8 @@ ClusterResult Clusterer::cluster(const ClusterInput& in) const {
   std::vector<std::uint64_t> seeds;
   for (std::uint32_t c = 0; c < cand.size(); ++c) {
     const float obj = in.objectness[cand[c]];
-    if (options_.seeds_from_current_scan && in.time[cand[c]] != 0.0f) continue;
-    if (obj >= options_.seed_min_objectness) seeds.push_back(seedKey(obj, c));
+    if (isSeedCandidate(obj, in.time[cand[c]] == 0.0f, options_.seed_min_objectness, options_.seeds_from_current_scan))
+      seeds.push_back(seedKey(obj, c));
   }
   if (seeds.empty()) return result;
   std::sort(seeds.begin(), seeds.end());

@@ -2,7 +2,7 @@
 // 4-scan volume: the current SemanticKITTI scan whole plus 10% of each of the 3 previous scans,
 // all in world coordinates (as the reference's test-time volume). Times the pyramid build, the
 // network forward and the whole PanopticNetwork::infer call; prints medians as a table and, as
-// its last line, JSON (also written to --json FILE). `infer` runs the instance heads on the thing
+// its last line, JSON (also written to --json FILE). `infer` runs the embedding heads on the thing
 // voxels alone (the default), `infer_all_heads` on every voxel, interleaved with it: with
 // --checkpoint (trained weights, so that the share of thing voxels is a real one) their ratio is
 // what running the heads where they are read saves.
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     const auto load = [&](bool on_things) {
       model::InferenceOptions o;
       o.threads = args.threads;
-      o.instance_heads_on_things = on_things;
+      o.embedding_heads_on_things = on_things;
       return model::PanopticNetwork::load(file, o);
     };
     const auto infer_net = load(true);

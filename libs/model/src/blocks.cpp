@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
+#include "pls4d/core/error.hpp"
 #include "pls4d/model/kernel_points.hpp"
 #include "pls4d/model/kpconv_op.hpp"
 
@@ -31,7 +31,7 @@ torch::Tensor gatherMax(const torch::Tensor& x, const torch::Tensor& neighbors) 
   const auto nb = neighbors.contiguous();
   const int64_t n = xc.size(0), c = xc.size(1), m = nb.size(0), h = nb.size(1);
   if (m > 0 && (nb.min().item<int64_t>() < 0 || nb.max().item<int64_t>() > n))
-    throw std::out_of_range("maxPool: a neighbour index outside [0, " + std::to_string(n) + "]");
+    throw Error(ErrorCode::kInvalidArgument, "maxPool: neighbors", "an index outside [0, " + std::to_string(n) + "]");
   auto out = torch::empty({m, c}, xc.options());
   const float* xp = xc.data_ptr<float>();
   const int64_t* np = nb.data_ptr<int64_t>();

@@ -199,7 +199,7 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const torch::Tensor objectness = net->objectness(f);
   std::vector<std::uint32_t> voxel_row(n0);
   torch::Tensor embedding, variance;
-  if (impl_->options.instance_heads_on_things) {
+  if (impl_->options.embedding_heads_on_things) {
     const auto thing_voxels = (cls < things).nonzero().squeeze(1);
     if (thing_voxels.numel() > 0) {
       const auto ft = f.index_select(0, thing_voxels);

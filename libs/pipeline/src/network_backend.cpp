@@ -9,20 +9,20 @@ namespace {
 
 class NetworkBackend : public InferenceBackend {
  public:
-  // instance_heads_everywhere: the objectness, embedding and variance of every point, not only of
-  // those the network classes as things (for an oracle that replaces the classes).
-  NetworkBackend(const PipelineOptions& options, const LabelConfig& labels, bool instance_heads_everywhere = false)
+  // embedding_heads_everywhere: the embedding and variance of every point, not only of those the
+  // network classes as things (for an oracle that replaces the classes).
+  NetworkBackend(const PipelineOptions& options, const LabelConfig& labels, bool embedding_heads_everywhere = false)
       : network_(model::PanopticNetwork::load(options.checkpoint,
-                                              inferenceOptions(options, labels, instance_heads_everywhere))) {}
+                                              inferenceOptions(options, labels, embedding_heads_everywhere))) {}
 
   model::NetworkOutput infer(const volume::Volume& volume) override { return network_.infer(networkInput(volume)); }
   void warmUp() override { network_.warmUp(); }
 
  private:
   static model::InferenceOptions inferenceOptions(const PipelineOptions& options, const LabelConfig& labels,
-                                                  bool instance_heads_everywhere) {
+                                                  bool embedding_heads_everywhere) {
     model::InferenceOptions o;
-    o.instance_heads_on_things = !instance_heads_everywhere;
+    o.embedding_heads_on_things = !embedding_heads_everywhere;
     o.class_logit_bias = classPriorBias(labels, options.class_prior);
     o.bias_keeps_kind = options.class_prior_keeps_kind;
     o.threads = options.threads;

@@ -38,6 +38,13 @@ struct ClusteringOptions {
   float variance_epsilon = 1e-5f;
 };
 
+// Whether a point may seed an instance: the clusterer's rule, which the inference worker's message
+// follows too (it carries variance rows for these points alone, service::SeedCandidates).
+inline bool isSeedCandidate(float objectness, bool in_current_scan, float seed_min_objectness,
+                            bool seeds_from_current_scan) {
+  return objectness >= seed_min_objectness && (!seeds_from_current_scan || in_current_scan);
+}
+
 // Throws pls4d::Error(kConfig) naming the field when a value is outside its range.
 void validate(const ClusteringOptions& options, const std::string& where);
 

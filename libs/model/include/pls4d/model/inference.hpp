@@ -30,7 +30,7 @@ struct InferenceOptions {
   // (learning classes 1..8), which is all the clustering and the tracker's message read: the
   // other points get NetworkOutput::kNoRow. false: on every voxel (the oracle of the semantic
   // head replaces the classes, so it needs them everywhere). Objectness is every point's either way.
-  bool instance_heads_on_things = true;
+  bool embedding_heads_on_things = true;
 };
 
 class PanopticNetwork {

@@ -32,7 +32,7 @@ class PanopticNetImpl : public torch::nn::Module {
   explicit PanopticNetImpl(const Architecture& architecture);
   // features [N_0, in_features] for the points of level 0. Every head on every level-0 point.
   NetworkTensors forward(const PyramidTensors& pyramid, const torch::Tensor& features);
-  // forward() in parts, for inference that runs the instance heads on some points alone: the
+  // forward() in parts, for inference that runs the embedding heads on some points alone: the
   // shared decoder feature f [N_0, feature_dim], then each head on rows of it.
   torch::Tensor decoderFeature(const PyramidTensors& pyramid, const torch::Tensor& features);
   torch::Tensor semanticLogits(const torch::Tensor& f);  // [rows, num_classes]

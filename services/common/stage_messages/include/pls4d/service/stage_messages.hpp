@@ -47,9 +47,9 @@ volume::Volume toVolume(const transport::Volume4D& msg);
 struct SeedCandidates {
   float min_objectness = -std::numeric_limits<float>::infinity();
   bool current_scan_only = false;
-  // The clusterer's own test (clustering::Clusterer), on the same value.
+  // The clusterer's own rule, on the same value.
   bool holds(float objectness, bool in_current_scan) const {
-    return objectness >= min_objectness && (!current_scan_only || in_current_scan);
+    return clustering::isSeedCandidate(objectness, in_current_scan, min_objectness, current_scan_only);
   }
 };
 // clustering.yaml's seed_min_objectness and seeds_from_current_scan.
