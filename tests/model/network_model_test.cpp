@@ -347,7 +347,7 @@ TEST_F(CheckpointTest, AnAppendedInputStartsAtZeroWeightAndChangesNothing) {
   const auto wide_arch = withRemission(a);
   PanopticNet wide(wide_arch);
   EXPECT_THROW(loadCheckpointInto(path("a.pt"), wide), Error);  // only fine-tuning widens
-  loadCheckpointInto(path("a.pt"), wide, nullptr, /*widen_inputs=*/true);
+  loadCheckpointInto(path("a.pt"), wide, nullptr, /*fine_tuning=*/true);
   const auto s = makeSyntheticScene(9);
   const auto st = sceneTensors(s, a);
   auto wide_features = torch::cat({st.features, torch::rand({st.features.size(0), 1})}, 1);
@@ -361,6 +361,49 @@ TEST_F(CheckpointTest, AnAppendedInputStartsAtZeroWeightAndChangesNothing) {
   saveCheckpoint(path("wide.pt"), wide);
   PanopticNet narrow(a);
   EXPECT_THROW(loadCheckpointInto(path("wide.pt"), narrow, nullptr, true), Error);
+}
+
+// Fine-tuning on another level-0 grid: every length in the network is a multiple of its level's
+// grid, so the checkpoint on grid g, loaded into a network on grid 2g, computes on the scene
+// scaled by 2 what it computed on the scene itself (a power of two keeps the voxels and the
+// neighbourhoods exact). Only fine-tuning regrids.
+TEST_F(CheckpointTest, AnotherFirstGridRescalesTheKernelPointsAndKeepsTheWeights) {
+  const auto a = tinyArchitecture();
+  auto yaml = a.yaml_text;
+  const std::string grid = "first_grid: 0.25";
+  const auto at = yaml.find(grid);
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, grid.size(), "first_grid: 0.5");
+  const auto coarse_arch = parseArchitecture(yaml, "tiny_test on 0.5 m");
+  torch::manual_seed(23);
+  PanopticNet net(a);
+  saveCheckpoint(path("a.pt"), net);
+  PanopticNet coarse(coarse_arch);
+  EXPECT_THROW(loadCheckpointInto(path("a.pt"), coarse), Error);
+  loadCheckpointInto(path("a.pt"), coarse, nullptr, /*fine_tuning=*/true);
+
+  const auto s = makeSyntheticScene(9);
+  auto scaled = s;
+  for (auto& p : scaled.points) p *= 2.0f;
+  const auto st = sceneTensors(s, a);
+  const auto scaled_st = sceneTensors(scaled, coarse_arch);
+  ASSERT_EQ(st.pyramid.points.size(), scaled_st.pyramid.points.size());
+  for (std::size_t l = 0; l < st.pyramid.points.size(); ++l) {
+    ASSERT_EQ(st.pyramid.points[l].size(0), scaled_st.pyramid.points[l].size(0)) << "level " << l;
+  }
+  net->eval();
+  coarse->eval();
+  const auto before = net->forward(st.pyramid, st.features);
+  const auto after = coarse->forward(scaled_st.pyramid, st.features);
+  EXPECT_TRUE(torch::allclose(before.semantic_logits, after.semantic_logits, 1e-4, 1e-5));
+  EXPECT_TRUE(torch::allclose(before.objectness, after.objectness, 1e-4, 1e-5));
+  EXPECT_TRUE(torch::allclose(before.embedding, after.embedding, 1e-4, 1e-5));
+
+  // Another grid and another width at once does not load.
+  auto wide_yaml = yaml;
+  wide_yaml.replace(wide_yaml.find("head_features: 16"), 17, "head_features: 24");
+  PanopticNet other(parseArchitecture(wide_yaml, "tiny_test on 0.5 m, wider heads"));
+  EXPECT_THROW(loadCheckpointInto(path("a.pt"), other, nullptr, true), Error);
 }
 
 TEST_F(CheckpointTest, WrongShapeNamesTheParameter) {

@@ -190,4 +190,10 @@ bool inputsWiden(const Architecture& stored, const Architecture& wider) {
   return firstDifference(same, wider).empty();
 }
 
+bool fineTuneCompatible(const Architecture& stored, const Architecture& target) {
+  Architecture regridded = stored;
+  regridded.first_grid = target.first_grid;
+  return firstDifference(regridded, target).empty() || inputsWiden(regridded, target);
+}
+
 }  // namespace pls4d::model

@@ -365,32 +365,58 @@ PanopticNet loadCheckpoint(const std::string& path, CheckpointInfo* info) {
   return net;
 }
 
-void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInfo* info, bool widen_inputs) {
+namespace {
+
+// The first block's kernel weights [K, in, out] take the stored inputs' columns; the new inputs'
+// start at 0, so the network computes what the stored one did until it learns them.
+void widenInputs(Stored& s, PanopticNet& net, int old_in, int new_in) {
+  torch::NoGradGuard no_grad;
+  for (const auto& [name, tensor] : stateOf(*net)) {
+    const auto it = s.tensors.find(name);
+    if (it == s.tensors.end()) continue;
+    const auto stored = it->value();
+    if (stored.sizes() == tensor.sizes() || stored.dim() != 3 || tensor.dim() != 3 || stored.size(1) != old_in ||
+        tensor.size(1) != new_in || stored.size(0) != tensor.size(0) || stored.size(2) != tensor.size(2))
+      continue;
+    auto wide = torch::zeros_like(tensor);
+    wide.slice(1, 0, old_in).copy_(stored);
+    s.tensors.insert_or_assign(name, wide);
+  }
+}
+
+// The kernel points are the only lengths the state holds (in metres, from each level's grid).
+void rescaleKernelPoints(Stored& s, double ratio) {
+  static const std::string kSuffix = "kernel_points";
+  std::vector<std::pair<std::string, torch::Tensor>> scaled;
+  for (const auto& kv : s.tensors) {
+    const auto& name = kv.key();
+    if (name.size() >= kSuffix.size() && name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) == 0)
+      scaled.emplace_back(name, kv.value() * ratio);
+  }
+  for (auto& [name, t] : scaled) s.tensors.insert_or_assign(name, t);
+}
+
+}  // namespace
+
+void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInfo* info, bool fine_tuning) {
   auto s = readStored(path);
-  const auto diff = firstDifference(s.info.architecture, net->architecture());
-  if (!diff.empty() && widen_inputs && inputsWiden(s.info.architecture, net->architecture())) {
-    // The first block's kernel weights [K, in, out] take the stored inputs' columns; the new
-    // inputs' start at 0, so the network computes what the stored one did until it learns them.
-    const auto old_in = s.info.architecture.in_features;
-    const auto new_in = net->architecture().in_features;
-    torch::NoGradGuard no_grad;
-    for (const auto& [name, tensor] : stateOf(*net)) {
-      const auto it = s.tensors.find(name);
-      if (it == s.tensors.end()) continue;
-      const auto stored = it->value();
-      if (stored.sizes() == tensor.sizes() || stored.dim() != 3 || tensor.dim() != 3 || stored.size(1) != old_in ||
-          tensor.size(1) != new_in || stored.size(0) != tensor.size(0) || stored.size(2) != tensor.size(2))
-        continue;
-      auto wide = torch::zeros_like(tensor);
-      wide.slice(1, 0, old_in).copy_(stored);
-      s.tensors.insert_or_assign(name, wide);
+  const auto& stored = s.info.architecture;
+  const auto& target = net->architecture();
+  const auto diff = firstDifference(stored, target);
+  if (!diff.empty() && fine_tuning && fineTuneCompatible(stored, target)) {
+    if (stored.in_features != target.in_features) {
+      widenInputs(s, net, stored.in_features, target.in_features);
+      spdlog::info("{}: inputs [{}] widened to the network's [{}], the new ones' weights 0", path, inputNames(stored),
+                   inputNames(target));
     }
-    spdlog::info("{}: inputs [{}] widened to the network's [{}], the new ones' weights 0", path,
-                 inputNames(s.info.architecture), inputNames(net->architecture()));
+    if (stored.first_grid != target.first_grid) {
+      rescaleKernelPoints(s, target.first_grid / stored.first_grid);
+      spdlog::info("{}: trained on a {} m level 0, starts the network's {} m one", path, stored.first_grid,
+                   target.first_grid);
+    }
   } else if (!diff.empty()) {
     throw Error(ErrorCode::kMismatch, path + ": architecture." + diff,
-                "checkpoint was trained with another value than the configured network (" +
-                    net->architecture().source + ")");
+                "checkpoint was trained with another value than the configured network (" + target.source + ")");
   }
   loadState(path, s, net);
   if (info) *info = s.info;

@@ -438,7 +438,7 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   } else if (!req.init_checkpoint.empty()) {
     // Fine-tuning (the curriculum's second stage): the weights of another run, a fresh optimiser
     // and schedule.
-    loadCheckpointInto(req.init_checkpoint, net, nullptr, /*widen_inputs=*/true);
+    loadCheckpointInto(req.init_checkpoint, net, nullptr, /*fine_tuning=*/true);
     spdlog::info("train: weights initialised from {}", req.init_checkpoint);
   }
   std::ofstream log((fs::path(req.out_dir) / "train_log.jsonl").string(), std::ios::app);

@@ -26,10 +26,10 @@ void saveCheckpoint(const std::string& path, PanopticNet& net, const std::string
 PanopticNet loadCheckpoint(const std::string& path, CheckpointInfo* info = nullptr);
 
 // Loads the weights into an existing network; its architecture must equal the stored one
-// (kMismatch naming the first differing field otherwise), or, with `widen_inputs`, differ only
-// by inputs appended to the stored ones (inputsWiden), whose weights then start at 0.
+// (kMismatch naming the first differing field otherwise), or, with `fine_tuning`, differ only as
+// fineTuneCompatible allows: appended inputs (their weights start at 0) and another first_grid.
 void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInfo* info = nullptr,
-                        bool widen_inputs = false);
+                        bool fine_tuning = false);
 
 // Reads only the stored architecture and metadata (cheap: no network is built).
 CheckpointInfo readCheckpointInfo(const std::string& path);
