@@ -30,7 +30,7 @@ std::vector<float> randomPoints(std::size_t n, float extent, std::uint32_t seed,
 }
 
 GridResult run(const std::vector<float>& xyz, float voxel, const std::vector<float>* feats = nullptr,
-               std::size_t nf = 0, const std::vector<std::uint32_t>* labels = nullptr) {
+               std::size_t nf = 0, const std::vector<std::uint32_t>* labels = nullptr, int threads = 1) {
   GridInput in;
   in.xyz = xyz.data();
   in.count = xyz.size() / 3;
@@ -39,7 +39,7 @@ GridResult run(const std::vector<float>& xyz, float voxel, const std::vector<flo
     in.num_features = nf;
   }
   if (labels) in.labels = labels->data();
-  return gridSubsample(in, voxel);
+  return gridSubsample(in, voxel, threads);
 }
 
 void expectConsistentMaps(const GridResult& g, std::size_t n) {
@@ -197,6 +197,41 @@ TEST(GridSubsampleTest, RejectsBadInput) {
   in.count = 1;
   in.num_features = 2;
   EXPECT_THROW(gridSubsample(in, 0.06f), Error);
+}
+
+// The threads share every pass but the numbering of the voxels: the result is the serial one,
+// bit for bit, and a bad point is named as the serial pass names it.
+TEST(GridSubsampleTest, ThreadsGiveTheSerialResult) {
+  const std::size_t n = 50000;
+  const auto xyz = randomPoints(n, 20.0f, 17, 300.0f);
+  std::vector<float> feats(n * 2);
+  std::vector<std::uint32_t> labels(n);
+  std::mt19937 rng(5);
+  for (auto& f : feats) f = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+  for (auto& l : labels) l = rng() % 5;
+  const GridResult serial = run(xyz, 0.5f, &feats, 2, &labels, 1);
+  ASSERT_GT(serial.size(), 1000u);
+  for (int threads : {2, 3, 8}) {
+    const GridResult g = run(xyz, 0.5f, &feats, 2, &labels, threads);
+    EXPECT_EQ(g.points, serial.points) << threads << " threads";
+    EXPECT_EQ(g.features, serial.features) << threads << " threads";
+    EXPECT_EQ(g.labels, serial.labels) << threads << " threads";
+    EXPECT_EQ(g.point_to_voxel, serial.point_to_voxel) << threads << " threads";
+    EXPECT_EQ(g.offsets, serial.offsets) << threads << " threads";
+    EXPECT_EQ(g.members, serial.members) << threads << " threads";
+  }
+  auto bad = xyz;
+  bad[3 * 40000 + 1] = std::numeric_limits<float>::infinity();
+  bad[3 * 30000 + 2] = std::numeric_limits<float>::quiet_NaN();
+  for (int threads : {1, 2, 8}) {
+    try {
+      run(bad, 0.5f, nullptr, 0, nullptr, threads);
+      ADD_FAILURE() << "no error with " << threads << " threads";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("point 30000 "), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(run(xyz, 0.5f, nullptr, 0, nullptr, 0), Error);
 }
 
 }  // namespace

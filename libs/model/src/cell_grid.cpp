@@ -7,7 +7,7 @@
 #include <mutex>
 #include <utility>
 
-#include "parallel_ranges.hpp"
+#include "pls4d/core/parallel_ranges.hpp"
 #include "pls4d/core/error.hpp"
 
 namespace pls4d::model::detail {

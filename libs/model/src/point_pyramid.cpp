@@ -12,7 +12,7 @@
 #include "pls4d/core/error.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
 #include "cell_grid.hpp"
-#include "parallel_ranges.hpp"
+#include "pls4d/core/parallel_ranges.hpp"
 
 namespace pls4d::model {
 namespace {
@@ -70,7 +70,7 @@ std::vector<int64_t> radiusNeighbors(const KdTree& tree, std::size_t support_siz
                                      int threads) {
   const auto h = static_cast<std::size_t>(cap);
   std::vector<int64_t> out(queries.size() * h, static_cast<int64_t>(support_size));
-  detail::parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+  parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
     std::vector<uint32_t> idx(h);
     std::vector<float> dist(h);
     for (std::size_t q = begin; q < end; ++q) {
@@ -84,7 +84,7 @@ std::vector<int64_t> radiusNeighbors(const KdTree& tree, std::size_t support_siz
 
 std::vector<int64_t> nearestNeighbor(const KdTree& tree, const std::vector<Eigen::Vector3f>& queries, int threads) {
   std::vector<int64_t> out(queries.size());
-  detail::parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
+  parallelRanges(queries.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t q = begin; q < end; ++q) {
       uint32_t idx = 0;
       float dist = 0.0f;
@@ -162,12 +162,12 @@ uint64_t spreadBits(uint64_t v) {
 
 // The project's one grid subsampler (pls4d::volume, barycentre per voxel), its voxels put in
 // spatial order.
-Subsampled subsample(const std::vector<Eigen::Vector3f>& points, float grid) {
+Subsampled subsample(const std::vector<Eigen::Vector3f>& points, float grid, int threads) {
   volume::GridInput input;
   input.xyz = points.front().data();  // Vector3f is three packed floats
   input.count = points.size();
   input.xyz_stride = 3;
-  const auto result = volume::gridSubsample(input, grid);
+  const auto result = volume::gridSubsample(input, grid, threads);
   std::vector<Eigen::Vector3f> voxels(result.size());
   for (std::size_t v = 0; v < result.size(); ++v) {
     voxels[v] = Eigen::Vector3f(result.points[3 * v], result.points[3 * v + 1], result.points[3 * v + 2]);
@@ -247,7 +247,7 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
     level.max_neighbors = options.max_neighbors[l];
     if (l == 0) {
       if (options.subsample_input) {
-        auto sample = subsample(points, grid);
+        auto sample = subsample(points, grid, options.threads);
         level.points = std::move(sample.points);
         pyramid.input_to_level0 = std::move(sample.assignment);
       } else {
@@ -256,7 +256,7 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
         for (std::size_t i = 0; i < points.size(); ++i) pyramid.input_to_level0[i] = static_cast<int64_t>(i);
       }
     } else {
-      level.points = subsample(pyramid.levels[l - 1].points, grid).points;
+      level.points = subsample(pyramid.levels[l - 1].points, grid, options.threads).points;
     }
     indexes.push_back(std::make_unique<LevelIndex>(level.points, level.radius, options.search, options.threads));
     level.neighbors = indexes.back()->own(level.max_neighbors);

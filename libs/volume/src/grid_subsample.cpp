@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "pls4d/core/error.hpp"
+#include "pls4d/core/parallel_ranges.hpp"
 
 namespace pls4d::volume {
 namespace {
@@ -71,7 +73,7 @@ class VoxelTable {
 
 }  // namespace
 
-GridResult gridSubsample(const GridInput& in, float voxel_size) {
+GridResult gridSubsample(const GridInput& in, float voxel_size, int threads) {
   if (!(voxel_size > 0.0f) || !std::isfinite(voxel_size)) {
     throw Error(ErrorCode::kInvalidArgument, kWhere, "voxel size must be positive and finite");
   }
@@ -83,6 +85,7 @@ GridResult gridSubsample(const GridInput& in, float voxel_size) {
   if (in.count >= std::numeric_limits<std::uint32_t>::max()) {
     throw Error(ErrorCode::kInvalidArgument, kWhere, "too many points for 32-bit indices");
   }
+  if (threads < 1) throw Error(ErrorCode::kInvalidArgument, kWhere, "threads must be >= 1");
 
   GridResult out;
   out.num_features = in.num_features;
@@ -93,16 +96,29 @@ GridResult gridSubsample(const GridInput& in, float voxel_size) {
     return out;
   }
 
+  // Every pass but the numbering of the voxels (in order of first point) runs on `threads`
+  // slices; each slice's findings are merged under the lock, so the result is the serial one.
+  std::mutex merge;
   double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                   std::numeric_limits<double>::max()};
-  for (std::size_t i = 0; i < n; ++i) {
-    const float* p = in.xyz + i * in.xyz_stride;
-    for (int a = 0; a < 3; ++a) {
-      if (!std::isfinite(p[a])) {
-        throw Error(ErrorCode::kInvalidArgument, kWhere, "point " + std::to_string(i) + " has a non-finite coordinate");
+  std::size_t first_non_finite = n;
+  parallelRanges(n, threads, [&](std::size_t begin, std::size_t end) {
+    double slice_lo[3] = {lo[0], lo[1], lo[2]};
+    std::size_t bad = n;
+    for (std::size_t i = begin; i < end && bad == n; ++i) {
+      const float* p = in.xyz + i * in.xyz_stride;
+      for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(p[a])) bad = i;
+        slice_lo[a] = std::min(slice_lo[a], static_cast<double>(p[a]));
       }
-      lo[a] = std::min(lo[a], static_cast<double>(p[a]));
     }
+    std::lock_guard<std::mutex> lock(merge);
+    first_non_finite = std::min(first_non_finite, bad);
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], slice_lo[a]);
+  });
+  if (first_non_finite < n) {
+    throw Error(ErrorCode::kInvalidArgument, kWhere,
+                "point " + std::to_string(first_non_finite) + " has a non-finite coordinate");
   }
   // Cells are counted from the box minimum snapped to the grid, so voxel borders stay at
   // multiples of voxel_size whatever the data (a translated cloud gives the same voxels).
@@ -110,22 +126,36 @@ GridResult gridSubsample(const GridInput& in, float voxel_size) {
   std::int64_t base[3];
   for (int a = 0; a < 3; ++a) base[a] = static_cast<std::int64_t>(std::floor(lo[a] / v));
 
+  std::vector<std::uint64_t> keys(n);
+  bool too_wide = false;
+  parallelRanges(n, threads, [&](std::size_t begin, std::size_t end) {
+    bool wide = false;
+    for (std::size_t i = begin; i < end; ++i) {
+      const float* p = in.xyz + i * in.xyz_stride;
+      std::uint64_t key = 0;
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t c = static_cast<std::int64_t>(std::floor(p[a] / v)) - base[a];
+        wide = wide || c < 0 || c >= kMaxCells;
+        key |= static_cast<std::uint64_t>(c & (kMaxCells - 1)) << (kBitsPerAxis * a);
+      }
+      keys[i] = key;
+    }
+    if (wide) {
+      std::lock_guard<std::mutex> lock(merge);
+      too_wide = true;
+    }
+  });
+  if (too_wide) {
+    throw Error(ErrorCode::kInvalidArgument, kWhere,
+                "point cloud spans more than 2^21 voxels along an axis (voxel " + std::to_string(voxel_size) + " m)");
+  }
+
   VoxelTable cells(n);
   std::vector<std::uint32_t> counts;
   counts.reserve(n / 2);
   for (std::size_t i = 0; i < n; ++i) {
-    const float* p = in.xyz + i * in.xyz_stride;
-    std::uint64_t key = 0;
-    for (int a = 0; a < 3; ++a) {
-      const std::int64_t c = static_cast<std::int64_t>(std::floor(p[a] / v)) - base[a];
-      if (c < 0 || c >= kMaxCells) {
-        throw Error(ErrorCode::kInvalidArgument, kWhere,
-                    "point cloud spans more than 2^21 voxels along an axis (voxel " + std::to_string(voxel_size) + " m)");
-      }
-      key |= static_cast<std::uint64_t>(c) << (kBitsPerAxis * a);
-    }
     bool inserted = false;
-    const std::uint32_t id = cells.findOrInsert(key, static_cast<std::uint32_t>(counts.size()), inserted);
+    const std::uint32_t id = cells.findOrInsert(keys[i], static_cast<std::uint32_t>(counts.size()), inserted);
     if (inserted) counts.push_back(0);
     ++counts[id];
     out.point_to_voxel[i] = id;
@@ -145,31 +175,34 @@ GridResult gridSubsample(const GridInput& in, float voxel_size) {
   const std::size_t f = in.num_features;
   out.points.resize(m * 3);
   out.features.resize(m * f);
-  std::vector<double> acc(3 + f);
-  std::vector<std::uint32_t> scratch;
   if (in.labels != nullptr) out.labels.resize(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    std::fill(acc.begin(), acc.end(), 0.0);
-    const std::uint32_t b = out.offsets[k];
-    const std::uint32_t e = out.offsets[k + 1];
-    for (std::uint32_t j = b; j < e; ++j) {
-      const std::size_t i = out.members[j];
-      const float* p = in.xyz + i * in.xyz_stride;
-      acc[0] += p[0];
-      acc[1] += p[1];
-      acc[2] += p[2];
-      const float* q = in.features + i * f;
-      for (std::size_t c = 0; c < f; ++c) acc[3 + c] += q[c];
+  parallelRanges(m, threads, [&](std::size_t kbegin, std::size_t kend) {
+    std::vector<double> acc(3 + f);
+    std::vector<std::uint32_t> scratch;
+    for (std::size_t k = kbegin; k < kend; ++k) {
+      std::fill(acc.begin(), acc.end(), 0.0);
+      const std::uint32_t b = out.offsets[k];
+      const std::uint32_t e = out.offsets[k + 1];
+      for (std::uint32_t j = b; j < e; ++j) {
+        const std::size_t i = out.members[j];
+        const float* p = in.xyz + i * in.xyz_stride;
+        acc[0] += p[0];
+        acc[1] += p[1];
+        acc[2] += p[2];
+        const float* q = in.features + i * f;
+        for (std::size_t c = 0; c < f; ++c) acc[3 + c] += q[c];
+      }
+      const double inv = 1.0 / static_cast<double>(e - b);
+      for (int a = 0; a < 3; ++a)
+        out.points[k * 3 + static_cast<std::size_t>(a)] = static_cast<float>(acc[static_cast<std::size_t>(a)] * inv);
+      for (std::size_t c = 0; c < f; ++c) out.features[k * f + c] = static_cast<float>(acc[3 + c] * inv);
+      if (in.labels != nullptr) {
+        scratch.clear();
+        for (std::uint32_t j = b; j < e; ++j) scratch.push_back(in.labels[out.members[j]]);
+        out.labels[k] = majority(scratch);
+      }
     }
-    const double inv = 1.0 / static_cast<double>(e - b);
-    for (int a = 0; a < 3; ++a) out.points[k * 3 + static_cast<std::size_t>(a)] = static_cast<float>(acc[static_cast<std::size_t>(a)] * inv);
-    for (std::size_t c = 0; c < f; ++c) out.features[k * f + c] = static_cast<float>(acc[3 + c] * inv);
-    if (in.labels != nullptr) {
-      scratch.clear();
-      for (std::uint32_t j = b; j < e; ++j) scratch.push_back(in.labels[out.members[j]]);
-      out.labels[k] = majority(scratch);
-    }
-  }
+  });
   return out;
 }
 

@@ -36,7 +36,8 @@ struct GridResult {
 // Hash-based with 64-bit keys from integer voxel coordinates taken relative to the bounding box
 // minimum (21 bits per axis: 2^21 voxels, 125 km at 0.06 m, so no overflow where pcl::VoxelGrid
 // gives up). Throws pls4d::Error (kInvalidArgument) for a non-positive voxel size, a null array
-// with a non-zero count, non-finite coordinates, or an extent beyond 2^21 voxels.
-GridResult gridSubsample(const GridInput& input, float voxel_size);
+// with a non-zero count, non-finite coordinates, an extent beyond 2^21 voxels, or threads < 1.
+// `threads` share the work; the result does not depend on them.
+GridResult gridSubsample(const GridInput& input, float voxel_size, int threads = 1);
 
 }  // namespace pls4d::volume

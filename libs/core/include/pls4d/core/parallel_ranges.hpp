@@ -4,7 +4,7 @@
 #include <thread>
 #include <vector>
 
-namespace pls4d::model::detail {
+namespace pls4d {
 
 // Calls fn(begin, end) on up to `threads` contiguous slices of [0, n), one thread each; small
 // jobs (under 1024 items a thread) stay on the caller's thread.
@@ -24,4 +24,4 @@ void parallelRanges(std::size_t n, int threads, Fn&& fn) {
   for (auto& th : pool) th.join();
 }
 
-}  // namespace pls4d::model::detail
+}  // namespace pls4d
