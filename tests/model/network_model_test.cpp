@@ -399,11 +399,16 @@ TEST_F(CheckpointTest, AnotherFirstGridRescalesTheKernelPointsAndKeepsTheWeights
   EXPECT_TRUE(torch::allclose(before.objectness, after.objectness, 1e-4, 1e-5));
   EXPECT_TRUE(torch::allclose(before.embedding, after.embedding, 1e-4, 1e-5));
 
-  // Another grid and another width at once does not load.
+  // Another grid and another width at once does not load, and the error names the width.
   auto wide_yaml = yaml;
   wide_yaml.replace(wide_yaml.find("head_features: 16"), 17, "head_features: 24");
   PanopticNet other(parseArchitecture(wide_yaml, "tiny_test on 0.5 m, wider heads"));
-  EXPECT_THROW(loadCheckpointInto(path("a.pt"), other, nullptr, true), Error);
+  try {
+    loadCheckpointInto(path("a.pt"), other, nullptr, true);
+    ADD_FAILURE() << "a wider network loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("architecture.head_features"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(CheckpointTest, WrongShapeNamesTheParameter) {

@@ -190,10 +190,11 @@ bool inputsWiden(const Architecture& stored, const Architecture& wider) {
   return firstDifference(same, wider).empty();
 }
 
-bool fineTuneCompatible(const Architecture& stored, const Architecture& target) {
+std::string fineTuneDifference(const Architecture& stored, const Architecture& target) {
   Architecture regridded = stored;
   regridded.first_grid = target.first_grid;
-  return firstDifference(regridded, target).empty() || inputsWiden(regridded, target);
+  if (inputsWiden(regridded, target)) return "";
+  return firstDifference(regridded, target);
 }
 
 }  // namespace pls4d::model

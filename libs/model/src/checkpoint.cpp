@@ -402,8 +402,9 @@ void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInf
   auto s = readStored(path);
   const auto& stored = s.info.architecture;
   const auto& target = net->architecture();
-  const auto diff = firstDifference(stored, target);
-  if (!diff.empty() && fine_tuning && fineTuneCompatible(stored, target)) {
+  // Fine-tuning names what still differs once the grid and the appended inputs are allowed.
+  const auto diff = fine_tuning ? fineTuneDifference(stored, target) : firstDifference(stored, target);
+  if (fine_tuning && diff.empty()) {
     if (stored.in_features != target.in_features) {
       widenInputs(s, net, stored.in_features, target.in_features);
       spdlog::info("{}: inputs [{}] widened to the network's [{}], the new ones' weights 0", path, inputNames(stored),

@@ -73,10 +73,11 @@ std::string firstDifference(const Architecture& a, const Architecture& b);
 // Whether a checkpoint of `stored` can start a network of `wider`: the same but for inputs that
 // `wider` appends after `stored`'s (fine-tuning with a new input, whose weights start at 0).
 bool inputsWiden(const Architecture& stored, const Architecture& wider);
-// Whether fine-tuning may start `target` from a checkpoint of `stored`: the same but for appended
-// inputs (inputsWiden) and for first_grid. Every length in the network is a multiple of its
-// level's grid, so weights learnt on one grid start another (the kernel points are rescaled).
-bool fineTuneCompatible(const Architecture& stored, const Architecture& target);
+// What keeps fine-tuning from starting `target` with a checkpoint of `stored` (the first field,
+// "" when nothing): the two may differ by appended inputs (inputsWiden) and by first_grid. Every
+// length in the network is a multiple of its level's grid, so weights learnt on one grid start
+// another (the kernel points are rescaled).
+std::string fineTuneDifference(const Architecture& stored, const Architecture& target);
 
 const char* toString(InputFeature feature);
 

@@ -27,7 +27,7 @@ PanopticNet loadCheckpoint(const std::string& path, CheckpointInfo* info = nullp
 
 // Loads the weights into an existing network; its architecture must equal the stored one
 // (kMismatch naming the first differing field otherwise), or, with `fine_tuning`, differ only as
-// fineTuneCompatible allows: appended inputs (their weights start at 0) and another first_grid.
+// fineTuneDifference allows: appended inputs (their weights start at 0) and another first_grid.
 void loadCheckpointInto(const std::string& path, PanopticNet& net, CheckpointInfo* info = nullptr,
                         bool fine_tuning = false);
 
