@@ -56,6 +56,7 @@ if(PLS4D_BUILD_BENCHMARKS)
   add_executable(bench_pyramid bench/bench_pyramid.cpp)  # torch-free
   target_link_libraries(bench_pyramid PRIVATE pls4d::model_geometry pls4d::model_config pls4d::model_io pls4d::kitti
     CLI11::CLI11 nlohmann_json::nlohmann_json pls4d_warnings)
+  target_include_directories(bench_pyramid PRIVATE src)  # the cell grid's two inner loops
   target_compile_definitions(bench_pyramid PRIVATE PLS4D_MINI_DATASET_DIR="${PROJECT_SOURCE_DIR}/../shared/data/semantickitti-mini")
   add_executable(bench_kpconv bench/bench_kpconv.cpp)
   target_link_libraries(bench_kpconv PRIVATE pls4d::model nlohmann_json::nlohmann_json pls4d_warnings)

@@ -60,6 +60,36 @@ TEST(CellGridTest, FindsWhatBruteForceFindsIncludingTiesByIndex) {
   }
 }
 
+// The AVX-512 loop (distances 16 at a time, hits ranked by counting, a sort past 256 hits) gives
+// the portable loop's rows exactly, ties included: a dense ball puts hundreds of hits in one
+// query's radius, and caps up to 40 rank more than one register of hits.
+TEST(CellGridTest, TheVectorLoopGivesThePortableRows) {
+  auto support = cloud(4000, 7);
+  std::mt19937 rng(8);
+  std::normal_distribution<float> ball(0.0f, 0.05f);
+  for (int i = 0; i < 600; ++i) support.emplace_back(1.0f + ball(rng), 1.0f + ball(rng), 1.0f + ball(rng));
+  for (int i = 0; i < 40; ++i) support.push_back(support[static_cast<std::size_t>(i)]);
+  auto queries = cloud(800, 9);
+  queries.insert(queries.end(), support.end() - 200, support.end());
+  for (const float radius : {0.2f, 0.5f}) {
+    using Kernel = detail::CellGrid::Kernel;
+    const auto fast = detail::CellGrid::build(support, radius, 2, Kernel::kFastest);
+    const auto portable = detail::CellGrid::build(support, radius, 2, Kernel::kPortable);
+    ASSERT_TRUE(fast.has_value() && portable.has_value());
+    if (!fast->vectorised()) {
+      GTEST_SKIP() << "this CPU has no AVX-512: both searches run the portable loop";
+    }
+    EXPECT_FALSE(portable->vectorised());
+    for (const int cap : {1, 5, 16, 40}) {
+      EXPECT_EQ(fast->radiusNeighbors(queries, radius, cap, 2), portable->radiusNeighbors(queries, radius, cap, 2))
+          << "radius " << radius << " cap " << cap;
+      EXPECT_EQ(fast->selfNeighbors(support, radius, cap, 2), portable->selfNeighbors(support, radius, cap, 2))
+          << "radius " << radius << " cap " << cap;
+    }
+    EXPECT_EQ(fast->radiusNeighbors(queries, radius, 16, 1), bruteForce(support, queries, radius, 16));
+  }
+}
+
 TEST(CellGridTest, QueriesFarFromEverySupportPointGetOnlyPadding) {
   const auto support = cloud(500, 3);
   const auto grid = detail::CellGrid::build(support, 0.5f);

@@ -2,7 +2,10 @@
 // whole plus 10% of each of the 3 previous scans, as bench_network), built with the cell-grid
 // neighbour search and with nanoflann's kd-tree, interleaved in one process. Prints the medians
 // of the whole build, the rows whose neighbours differ (exit 1 unless 0) and those that differ
-// only in order, then JSON (also written to --json FILE). Torch-free: the pyramid is plain C++.
+// only in order; then the cell grid's searches of that pyramid alone (every level's own
+// neighbours, pools and upsamples) with its AVX-512 and its portable inner loop, interleaved,
+// whose rows must be equal (exit 1 otherwise); then JSON (also written to --json FILE).
+// Torch-free: the pyramid is plain C++.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_volume_input.hpp"
+#include "cell_grid.hpp"
 #include "pls4d/model/architecture.hpp"
 #include "pls4d/model/point_pyramid.hpp"
 
@@ -80,6 +84,25 @@ RowDiff differingRows(const model::PointPyramid& a, const model::PointPyramid& b
   return d;
 }
 
+// Every search the pyramid's build makes with the cell grid, on its own levels, with one inner
+// loop: the rows of all of them, one after the other.
+std::vector<int64_t> gridSearches(const model::PointPyramid& p, model::detail::CellGrid::Kernel kernel, int threads) {
+  std::vector<int64_t> rows;
+  auto append = [&rows](const std::vector<int64_t>& r) { rows.insert(rows.end(), r.begin(), r.end()); };
+  std::vector<std::optional<model::detail::CellGrid>> grids;
+  for (std::size_t l = 0; l < p.levels.size(); ++l) {
+    const auto& level = p.levels[l];
+    grids.push_back(model::detail::CellGrid::build(level.points, level.radius, threads, kernel));
+    if (!grids.back()) throw std::runtime_error("level " + std::to_string(l) + " spans too many cells for the grid");
+    append(grids.back()->selfNeighbors(level.points, level.radius, level.max_neighbors, threads));
+    if (l == 0) continue;
+    const auto& finer = p.levels[l - 1];
+    append(grids[l - 1]->radiusNeighbors(level.points, finer.radius, finer.max_neighbors, threads));
+    append(grids[l]->radiusNeighbors(finer.points, level.radius, 1, threads));
+  }
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -107,6 +130,7 @@ int main(int argc, char** argv) {
   std::vector<double> t_grid, t_tree;
   RowDiff differing;
   std::vector<std::size_t> sizes;
+  std::optional<model::PointPyramid> built;
   for (int r = 0; r <= args.repeats; ++r) {
     options.search = model::NeighborSearch::kCellGrid;
     const auto t0 = Clock::now();
@@ -118,11 +142,27 @@ int main(int argc, char** argv) {
     if (r == 0) {  // warm-up; also the check
       differing = differingRows(a, b);
       for (const auto& level : a.levels) sizes.push_back(level.size());
+      built = a;
       continue;
     }
     t_grid.push_back(ms(t0, t1));
     t_tree.push_back(ms(t1, t2));
   }
+  using Kernel = model::detail::CellGrid::Kernel;
+  std::vector<double> t_vector, t_portable;
+  bool same_rows = true;
+  for (int r = 0; r <= args.repeats; ++r) {
+    const auto t0 = Clock::now();
+    const auto v = gridSearches(*built, Kernel::kFastest, args.threads);
+    const auto t1 = Clock::now();
+    const auto s = gridSearches(*built, Kernel::kPortable, args.threads);
+    const auto t2 = Clock::now();
+    same_rows = same_rows && v == s;
+    if (r == 0) continue;
+    t_vector.push_back(ms(t0, t1));
+    t_portable.push_back(ms(t1, t2));
+  }
+  const double sv = median(t_vector), sp = median(t_portable);
   const double g = median(t_grid), k = median(t_tree);
   std::printf("volume: %zu points, %s, %d threads, medians of %d interleaved rounds\n", pts.size(), args.model.c_str(),
               args.threads, args.repeats);
@@ -132,11 +172,16 @@ int main(int argc, char** argv) {
               k, "speed-up", k / g);
   std::printf("rows with other neighbours: %zu (must be 0); rows in another order only (equal distances): %zu\n",
               differing.sets, differing.order);
+  std::printf("\ncell-grid searches alone (build, own neighbours, pools, upsamples of every level)\n%-10s %10s\n"
+              "%-10s %10.1f\n%-10s %10.1f\n%-10s %9.2fx\nrows of the two loops equal: %s (must be yes; AVX-512 used "
+              "where the CPU has it)\n",
+              "loop", "search_ms", "fastest", sv, "portable", sp, "speed-up", sp / sv, same_rows ? "yes" : "no");
   nlohmann::json j{{"volume_points", pts.size()}, {"model", args.model},        {"threads", args.threads},
                    {"repeats", args.repeats},     {"level_sizes", sizes},       {"cell_grid_ms", g},
                    {"kd_tree_ms", k},             {"speedup", k / g},           {"rows_with_other_neighbours", differing.sets},
-                   {"rows_reordered", differing.order}};
+                   {"rows_reordered", differing.order}, {"search_fastest_ms", sv},
+                   {"search_portable_ms", sp},    {"search_speedup", sp / sv},  {"search_rows_equal", same_rows}};
   if (!args.json.empty()) std::ofstream(args.json) << j.dump(2) << "\n";
   std::cout << j.dump() << "\n";
-  return differing.sets == 0 ? 0 : 1;
+  return differing.sets == 0 && same_rows ? 0 : 1;
 }

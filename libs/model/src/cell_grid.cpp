@@ -10,12 +10,19 @@
 #include "pls4d/core/parallel_ranges.hpp"
 #include "pls4d/core/error.hpp"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define PLS4D_CELL_GRID_AVX512 1
+#define PLS4D_TARGET_AVX512 __attribute__((target("avx512f")))
+#endif
+
 namespace pls4d::model::detail {
 namespace {
 
 constexpr int kBits = 21;
 constexpr int64_t kCells = int64_t{1} << kBits;
 constexpr uint64_t kOutside = ~uint64_t{0};
+constexpr std::size_t kMaxRanked = 256;
 
 uint32_t floatBits(float f) {
   uint32_t u;
@@ -33,6 +40,140 @@ uint64_t columnLow(uint64_t key, int k) {
   return key + (dx << (2 * kBits)) + (dy << kBits) - packKey(1, 1, 1);
 }
 
+
+// A query cell's candidates as columns, padded to a multiple of 16 with points too far away to
+// be hits, so the vector path needs no tail.
+struct Candidates {
+  std::vector<float> x, y, z;
+  std::vector<uint32_t> id;
+  void resize(std::size_t m) {
+    const std::size_t padded = (m + 15) / 16 * 16;
+    x.assign(padded, kFar);
+    y.assign(padded, kFar);
+    z.assign(padded, kFar);
+    id.assign(padded, 0);
+  }
+  static constexpr float kFar = 1e30f;  // its squared distance is inf, never below r2
+};
+
+// Room past the candidates in the hit buffer: the vector path stores whole registers.
+constexpr std::size_t kHitSlack = 16;
+
+// Writes the `cap` nearest of the m candidates within r2 of p into row (nearest first, equal
+// distances by index; the rest of the row keeps its padding). `hit`: room for m keys.
+// `d2`: room for m distances (a loop of its own, which the compiler vectorises).
+void nearestPortable(const Candidates& c, std::size_t m, const Eigen::Vector3f& p, float r2, std::size_t cap,
+                     float* d2, uint64_t* hit, int64_t* row) {
+  const float px = p.x(), py = p.y(), pz = p.z();
+  for (std::size_t j = 0; j < m; ++j) {
+    const float dx = c.x[j] - px, dy = c.y[j] - py, dz = c.z[j] - pz;
+    d2[j] = dx * dx + dy * dy + dz * dz;
+  }
+  // Hits as one integer each, distance bits above the index: a non-negative float's bits order
+  // as the float, so (distance, index) compare as integers, ties by index.
+  std::size_t hits = 0;
+  for (std::size_t j = 0; j < m; ++j) {
+    hit[hits] = (static_cast<uint64_t>(floatBits(d2[j])) << 32) | c.id[j];
+    hits += d2[j] < r2 ? 1 : 0;
+  }
+  std::size_t count = 0;
+  if (cap == 1) {
+    // The nearest alone (upsampling): one pass of minima, not an insertion per hit.
+    if (hits > 0) {
+      hit[0] = *std::min_element(hit, hit + hits);
+      count = 1;
+    }
+  } else {
+    // The nearest `cap`, by insertion into a sorted prefix (hits are a few dozen).
+    for (std::size_t j = 0; j < hits; ++j) {
+      const uint64_t v = hit[j];
+      if (count == cap && v >= hit[cap - 1]) continue;
+      std::size_t i = count < cap ? count++ : cap - 1;
+      while (i > 0 && hit[i - 1] > v) {
+        hit[i] = hit[i - 1];
+        --i;
+      }
+      hit[i] = v;
+    }
+  }
+  for (std::size_t k = 0; k < count; ++k) row[k] = static_cast<int64_t>(hit[k] & 0xffffffffu);
+}
+
+#ifdef PLS4D_CELL_GRID_AVX512
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12's own _mm512_undefined_*()
+// The same with AVX-512 (the search was the pyramid's largest cost, most of it the branches of
+// the insertion): 16 distances per instruction, the hits compressed into keys without a branch,
+// and each hit's place in the row found by counting the keys below it (hits are distinct), for 8
+// hits per compare. The products are rounded one by one as the portable path rounds them (no FMA), so
+// both give the same rows.
+PLS4D_TARGET_AVX512 void nearestAvx512(const Candidates& c, std::size_t m, const Eigen::Vector3f& p, float r2,
+                                       std::size_t cap, uint64_t* hit, int64_t* row) {
+  constexpr int kRound = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+  const __m512 px = _mm512_set1_ps(p.x()), py = _mm512_set1_ps(p.y()), pz = _mm512_set1_ps(p.z());
+  const __m512 r2v = _mm512_set1_ps(r2);
+  const std::size_t padded = (m + 15) / 16 * 16;
+  const __m512i none = _mm512_set1_epi64(-1);
+  __m512i best = none;
+  std::size_t hits = 0;
+  for (std::size_t j = 0; j < padded; j += 16) {
+    const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(c.x.data() + j), px);
+    const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(c.y.data() + j), py);
+    const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(c.z.data() + j), pz);
+    const __m512 d2 = _mm512_add_round_ps(
+        _mm512_add_round_ps(_mm512_mul_round_ps(dx, dx, kRound), _mm512_mul_round_ps(dy, dy, kRound), kRound),
+        _mm512_mul_round_ps(dz, dz, kRound), kRound);
+    const __mmask16 in = _mm512_cmp_ps_mask(d2, r2v, _CMP_LT_OQ);
+    if (!in) continue;
+    const __m512i bits = _mm512_castps_si512(d2);
+    const __m512i ids = _mm512_loadu_si512(c.id.data() + j);
+    const __m512i lo = _mm512_or_si512(_mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm512_castsi512_si256(bits)), 32),
+                                       _mm512_cvtepu32_epi64(_mm512_castsi512_si256(ids)));
+    const __m512i hi =
+        _mm512_or_si512(_mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm512_extracti64x4_epi64(bits, 1)), 32),
+                        _mm512_cvtepu32_epi64(_mm512_extracti64x4_epi64(ids, 1)));
+    const auto in_lo = static_cast<__mmask8>(in & 0xff), in_hi = static_cast<__mmask8>(in >> 8);
+    if (cap == 1) {
+      best = _mm512_mask_min_epu64(best, in_lo, best, lo);
+      best = _mm512_mask_min_epu64(best, in_hi, best, hi);
+      continue;
+    }
+    // Compressed in a register, then stored whole (a compressing store is slow on some CPUs).
+    _mm512_storeu_si512(hit + hits, _mm512_maskz_compress_epi64(in_lo, lo));
+    hits += static_cast<std::size_t>(__builtin_popcount(in_lo));
+    _mm512_storeu_si512(hit + hits, _mm512_maskz_compress_epi64(in_hi, hi));
+    hits += static_cast<std::size_t>(__builtin_popcount(in_hi));
+  }
+  if (cap == 1) {
+    const uint64_t nearest = _mm512_reduce_min_epu64(best);
+    if (nearest != ~uint64_t{0}) row[0] = static_cast<int64_t>(nearest & 0xffffffffu);
+    return;
+  }
+  if (hits > kMaxRanked) {  // counting is quadratic: a sort beyond a few hundred hits
+    const std::size_t count = std::min(hits, cap);
+    std::partial_sort(hit, hit + count, hit + hits);
+    for (std::size_t k = 0; k < count; ++k) row[k] = static_cast<int64_t>(hit[k] & 0xffffffffu);
+    return;
+  }
+  _mm512_storeu_si512(hit + hits, none);  // the last block's lanes past the hits count as above all
+  // Ranks of 8 hits at a time: each hit j adds 1 in the lanes it is below.
+  const __m512i one = _mm512_set1_epi64(1);
+  alignas(64) uint64_t rank[8];
+  for (std::size_t b = 0; b < hits; b += 8) {
+    const __m512i block = _mm512_loadu_si512(hit + b);
+    __m512i r = _mm512_setzero_si512();
+    for (std::size_t j = 0; j < hits; ++j) {
+      const __m512i v = _mm512_set1_epi64(static_cast<long long>(hit[j]));
+      r = _mm512_mask_add_epi64(r, _mm512_cmplt_epu64_mask(v, block), r, one);
+    }
+    _mm512_store_si512(rank, r);
+    for (std::size_t k = 0; k < 8 && b + k < hits; ++k) {
+      if (rank[k] < cap) row[rank[k]] = static_cast<int64_t>(hit[b + k] & 0xffffffffu);
+    }
+  }
+}
+#pragma GCC diagnostic pop
+#endif
 }  // namespace
 
 uint64_t CellGrid::keyOf(const Eigen::Vector3f& p) const {
@@ -66,9 +207,16 @@ void CellGrid::sortByCell(const std::vector<Eigen::Vector3f>& points, std::vecto
   }
 }
 
-std::optional<CellGrid> CellGrid::build(const std::vector<Eigen::Vector3f>& support, float cell, int threads) {
+std::optional<CellGrid> CellGrid::build(const std::vector<Eigen::Vector3f>& support, float cell, int threads,
+                                        Kernel kernel) {
   CellGrid g;
   g.cell_ = cell;
+#ifdef PLS4D_CELL_GRID_AVX512
+  static const bool has_avx512 = __builtin_cpu_supports("avx512f");
+  g.vector_ = kernel == Kernel::kFastest && has_avx512;
+#else
+  (void)kernel;
+#endif
   if (support.empty()) {
     g.cell_begin_.push_back(0);
     return g;
@@ -164,8 +312,8 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
       }
     }
     const std::size_t cap_rows = h;  // a local: stores into `hit` could alias a captured one
-    std::vector<float> cx, cy, cz, d2;
-    std::vector<uint32_t> cid;
+    Candidates cand;
+    std::vector<float> d2;
     std::vector<uint64_t> hit;
     for (std::size_t gi = gbegin; gi < gend; ++gi) {
       const uint64_t key = keyed[groups[gi]].first;
@@ -181,59 +329,28 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
         run_end[k] = cell_begin_[e];
         m += run_end[k] - run_begin[k];
       }
-      cx.resize(m);
-      cy.resize(m);
-      cz.resize(m);
-      cid.resize(m);
+      cand.resize(m);
       for (std::size_t k = 0, o = 0; k < 9; ++k) {
         const auto b = static_cast<std::ptrdiff_t>(run_begin[k]), e = static_cast<std::ptrdiff_t>(run_end[k]);
         const auto at = static_cast<std::ptrdiff_t>(o);
-        std::copy(x_.begin() + b, x_.begin() + e, cx.begin() + at);
-        std::copy(y_.begin() + b, y_.begin() + e, cy.begin() + at);
-        std::copy(z_.begin() + b, z_.begin() + e, cz.begin() + at);
-        std::copy(index_.begin() + b, index_.begin() + e, cid.begin() + at);
+        std::copy(x_.begin() + b, x_.begin() + e, cand.x.begin() + at);
+        std::copy(y_.begin() + b, y_.begin() + e, cand.y.begin() + at);
+        std::copy(z_.begin() + b, z_.begin() + e, cand.z.begin() + at);
+        std::copy(index_.begin() + b, index_.begin() + e, cand.id.begin() + at);
         o += run_end[k] - run_begin[k];
       }
       d2.resize(m);
-      hit.resize(m + 1);
+      hit.resize(cand.x.size() + kHitSlack);
       for (std::size_t qi = groups[gi]; qi < groups[gi + 1]; ++qi) {
         const uint32_t q = keyed[qi].second;
-        const float px = queries[q].x(), py = queries[q].y(), pz = queries[q].z();
-        for (std::size_t j = 0; j < m; ++j) {
-          const float dx = cx[j] - px, dy = cy[j] - py, dz = cz[j] - pz;
-          d2[j] = dx * dx + dy * dy + dz * dz;
-        }
-        // Hits as one integer each, distance bits above the index: a non-negative float's bits
-        // order as the float, so (distance, index) compare as integers, ties by index.
-        std::size_t hits = 0;
-        for (std::size_t j = 0; j < m; ++j) {
-          hit[hits] = (static_cast<uint64_t>(floatBits(d2[j])) << 32) | cid[j];
-          hits += d2[j] < r2 ? 1 : 0;
-        }
-        std::size_t count = 0;
-        if (cap_rows == 1) {
-          // The nearest alone (upsampling): one pass of minima, not an insertion per hit.
-          if (hits > 0) {
-            uint64_t best = hit[0];
-            for (std::size_t j = 1; j < hits; ++j) best = std::min(best, hit[j]);
-            hit[0] = best;
-            count = 1;
-          }
-        } else {
-          // The nearest `cap`, by insertion into a sorted prefix (hits are a few dozen).
-          for (std::size_t j = 0; j < hits; ++j) {
-            const uint64_t v = hit[j];
-            if (count == cap_rows && v >= hit[cap_rows - 1]) continue;
-            std::size_t i = count < cap_rows ? count++ : cap_rows - 1;
-            while (i > 0 && hit[i - 1] > v) {
-              hit[i] = hit[i - 1];
-              --i;
-            }
-            hit[i] = v;
-          }
-        }
         int64_t* row = out.data() + static_cast<std::size_t>(q) * cap_rows;
-        for (std::size_t k = 0; k < count; ++k) row[k] = static_cast<int64_t>(hit[k] & 0xffffffffu);
+#ifdef PLS4D_CELL_GRID_AVX512
+        if (vector_) {
+          nearestAvx512(cand, m, queries[q], r2, cap_rows, hit.data(), row);
+          continue;
+        }
+#endif
+        nearestPortable(cand, m, queries[q], r2, cap_rows, d2.data(), hit.data(), row);
       }
     }
   });

@@ -17,9 +17,14 @@ namespace pls4d::model::detail {
 // barycentres, radius 2.5 voxels) costs several times more (bench_pyramid).
 class CellGrid {
  public:
+  // The search's inner loop: AVX-512 where the CPU has it, or the portable one (for tests: both
+  // give the same rows).
+  enum class Kernel { kFastest, kPortable };
+
   // nullopt when the support spans more cells than the 21-bit cell keys hold (some 2 million
   // cells an axis: hundreds of km at a pyramid's radii); the caller then uses a kd-tree.
-  static std::optional<CellGrid> build(const std::vector<Eigen::Vector3f>& support, float cell, int threads = 1);
+  static std::optional<CellGrid> build(const std::vector<Eigen::Vector3f>& support, float cell, int threads = 1,
+                                       Kernel kernel = Kernel::kFastest);
 
   // Row-major [queries x cap]: for each query the indices of its support points within `radius`
   // (radius <= the cell edge), nearest first, equal distances by index, padded with the
@@ -33,6 +38,8 @@ class CellGrid {
                                      int threads) const;
 
   std::size_t supportSize() const { return index_.size(); }
+  // Whether the search runs the AVX-512 loop.
+  bool vectorised() const { return vector_; }
 
  private:
   CellGrid() = default;
@@ -47,6 +54,7 @@ class CellGrid {
                               int threads) const;
 
   float cell_ = 0.0f;
+  bool vector_ = false;  // the AVX-512 search
   double base_[3] = {0.0, 0.0, 0.0};  // lowest cell index of the support, per axis, minus 2
   // Support points in cell order, as columns (the distance loop vectorises over them).
   std::vector<float> x_, y_, z_;
