@@ -46,23 +46,27 @@ uint64_t columnLow(uint64_t key, int k) {
 struct Candidates {
   std::vector<float> x, y, z;
   std::vector<uint32_t> id;
+  // Room for m candidates and the padding after them (the first m are the caller's to write).
   void resize(std::size_t m) {
     const std::size_t padded = (m + 15) / 16 * 16;
-    x.assign(padded, kFar);
-    y.assign(padded, kFar);
-    z.assign(padded, kFar);
-    id.assign(padded, 0);
+    x.resize(padded);
+    y.resize(padded);
+    z.resize(padded);
+    id.resize(padded);
+    std::fill(x.begin() + static_cast<std::ptrdiff_t>(m), x.end(), kFar);
+    std::fill(y.begin() + static_cast<std::ptrdiff_t>(m), y.end(), kFar);
+    std::fill(z.begin() + static_cast<std::ptrdiff_t>(m), z.end(), kFar);
   }
   static constexpr float kFar = 1e30f;  // its squared distance is inf, never below r2
 };
 
 // Room past the candidates in the hit buffer: the vector path stores whole registers.
-constexpr std::size_t kHitSlack = 16;
+constexpr std::size_t kHitSlack = 48;
 
 // Writes the `cap` nearest of the m candidates within r2 of p into row (nearest first, equal
 // distances by index; the rest of the row keeps its padding). `hit`: room for m keys.
 // `d2`: room for m distances (a loop of its own, which the compiler vectorises).
-void nearestPortable(const Candidates& c, std::size_t m, const Eigen::Vector3f& p, float r2, std::size_t cap,
+__attribute__((noinline)) void nearestPortable(const Candidates& c, std::size_t m, const Eigen::Vector3f& p, float r2, std::size_t cap,
                      float* d2, uint64_t* hit, int64_t* row) {
   const float px = p.x(), py = p.y(), pz = p.z();
   for (std::size_t j = 0; j < m; ++j) {
@@ -155,20 +159,29 @@ PLS4D_TARGET_AVX512 void nearestAvx512(const Candidates& c, std::size_t m, const
     for (std::size_t k = 0; k < count; ++k) row[k] = static_cast<int64_t>(hit[k] & 0xffffffffu);
     return;
   }
-  _mm512_storeu_si512(hit + hits, none);  // the last block's lanes past the hits count as above all
-  // Ranks of 8 hits at a time: each hit j adds 1 in the lanes it is below.
+  // Lanes past the hits count as above all (the slack holds four registers' worth).
+  for (std::size_t k = 0; k < 4; ++k) _mm512_storeu_si512(hit + hits + 8 * k, none);
+  // Ranks of 8 hits per register: each hit j adds 1 in the lanes it is below. Up to 32 hits
+  // (nearly every query) in four registers at once, whose four chains of adds run side by side.
   const __m512i one = _mm512_set1_epi64(1);
-  alignas(64) uint64_t rank[8];
-  for (std::size_t b = 0; b < hits; b += 8) {
-    const __m512i block = _mm512_loadu_si512(hit + b);
-    __m512i r = _mm512_setzero_si512();
+  for (std::size_t b = 0; b < hits; b += 32) {
+    const __m512i b0 = _mm512_loadu_si512(hit + b), b1 = _mm512_loadu_si512(hit + b + 8);
+    const __m512i b2 = _mm512_loadu_si512(hit + b + 16), b3 = _mm512_loadu_si512(hit + b + 24);
+    __m512i r0 = _mm512_setzero_si512(), r1 = r0, r2 = r0, r3 = r0;
     for (std::size_t j = 0; j < hits; ++j) {
       const __m512i v = _mm512_set1_epi64(static_cast<long long>(hit[j]));
-      r = _mm512_mask_add_epi64(r, _mm512_cmplt_epu64_mask(v, block), r, one);
+      r0 = _mm512_mask_add_epi64(r0, _mm512_cmplt_epu64_mask(v, b0), r0, one);
+      r1 = _mm512_mask_add_epi64(r1, _mm512_cmplt_epu64_mask(v, b1), r1, one);
+      r2 = _mm512_mask_add_epi64(r2, _mm512_cmplt_epu64_mask(v, b2), r2, one);
+      r3 = _mm512_mask_add_epi64(r3, _mm512_cmplt_epu64_mask(v, b3), r3, one);
     }
-    _mm512_store_si512(rank, r);
-    for (std::size_t k = 0; k < 8 && b + k < hits; ++k) {
-      if (rank[k] < cap) row[rank[k]] = static_cast<int64_t>(hit[b + k] & 0xffffffffu);
+    // Each hit ranked below `cap` goes to its place in the row (a scatter: the ranks are distinct).
+    const __m512i low = _mm512_set1_epi64(0xffffffff), capv = _mm512_set1_epi64(static_cast<long long>(cap));
+    const __m512i blocks[4] = {b0, b1, b2, b3}, ranks[4] = {r0, r1, r2, r3};
+    for (std::size_t k = 0; k < 4 && b + 8 * k < hits; ++k) {
+      const std::size_t valid = std::min<std::size_t>(hits - b - 8 * k, 8);
+      const auto lanes = static_cast<__mmask8>(_mm512_cmplt_epu64_mask(ranks[k], capv) & ((1u << valid) - 1u));
+      _mm512_mask_i64scatter_epi64(row, lanes, ranks[k], _mm512_and_si512(blocks[k], low), 8);
     }
   }
 }
@@ -330,14 +343,14 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
         m += run_end[k] - run_begin[k];
       }
       cand.resize(m);
+      // Element by element: the runs are a few points each, too short for a call to memmove.
       for (std::size_t k = 0, o = 0; k < 9; ++k) {
-        const auto b = static_cast<std::ptrdiff_t>(run_begin[k]), e = static_cast<std::ptrdiff_t>(run_end[k]);
-        const auto at = static_cast<std::ptrdiff_t>(o);
-        std::copy(x_.begin() + b, x_.begin() + e, cand.x.begin() + at);
-        std::copy(y_.begin() + b, y_.begin() + e, cand.y.begin() + at);
-        std::copy(z_.begin() + b, z_.begin() + e, cand.z.begin() + at);
-        std::copy(index_.begin() + b, index_.begin() + e, cand.id.begin() + at);
-        o += run_end[k] - run_begin[k];
+        for (std::size_t j = run_begin[k]; j < run_end[k]; ++j, ++o) {
+          cand.x[o] = x_[j];
+          cand.y[o] = y_[j];
+          cand.z[o] = z_[j];
+          cand.id[o] = index_[j];
+        }
       }
       d2.resize(m);
       hit.resize(cand.x.size() + kHitSlack);
