@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "block_gemm.hpp"
 #include "pls4d/core/error.hpp"
 #include "pls4d/model/kernel_points.hpp"
 #include "pls4d/model/kpconv_op.hpp"
@@ -55,7 +57,66 @@ torch::Tensor gatherMax(const torch::Tensor& x, const torch::Tensor& neighbors) 
   return out;
 }
 
+// y = act(y + t) over n floats, as vector loops (the branch of the ternary kept the compiler's
+// -O2 from vectorising it). max(v, 0) + slope min(v, 0) is leaky_relu's v > 0 ? v : slope v.
+void addShiftActivate(float* __restrict y, const float* __restrict t, int64_t n, bool activation, float slope) {
+  if (activation) {
+#pragma omp simd
+    for (int64_t i = 0; i < n; ++i) {
+      const float v = y[i] + t[i];
+      y[i] = std::max(v, 0.0f) + slope * std::min(v, 0.0f);
+    }
+  } else {
+#pragma omp simd
+    for (int64_t i = 0; i < n; ++i) y[i] += t[i];
+  }
+}
+
+// A folded unary layer at inference, act(x W^T + shift), in blocks of rows on each thread:
+// oneDNN's sgemm on the block, then the shift and the activation while it is still in cache.
+// addmm went to OpenBLAS, which packs these skinny operands ([rows, 4..192] x [.., 4..128]) before
+// multiplying, then made two more passes over the output (shift, activation): 15% of an inference.
+// float on the CPU without gradients; anything else takes addmm.
+torch::Tensor foldedUnary(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& shift,
+                          bool activation, double slope) {
+  const bool fused = x.is_cpu() && x.dim() == 2 && x.scalar_type() == torch::kFloat &&
+                     weight.scalar_type() == torch::kFloat && shift.scalar_type() == torch::kFloat &&
+                     !(torch::GradMode::is_enabled() && (x.requires_grad() || weight.requires_grad()));
+  if (!fused) {
+    auto y = torch::addmm(shift, x, weight.t());
+    return activation ? torch::leaky_relu_(y, slope) : y;
+  }
+  const auto xc = x.contiguous(), wc = weight.contiguous(), sc = shift.contiguous();
+  const int64_t m = xc.size(0), in = xc.size(1), out = wc.size(0);
+  auto y = torch::empty({m, out}, xc.options());
+  if (m == 0) return y;
+  const float* xp = xc.data_ptr<float>();
+  const float* wp = wc.data_ptr<float>();
+  const float* sp = sc.data_ptr<float>();
+  float* yp = y.data_ptr<float>();
+  const auto a = static_cast<float>(slope);
+  const int64_t rows = std::clamp<int64_t>((int64_t{256} << 10) / (4 * std::max(in, out)), 64, 4096);  // ~256 KB
+  // The shift repeated for a block's rows, so that the epilogue is one flat loop (rows of 4-32
+  // channels are too short to vectorise one by one).
+  std::vector<float> tile(static_cast<std::size_t>(std::min(rows, m) * out));
+  for (auto r = tile.begin(); r != tile.end(); r += out) std::copy(sp, sp + out, r);
+  at::parallel_for(0, m, 64, [&](int64_t b0, int64_t b1) {
+    for (int64_t begin = b0; begin < b1; begin += rows) {
+      const int64_t end = std::min(b1, begin + rows);
+      float* block = yp + begin * out;
+      detail::blockGemm(false, true, end - begin, out, in, xp + begin * in, in, wp, in, 0.0f, block, out);
+      addShiftActivate(block, tile.data(), (end - begin) * out, activation, a);
+    }
+  });
+  return y;
+}
+
 }  // namespace
+
+torch::Tensor linear(torch::nn::Linear& layer, const torch::Tensor& x) {
+  if (!layer->bias.defined() || x.dim() != 2) return layer->forward(x);
+  return foldedUnary(x, layer->weight, layer->bias, false, 0.0);
+}
 
 ChannelAffine batchNormAffine(const torch::nn::BatchNorm1d& bn) {
   torch::NoGradGuard no_grad;
@@ -73,10 +134,7 @@ UnaryBlockImpl::UnaryBlockImpl(int in, int out, const BlockOptions& options, boo
 }
 
 torch::Tensor UnaryBlockImpl::forward(const torch::Tensor& x) {
-  if (shift_.defined()) {  // folded: one GEMM with the shift as its bias, the activation in place
-    auto y = torch::addmm(shift_, x, linear_->weight.t());
-    return activation_ ? torch::leaky_relu_(y, slope_) : y;
-  }
+  if (shift_.defined()) return foldedUnary(x, linear_->weight, shift_, activation_, slope_);  // folded: one pass
   auto y = bn_(linear_(x));
   return activation_ ? torch::leaky_relu(y, slope_) : y;
 }

@@ -101,5 +101,7 @@ TORCH_MODULE(ResnetBottleneck);
 torch::Tensor maxPool(const torch::Tensor& x, const torch::Tensor& neighbors);
 // x of the coarse level read at each fine point's nearest coarse point: upsample [M] or [M, 1].
 torch::Tensor nearestUpsample(const torch::Tensor& x, const torch::Tensor& upsample);
+// layer->forward(x); at inference (no gradient) on the CPU, in the folded unary layers' one pass.
+torch::Tensor linear(torch::nn::Linear& layer, const torch::Tensor& x);
 
 }  // namespace pls4d::model

@@ -52,7 +52,7 @@ class PanopticNetImpl : public torch::nn::Module {
   struct Head {
     UnaryBlock hidden{nullptr};
     torch::nn::Linear out{nullptr};
-    torch::Tensor operator()(const torch::Tensor& f) { return out->forward(hidden->forward(f)); }
+    torch::Tensor operator()(const torch::Tensor& f) { return linear(out, hidden->forward(f)); }
   };
   Head makeHead(const std::string& name, int outputs);
 
