@@ -134,6 +134,31 @@ TEST(KPConvOpTest, MatchesNaiveForKernelSizesOnBothSidesOfTheVectorLanes) {
   }
 }
 
+// Inference of layers with few inputs and 16-64 outputs multiplies in registers (where the CPU has
+// AVX-512) instead of gathering rows: the same outputs as the naive operator and as the gathering
+// path (which a weight gradient selects), for output counts that fill 1-4 registers and leave
+// tails, every input count up to the limit, and 16 kernel points (the lanes' limit).
+TEST(KPConvOpTest, NarrowLayersInferredInRegistersMatchNaive) {
+  torch::set_num_threads(2);
+  for (const int64_t cin : {1, 3, 4, 7, 8}) {
+    for (const int64_t cout : {16, 20, 33, 64}) {
+      SCOPED_TRACE("channels " + std::to_string(cin) + " -> " + std::to_string(cout));
+      const auto p = makeProblem(900, 600, 16, cin, cout, torch::kFloat, 11, cin == 8 ? 16 : 15);
+      torch::Tensor inferred;
+      {
+        torch::InferenceMode guard;
+        inferred = run(true, p, p.features, p.weights);
+      }
+      const auto naive = run(false, p, p.features, p.weights);
+      const auto gathered = run(true, p, p.features, p.weights.clone().requires_grad_(true)).detach();
+      EXPECT_GT(naive.abs().max().item<float>(), 0.1f);
+      EXPECT_TRUE(torch::allclose(inferred, naive, 1e-4, 1e-4)) << (inferred - naive).abs().max();
+      EXPECT_TRUE(torch::allclose(inferred, gathered, 1e-4, 1e-4)) << (inferred - gathered).abs().max();
+      EXPECT_EQ(inferred[899].abs().max().item<float>(), 0.0f);  // no neighbour: zero output
+    }
+  }
+}
+
 TEST(KPConvOpTest, PassesFiniteDifferenceCheckInDouble) {
   const auto p = makeProblem(6, 8, 5, 2, 2, torch::kDouble, 4);
   // Put queries on support points so that influences are non-zero.

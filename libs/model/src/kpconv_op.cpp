@@ -27,6 +27,8 @@ using torch::autograd::variable_list;
 
 // Queries per parallel task: enough work per task (about 0.1 ms) to hide the scheduling.
 constexpr int64_t kGrain = 64;
+// Input channels up to which inference multiplies in registers instead of gathering a row.
+constexpr int64_t kDirectMaxCin = 8;
 
 void check(bool ok, const std::string& field, const std::string& msg) {
   if (!ok) throw Error(ErrorCode::kInvalidArgument, "kpconv: " + field, msg);
@@ -199,6 +201,66 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
     } while (mask);
   }
 }
+
+// Inference of the layers with few inputs and whole registers of outputs (Cin <= kDirectMaxCin,
+// 16 <= Cout <= 64) without the gather row: out[m] = sum_h sum_k w_hk (f[y_h] W_k), accumulated
+// in up to four registers of Cout lanes. With 3 input channels the row's per-hit axpys were 3
+// lanes each, stored and read back at once (a masked store does not forward to the next load),
+// and the GEMM on a 45-wide row did little: the first layer took 0.62x its time this way. Fewer
+// outputs than a register (the bottlenecks' 4-8) waste lanes and ran slower than the gather, so
+// they keep it. `wp`: W as [K, Cin, 16 kRegs], zero past Cout.
+template <int kRegs, int kCin>
+PLS4D_TARGET_AVX512 void directRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, const float* wp,
+                                         int64_t cout, int64_t m, float* out) {
+  const int64_t n = in.n;
+  const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
+  const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
+  const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
+  // Four sets of accumulators, by channel (unrolled: the channel count is a template argument, so
+  // they stay in registers): one chain of dependent FMAs would wait on each one.
+  __m512 acc[4][kRegs];
+  for (auto& set : acc) {
+    for (int r = 0; r < kRegs; ++r) set[r] = _mm512_setzero_ps();
+  }
+  const float* q = in.query + m * 3;
+  const int64_t* nb = in.neighbors + m * in.h;
+  for (int64_t j = 0; j < in.h; ++j) {
+    const int64_t s = nb[j];
+    if (s >= n) continue;  // shadow neighbour: influence 0
+    const float* y = in.support + s * 3;
+    const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
+    const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
+    const __m512 ez = _mm512_sub_ps(_mm512_set1_ps(y[2] - q[2]), kz);
+    const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
+    unsigned mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
+    if (!mask) continue;
+    const __m512 weight = _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one);
+    const float* f = in.features + s * kCin;
+    do {
+      const int kp = __builtin_ctz(mask);
+      mask &= mask - 1;
+      const __m512 w = _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight);  // lane kp in all lanes
+      const float* wk = wp + static_cast<int64_t>(kp) * kCin * 16 * kRegs;
+#pragma GCC unroll 8
+      for (int c = 0; c < kCin; ++c) {
+        const __m512 wf = _mm512_mul_ps(w, _mm512_set1_ps(f[c]));
+        __m512* set = acc[c & 3];
+        for (int r = 0; r < kRegs; ++r) set[r] = _mm512_fmadd_ps(wf, _mm512_loadu_ps(wk + (c * kRegs + r) * 16), set[r]);
+      }
+    } while (mask);
+  }
+  float* o = out + m * cout;
+  for (int r = 0; r < kRegs; ++r) {
+    const __m512 sum = _mm512_add_ps(_mm512_add_ps(acc[0][r], acc[1][r]), _mm512_add_ps(acc[2][r], acc[3][r]));
+    const int64_t left = cout - 16 * r;
+    if (left >= 16) {
+      _mm512_storeu_ps(o + 16 * r, sum);
+    } else if (left > 0) {
+      _mm512_mask_storeu_ps(o + 16 * r, static_cast<__mmask16>((1u << left) - 1u), sum);
+    }
+  }
+}
+
 #pragma GCC diagnostic pop
 
 bool cpuHasAvx512() {
@@ -282,6 +344,46 @@ void forEachBlock(int64_t m, int64_t rows, Body&& body) {
   });
 }
 
+#ifdef PLS4D_KPCONV_AVX512
+// Rows [b0, b1) of directRowAvx512 with its template arguments picked from regs and cin.
+template <int kRegs, int kCin = 1>
+void directRowsOf(int64_t cin, const Inputs<float>& in, const KernelLanes& lanes, const float* wp, int64_t cout,
+                  int64_t b0, int64_t b1, float* o) {
+  if constexpr (kCin < kDirectMaxCin) {
+    if (cin != kCin) return directRowsOf<kRegs, kCin + 1>(cin, in, lanes, wp, cout, b0, b1, o);
+  }
+  for (int64_t i = b0; i < b1; ++i) directRowAvx512<kRegs, kCin>(in, lanes, wp, cout, i, o);
+}
+
+void directRows(int regs, int64_t cin, const Inputs<float>& in, const KernelLanes& lanes, const float* wp,
+                int64_t cout, int64_t b0, int64_t b1, float* o) {
+  switch (regs) {
+    case 1: return directRowsOf<1>(cin, in, lanes, wp, cout, b0, b1, o);
+    case 2: return directRowsOf<2>(cin, in, lanes, wp, cout, b0, b1, o);
+    case 3: return directRowsOf<3>(cin, in, lanes, wp, cout, b0, b1, o);
+    default: return directRowsOf<4>(cin, in, lanes, wp, cout, b0, b1, o);
+  }
+}
+
+// The narrow layers' inference (directRowAvx512): W padded to whole registers once per call.
+void directForward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f, const Tensor& kp,
+                   const Tensor& w, double extent, Tensor& out) {
+  const int64_t m = q.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2);
+  const int regs = static_cast<int>((cout + 15) / 16);
+  const int64_t width = 16 * regs;
+  std::vector<float> padded(static_cast<std::size_t>(k * cin * width), 0.0f);
+  const float* w0 = w.data_ptr<float>();
+  for (int64_t r = 0; r < k * cin; ++r) std::copy(w0 + r * cout, w0 + (r + 1) * cout, padded.begin() + r * width);
+  const auto in = inputsOf<float>(q, s, nb, f, kp, extent);
+  const KernelLanes lanes(in);
+  float* o = out.data_ptr<float>();
+  const float* wp = padded.data();
+  at::parallel_for(0, m, kGrain, [&](int64_t b0, int64_t b1) {
+    directRows(regs, cin, in, lanes, wp, cout, b0, b1, o);
+  });
+}
+#endif
+
 // Forward: per block, gather then out[block] = buf W (W as [K*Cin, Cout]). With keep_buffer the
 // whole [M, K*Cin] buffer is returned for the weight gradient (1/H of what the gather
 // formulation forms; recomputing it in backward instead cost a quarter of the backward time).
@@ -291,6 +393,13 @@ std::pair<Tensor, Tensor> fusedForward(const Tensor& q, const Tensor& s, const T
   Tensor out = torch::empty({m, cout}, f.options());
   if (m == 0) return {out, Tensor()};
   const int64_t rows = blockRows(kc);
+#ifdef PLS4D_KPCONV_AVX512
+  if (!keep_buffer && f.scalar_type() == torch::kFloat && cin <= kDirectMaxCin && cout >= 16 && cout <= 64 && k <= 16 &&
+      cpuHasAvx512()) {
+    directForward(q, s, nb, f, kp, w, extent, out);
+    return {out, Tensor()};
+  }
+#endif
   Tensor kept = keep_buffer ? torch::empty({m, kc}, f.options()) : Tensor();
   Tensor scratch = keep_buffer ? Tensor() : torch::empty({at::get_num_threads(), rows, kc}, f.options());
   AT_DISPATCH_FLOATING_TYPES(f.scalar_type(), "kpconv_forward", [&] {
