@@ -165,14 +165,14 @@ PLS4D_TARGET_AVX512 inline void axpyAvx512(__m512 w, const float* x, float* y, i
   }
 }
 
-// The gather (kScatter false: out = query m's row [K*Cin]) or the scatter (true: out, the
-// [N, Cin] accumulator, += the transpose applied to grad_row) of query m. A two-pass version (hits first compressed into a list without branches, then
-// their Cin-wide work) measured the same, within noise, so the simpler one stays.
-template <bool kScatter>
-PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
-                                   const float* grad_row, float* out) {
-  const int64_t cin = in.cin, n = in.n;
-  if constexpr (!kScatter) std::fill(out, out + in.k * cin, 0.0f);  // row by row: zeroed in L1
+// Calls hit(s, kp, w) for every non-zero influence of query m's neighbours, w the influence in
+// all 16 lanes: the AVX-512 counterpart of visitInfluences. The K kernel points sit in the lanes,
+// so a neighbour's distance test is 7 vector instructions, then a bit loop over the hits. `Hit`
+// is a functor whose operator() is PLS4D_TARGET_AVX512 (a lambda's body would be compiled for
+// the baseline CPU and could not take the intrinsics inline).
+template <typename Hit>
+PLS4D_TARGET_AVX512 inline void visitInfluencesAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                                      Hit& hit) {
   const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
   const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
   const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
@@ -180,7 +180,7 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
   const int64_t* nb = in.neighbors + m * in.h;
   for (int64_t j = 0; j < in.h; ++j) {
     const int64_t s = nb[j];
-    if (s >= n) continue;  // shadow neighbour: influence 0
+    if (s >= in.n) continue;  // shadow neighbour: influence 0
     const float* y = in.support + s * 3;
     const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
     const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
@@ -192,15 +192,57 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
     do {
       const int kp = __builtin_ctz(mask);
       mask &= mask - 1;
-      const __m512 w = _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight);  // lane kp in all lanes
-      if constexpr (kScatter) {
-        axpyAvx512(w, grad_row + kp * cin, out + s * cin, cin);
-      } else {
-        axpyAvx512(w, in.features + s * cin, out + kp * cin, cin);
-      }
+      hit(s, kp, _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight));  // lane kp in all lanes
     } while (mask);
   }
 }
+
+// The gather (kScatter false: out = query m's row [K*Cin]) or the scatter (true: out, the
+// [N, Cin] accumulator, += the transpose applied to grad_row) of one hit: a Cin-wide axpy.
+// A two-pass variant (hits first compressed into a list without branches, then their Cin-wide
+// work) measured the same, within noise, so the simpler one stays.
+template <bool kScatter>
+struct AxpyHit {
+  const float* features;
+  const float* grad_row;
+  float* out;
+  int64_t cin;
+  PLS4D_TARGET_AVX512 void operator()(int64_t s, int kp, __m512 w) const {
+    if constexpr (kScatter) {
+      axpyAvx512(w, grad_row + kp * cin, out + s * cin, cin);
+    } else {
+      axpyAvx512(w, features + s * cin, out + kp * cin, cin);
+    }
+  }
+};
+
+template <bool kScatter>
+PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                   const float* grad_row, float* out) {
+  if constexpr (!kScatter) std::fill(out, out + in.k * in.cin, 0.0f);  // row by row: zeroed in L1
+  AxpyHit<kScatter> hit{in.features, grad_row, out, in.cin};
+  visitInfluencesAvx512(in, lanes, m, hit);
+}
+
+// One hit of the register path below: acc += w (f[s] W_kp), the channels spread over four sets
+// of accumulators (unrolled: the channel count is a template argument, so they stay in
+// registers), since one chain of dependent FMAs would wait on each one.
+template <int kRegs, int kCin>
+struct RegisterHit {
+  const float* features;
+  const float* wp;
+  __m512 acc[4][kRegs];
+  PLS4D_TARGET_AVX512 void operator()(int64_t s, int kp, __m512 w) {
+    const float* f = features + s * kCin;
+    const float* wk = wp + static_cast<int64_t>(kp) * kCin * 16 * kRegs;
+#pragma GCC unroll 8
+    for (int c = 0; c < kCin; ++c) {
+      const __m512 wf = _mm512_mul_ps(w, _mm512_set1_ps(f[c]));
+      __m512* set = acc[c & 3];
+      for (int r = 0; r < kRegs; ++r) set[r] = _mm512_fmadd_ps(wf, _mm512_loadu_ps(wk + (c * kRegs + r) * 16), set[r]);
+    }
+  }
+};
 
 // Inference of the layers with few inputs and whole registers of outputs (Cin <= kDirectMaxCin,
 // 16 <= Cout <= 64) without the gather row: out[m] = sum_h sum_k w_hk (f[y_h] W_k), accumulated
@@ -212,46 +254,15 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
 template <int kRegs, int kCin>
 PLS4D_TARGET_AVX512 void directRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, const float* wp,
                                          int64_t cout, int64_t m, float* out) {
-  const int64_t n = in.n;
-  const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
-  const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
-  const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
-  // Four sets of accumulators, by channel (unrolled: the channel count is a template argument, so
-  // they stay in registers): one chain of dependent FMAs would wait on each one.
-  __m512 acc[4][kRegs];
-  for (auto& set : acc) {
+  RegisterHit<kRegs, kCin> hit{in.features, wp, {}};
+  for (auto& set : hit.acc) {
     for (int r = 0; r < kRegs; ++r) set[r] = _mm512_setzero_ps();
   }
-  const float* q = in.query + m * 3;
-  const int64_t* nb = in.neighbors + m * in.h;
-  for (int64_t j = 0; j < in.h; ++j) {
-    const int64_t s = nb[j];
-    if (s >= n) continue;  // shadow neighbour: influence 0
-    const float* y = in.support + s * 3;
-    const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
-    const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
-    const __m512 ez = _mm512_sub_ps(_mm512_set1_ps(y[2] - q[2]), kz);
-    const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
-    unsigned mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
-    if (!mask) continue;
-    const __m512 weight = _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one);
-    const float* f = in.features + s * kCin;
-    do {
-      const int kp = __builtin_ctz(mask);
-      mask &= mask - 1;
-      const __m512 w = _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight);  // lane kp in all lanes
-      const float* wk = wp + static_cast<int64_t>(kp) * kCin * 16 * kRegs;
-#pragma GCC unroll 8
-      for (int c = 0; c < kCin; ++c) {
-        const __m512 wf = _mm512_mul_ps(w, _mm512_set1_ps(f[c]));
-        __m512* set = acc[c & 3];
-        for (int r = 0; r < kRegs; ++r) set[r] = _mm512_fmadd_ps(wf, _mm512_loadu_ps(wk + (c * kRegs + r) * 16), set[r]);
-      }
-    } while (mask);
-  }
+  visitInfluencesAvx512(in, lanes, m, hit);
   float* o = out + m * cout;
   for (int r = 0; r < kRegs; ++r) {
-    const __m512 sum = _mm512_add_ps(_mm512_add_ps(acc[0][r], acc[1][r]), _mm512_add_ps(acc[2][r], acc[3][r]));
+    const __m512 sum =
+        _mm512_add_ps(_mm512_add_ps(hit.acc[0][r], hit.acc[1][r]), _mm512_add_ps(hit.acc[2][r], hit.acc[3][r]));
     const int64_t left = cout - 16 * r;
     if (left >= 16) {
       _mm512_storeu_ps(o + 16 * r, sum);
