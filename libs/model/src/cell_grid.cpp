@@ -22,6 +22,7 @@ namespace {
 constexpr int kBits = 21;
 constexpr int64_t kCells = int64_t{1} << kBits;
 constexpr uint64_t kOutside = ~uint64_t{0};
+// Hits up to which the vector path ranks by counting (quadratic), beyond which it sorts.
 constexpr std::size_t kMaxRanked = 256;
 
 uint32_t floatBits(float f) {
@@ -39,7 +40,6 @@ uint64_t columnLow(uint64_t key, int k) {
   const auto dx = static_cast<uint64_t>(k / 3), dy = static_cast<uint64_t>(k % 3);
   return key + (dx << (2 * kBits)) + (dy << kBits) - packKey(1, 1, 1);
 }
-
 
 // A query cell's candidates as columns, padded to a multiple of 16 with points too far away to
 // be hits, so the vector path needs no tail.
@@ -66,7 +66,7 @@ constexpr std::size_t kHitSlack = 48;
 // Writes the `cap` nearest of the m candidates within r2 of p into row (nearest first, equal
 // distances by index; the rest of the row keeps its padding). `hit`: room for m keys.
 // `d2`: room for m distances (a loop of its own, which the compiler vectorises).
-__attribute__((noinline)) void nearestPortable(const Candidates& c, std::size_t m, const Eigen::Vector3f& p, float r2, std::size_t cap,
+void nearestPortable(const Candidates& c, std::size_t m, const Eigen::Vector3f& p, float r2, std::size_t cap,
                      float* d2, uint64_t* hit, int64_t* row) {
   const float px = p.x(), py = p.y(), pz = p.z();
   for (std::size_t j = 0; j < m; ++j) {
