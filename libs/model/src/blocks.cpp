@@ -57,8 +57,8 @@ torch::Tensor gatherMax(const torch::Tensor& x, const torch::Tensor& neighbors) 
   return out;
 }
 
-// y = act(y + t) over n floats, as vector loops (the branch of the ternary kept the compiler's
-// -O2 from vectorising it). max(v, 0) + slope min(v, 0) is leaky_relu's v > 0 ? v : slope v.
+// y = act(y + t) over n floats, as vector loops (with the ternary's branch the compiler left the
+// loop scalar, 10% of an inference). max(v, 0) + slope min(v, 0) is leaky_relu's v > 0 ? v : slope v.
 void addShiftActivate(float* __restrict y, const float* __restrict t, int64_t n, bool activation, float slope) {
   if (activation) {
 #pragma omp simd
