@@ -134,6 +134,26 @@ TEST(KPConvOpTest, MatchesNaiveForKernelSizesOnBothSidesOfTheVectorLanes) {
   }
 }
 
+// The bottleneck widths (4 and 8 inputs) gather their rows in registers (where the CPU has
+// AVX-512): forward and both gradients as the naive operator's, for kernel sizes that fill part
+// of a register, all of the registers, and one lane short of them.
+TEST(KPConvOpTest, BottleneckRowsGatheredInRegistersMatchNaive) {
+  torch::set_num_threads(2);
+  for (const int64_t cin : {4, 8}) {
+    for (const int64_t k : {1, 3, 7, 15, 16}) {
+      SCOPED_TRACE("channels " + std::to_string(cin) + ", kernel points " + std::to_string(k));
+      const auto p = makeProblem(700, 500, 16, cin, 6, torch::kFloat, 13, k);
+      expectFusedMatchesNaive(p, true);
+      torch::InferenceMode guard;
+      const auto inferred = run(true, p, p.features, p.weights);
+      const auto naive = run(false, p, p.features, p.weights);
+      EXPECT_GT(naive.abs().max().item<float>(), 0.1f);
+      EXPECT_TRUE(torch::allclose(inferred, naive, 1e-4, 1e-4)) << (inferred - naive).abs().max();
+      EXPECT_EQ(inferred[699].abs().max().item<float>(), 0.0f);  // no neighbour: zero output
+    }
+  }
+}
+
 // Inference of layers with few inputs and 16-64 outputs multiplies in registers (where the CPU has
 // AVX-512) instead of gathering rows: the same outputs as the naive operator and as the gathering
 // path (which a weight gradient selects), for output counts that fill 1-4 registers and leave

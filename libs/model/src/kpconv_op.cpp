@@ -224,6 +224,61 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
   visitInfluencesAvx512(in, lanes, m, hit);
 }
 
+// The gather of the bottleneck widths (Cin 4 or 8, K <= 16: the resnet blocks' KPConvs) with the
+// whole row in Cin registers of 16 / Cin kernel points each. A neighbour's 16 influences (0 where
+// a kernel point is out of reach) are spread over the registers by permutes and added with one
+// FMA per register, so there is no loop over the hits, whose trip count the branch predictor
+// missed, and no masked store of a segment that the next hit loads again. The same FMAs in the
+// same order as rowAvx512 (a zero influence adds 0 * f exactly): the same row, bit for bit.
+template <int kCin>
+PLS4D_TARGET_AVX512 void rowInRegistersAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                              float* out) {
+  static_assert(kCin == 4 || kCin == 8, "a register holds whole kernel points");
+  constexpr int kPerReg = 16 / kCin;
+  __m512 acc[kCin];
+  __m512i spread[kCin];  // register r, lane l: the influence of kernel point r * kPerReg + l / kCin
+  for (int r = 0; r < kCin; ++r) {
+    acc[r] = _mm512_setzero_ps();
+    alignas(64) int32_t idx[16];
+    for (int l = 0; l < 16; ++l) idx[l] = r * kPerReg + l / kCin;
+    spread[r] = _mm512_load_si512(idx);
+  }
+  const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
+  const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
+  const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
+  const float* q = in.query + m * 3;
+  const int64_t* nb = in.neighbors + m * in.h;
+  for (int64_t j = 0; j < in.h; ++j) {
+    const int64_t s = nb[j];
+    if (s >= in.n) continue;  // shadow neighbour: influence 0
+    const float* y = in.support + s * 3;
+    const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
+    const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
+    const __m512 ez = _mm512_sub_ps(_mm512_set1_ps(y[2] - q[2]), kz);
+    const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
+    const __mmask16 mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
+    if (!mask) continue;
+    const __m512 weight = _mm512_maskz_fnmadd_ps(mask, _mm512_sqrt_ps(d2), inv_extent, one);
+    const float* f = in.features + s * kCin;
+    __m512 fr;
+    if constexpr (kCin == 4) {
+      fr = _mm512_broadcast_f32x4(_mm_loadu_ps(f));
+    } else {
+      fr = _mm512_broadcast_f32x8(_mm256_loadu_ps(f));
+    }
+    for (int r = 0; r < kCin; ++r) acc[r] = _mm512_fmadd_ps(_mm512_permutexvar_ps(spread[r], weight), fr, acc[r]);
+  }
+  const int64_t row = in.k * kCin;
+  for (int r = 0; r < kCin && 16 * r < row; ++r) {
+    const int64_t left = row - 16 * r;
+    if (left >= 16) {
+      _mm512_storeu_ps(out + 16 * r, acc[r]);
+    } else {
+      _mm512_mask_storeu_ps(out + 16 * r, static_cast<__mmask16>((1u << left) - 1u), acc[r]);
+    }
+  }
+}
+
 // One hit of the register path below: acc += w (f[s] W_kp), the channels spread over four sets
 // of accumulators (unrolled: the channel count is a template argument, so they stay in
 // registers), since one chain of dependent FMAs would wait on each one.
@@ -300,7 +355,11 @@ class RowOps {
   void gather(int64_t m, T* row) const {
 #ifdef PLS4D_KPCONV_AVX512
     if constexpr (std::is_same_v<T, float>) {
-      if (lanes_) return rowAvx512<false>(in_, *lanes_, m, nullptr, row);
+      if (lanes_) {
+        if (in_.cin == 4) return rowInRegistersAvx512<4>(in_, *lanes_, m, row);
+        if (in_.cin == 8) return rowInRegistersAvx512<8>(in_, *lanes_, m, row);
+        return rowAvx512<false>(in_, *lanes_, m, nullptr, row);
+      }
     }
 #endif
     gatherRowPortable(in_, m, row);
