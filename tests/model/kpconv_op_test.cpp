@@ -135,21 +135,25 @@ TEST(KPConvOpTest, MatchesNaiveForKernelSizesOnBothSidesOfTheVectorLanes) {
 }
 
 // The bottleneck widths (4 and 8 inputs) gather their rows in registers (where the CPU has
-// AVX-512): forward and both gradients as the naive operator's, for kernel sizes that fill part
-// of a register, all of the registers, and one lane short of them.
+// AVX-512), and their inference with up to 8 outputs multiplies the row there too: forward and
+// both gradients as the naive operator's, for kernel sizes that fill part of a register, all of
+// the registers and one lane short of them, and output counts on both sides of the limit.
 TEST(KPConvOpTest, BottleneckRowsGatheredInRegistersMatchNaive) {
   torch::set_num_threads(2);
   for (const int64_t cin : {4, 8}) {
     for (const int64_t k : {1, 3, 7, 15, 16}) {
-      SCOPED_TRACE("channels " + std::to_string(cin) + ", kernel points " + std::to_string(k));
-      const auto p = makeProblem(700, 500, 16, cin, 6, torch::kFloat, 13, k);
-      expectFusedMatchesNaive(p, true);
-      torch::InferenceMode guard;
-      const auto inferred = run(true, p, p.features, p.weights);
-      const auto naive = run(false, p, p.features, p.weights);
-      EXPECT_GT(naive.abs().max().item<float>(), 0.1f);
-      EXPECT_TRUE(torch::allclose(inferred, naive, 1e-4, 1e-4)) << (inferred - naive).abs().max();
-      EXPECT_EQ(inferred[699].abs().max().item<float>(), 0.0f);  // no neighbour: zero output
+      for (const int64_t cout : {1, 4, 8, 9}) {
+        SCOPED_TRACE("channels " + std::to_string(cin) + " -> " + std::to_string(cout) + ", kernel points " +
+                     std::to_string(k));
+        const auto p = makeProblem(700, 500, 16, cin, cout, torch::kFloat, 13, k);
+        expectFusedMatchesNaive(p, true);
+        torch::InferenceMode guard;
+        const auto inferred = run(true, p, p.features, p.weights);
+        const auto naive = run(false, p, p.features, p.weights);
+        EXPECT_GT(naive.abs().max().item<float>(), 0.1f);
+        EXPECT_TRUE(torch::allclose(inferred, naive, 1e-4, 1e-4)) << (inferred - naive).abs().max();
+        EXPECT_EQ(inferred[699].abs().max().item<float>(), 0.0f);  // no neighbour: zero output
+      }
     }
   }
 }

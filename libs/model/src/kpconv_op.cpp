@@ -29,6 +29,8 @@ using torch::autograd::variable_list;
 constexpr int64_t kGrain = 64;
 // Input channels up to which inference multiplies in registers instead of gathering a row.
 constexpr int64_t kDirectMaxCin = 8;
+// Outputs up to which the bottleneck widths' inference keeps its row in registers.
+constexpr int64_t kBottleneckMaxCout = 8;
 
 void check(bool ok, const std::string& field, const std::string& msg) {
   if (!ok) throw Error(ErrorCode::kInvalidArgument, "kpconv: " + field, msg);
@@ -224,18 +226,17 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
   visitInfluencesAvx512(in, lanes, m, hit);
 }
 
-// The gather of the bottleneck widths (Cin 4 or 8, K <= 16: the resnet blocks' KPConvs) with the
-// whole row in Cin registers of 16 / Cin kernel points each. A neighbour's 16 influences (0 where
-// a kernel point is out of reach) are spread over the registers by permutes and added with one
-// FMA per register, so there is no loop over the hits, whose trip count the branch predictor
-// missed, and no masked store of a segment that the next hit loads again. The same FMAs in the
-// same order as rowAvx512 (a zero influence adds 0 * f exactly): the same row, bit for bit.
+// The row of the bottleneck widths (Cin 4 or 8, K <= 16: the resnet blocks' KPConvs) kept in
+// Cin registers of 16 / Cin kernel points each. A neighbour's 16 influences (0 where a kernel
+// point is out of reach) are spread over the registers by permutes and added with one FMA per
+// register, so there is no loop over the hits, whose trip count the branch predictor missed, and
+// no masked store of a segment that the next hit loads again. The same FMAs in the same order as
+// rowAvx512 (a zero influence adds 0 * f exactly): the same row, bit for bit.
 template <int kCin>
-PLS4D_TARGET_AVX512 void rowInRegistersAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
-                                              float* out) {
+PLS4D_TARGET_AVX512 inline void accumulateRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                                    __m512 (&acc)[kCin]) {
   static_assert(kCin == 4 || kCin == 8, "a register holds whole kernel points");
   constexpr int kPerReg = 16 / kCin;
-  __m512 acc[kCin];
   __m512i spread[kCin];  // register r, lane l: the influence of kernel point r * kPerReg + l / kCin
   for (int r = 0; r < kCin; ++r) {
     acc[r] = _mm512_setzero_ps();
@@ -268,6 +269,14 @@ PLS4D_TARGET_AVX512 void rowInRegistersAvx512(const Inputs<float>& in, const Ker
     }
     for (int r = 0; r < kCin; ++r) acc[r] = _mm512_fmadd_ps(_mm512_permutexvar_ps(spread[r], weight), fr, acc[r]);
   }
+}
+
+// The gather row [K*Cin] of query m from accumulateRowAvx512 (training keeps these rows).
+template <int kCin>
+PLS4D_TARGET_AVX512 void rowInRegistersAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                              float* out) {
+  __m512 acc[kCin];
+  accumulateRowAvx512<kCin>(in, lanes, m, acc);
   const int64_t row = in.k * kCin;
   for (int r = 0; r < kCin && 16 * r < row; ++r) {
     const int64_t left = row - 16 * r;
@@ -276,6 +285,24 @@ PLS4D_TARGET_AVX512 void rowInRegistersAvx512(const Inputs<float>& in, const Ker
     } else {
       _mm512_mask_storeu_ps(out + 16 * r, static_cast<__mmask16>((1u << left) - 1u), acc[r]);
     }
+  }
+}
+
+// Inference of the bottlenecks (Cin 4 or 8 -> at most kBottleneckMaxCout outputs): the row stays
+// in its registers and each output is its dot product with that output's weights, laid out as
+// the row (`wt`: [Cout][Cin registers][16], zero past K). A GEMM of a 60- or 120-wide row into 4
+// or 8 outputs ran at 7-19 GFLOP/s and took more time than the gather.
+template <int kCin>
+PLS4D_TARGET_AVX512 void bottleneckRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, const float* wt,
+                                             int64_t cout, int64_t m, float* out) {
+  __m512 acc[kCin];
+  accumulateRowAvx512<kCin>(in, lanes, m, acc);
+  float* o = out + m * cout;
+  for (int64_t c = 0; c < cout; ++c) {
+    const float* w = wt + c * kCin * 16;
+    __m512 sum = _mm512_mul_ps(acc[0], _mm512_loadu_ps(w));
+    for (int r = 1; r < kCin; ++r) sum = _mm512_fmadd_ps(acc[r], _mm512_loadu_ps(w + 16 * r), sum);
+    o[c] = _mm512_reduce_add_ps(sum);
   }
 }
 
@@ -452,6 +479,36 @@ void directForward(const Tensor& q, const Tensor& s, const Tensor& nb, const Ten
     directRows(regs, cin, in, lanes, wp, cout, b0, b1, o);
   });
 }
+
+// The bottlenecks' inference (bottleneckRowAvx512): W laid out as the registers' rows once per call.
+void bottleneckForward(const Tensor& q, const Tensor& s, const Tensor& nb, const Tensor& f, const Tensor& kp,
+                       const Tensor& w, double extent, Tensor& out) {
+  const int64_t m = q.size(0), k = kp.size(0), cin = f.size(1), cout = w.size(2);
+  const int64_t per_reg = 16 / cin;
+  std::vector<float> wt(static_cast<std::size_t>(cout * cin * 16), 0.0f);
+  const float* w0 = w.data_ptr<float>();
+  for (int64_t c = 0; c < cout; ++c) {
+    for (int64_t r = 0; r < cin; ++r) {
+      for (int64_t l = 0; l < 16; ++l) {
+        const int64_t kernel = r * per_reg + l / cin, channel = l % cin;
+        if (kernel < k) wt[static_cast<std::size_t>((c * cin + r) * 16 + l)] = w0[(kernel * cin + channel) * cout + c];
+      }
+    }
+  }
+  const auto in = inputsOf<float>(q, s, nb, f, kp, extent);
+  const KernelLanes lanes(in);
+  float* o = out.data_ptr<float>();
+  const float* wp = wt.data();
+  at::parallel_for(0, m, kGrain, [&](int64_t b0, int64_t b1) {
+    for (int64_t i = b0; i < b1; ++i) {
+      if (cin == 4) {
+        bottleneckRowAvx512<4>(in, lanes, wp, cout, i, o);
+      } else {
+        bottleneckRowAvx512<8>(in, lanes, wp, cout, i, o);
+      }
+    }
+  });
+}
 #endif
 
 // Forward: per block, gather then out[block] = buf W (W as [K*Cin, Cout]). With keep_buffer the
@@ -467,6 +524,11 @@ std::pair<Tensor, Tensor> fusedForward(const Tensor& q, const Tensor& s, const T
   if (!keep_buffer && f.scalar_type() == torch::kFloat && cin <= kDirectMaxCin && cout >= 16 && cout <= 64 && k <= 16 &&
       cpuHasAvx512()) {
     directForward(q, s, nb, f, kp, w, extent, out);
+    return {out, Tensor()};
+  }
+  if (!keep_buffer && f.scalar_type() == torch::kFloat && (cin == 4 || cin == 8) && cout <= kBottleneckMaxCout &&
+      k <= 16 && cpuHasAvx512()) {
+    bottleneckForward(q, s, nb, f, kp, w, extent, out);
     return {out, Tensor()};
   }
 #endif
