@@ -90,6 +90,31 @@ TEST(CellGridTest, TheVectorLoopGivesThePortableRows) {
   }
 }
 
+// The cell sort puts (key, index) pairs in std::sort's order: keys in a small box (the radix
+// path: one, two and three digits of rank), keys spread over the whole field width (the
+// comparison fallback), repeated keys (ties by index) and outside keys (last).
+TEST(CellGridTest, TheCellSortOrdersAsStdSort) {
+  std::mt19937_64 rng(21);
+  const uint64_t outside = ~uint64_t{0};
+  for (const uint64_t span : {uint64_t{1}, uint64_t{3}, uint64_t{12}, uint64_t{100}, uint64_t{2000}, uint64_t{1} << 21}) {
+    SCOPED_TRACE("cells per axis " + std::to_string(span));
+    std::uniform_int_distribution<uint64_t> field(0, span - 1);
+    const uint64_t base = span < (uint64_t{1} << 20) ? 5000 : 0;
+    std::vector<std::pair<uint64_t, uint32_t>> keyed(5000);
+    for (uint32_t i = 0; i < keyed.size(); ++i) {
+      const uint64_t key = ((base + field(rng)) << 42) | ((base + field(rng)) << 21) | (base + field(rng));
+      keyed[i] = {i % 17 == 0 ? outside : (i % 5 == 0 && i > 0 ? keyed[i - 1].first : key), i};
+    }
+    auto expected = keyed;
+    std::sort(expected.begin(), expected.end());
+    detail::sortKeyed(keyed);
+    EXPECT_EQ(keyed, expected);
+  }
+  std::vector<std::pair<uint64_t, uint32_t>> none = {{outside, 0}, {outside, 1}};
+  detail::sortKeyed(none);
+  EXPECT_EQ(none[1].second, 1u);
+}
+
 TEST(CellGridTest, QueriesFarFromEverySupportPointGetOnlyPadding) {
   const auto support = cloud(500, 3);
   const auto grid = detail::CellGrid::build(support, 0.5f);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <mutex>
 #include <utility>
 
 #include "pls4d/core/parallel_ranges.hpp"
@@ -204,19 +203,64 @@ uint64_t CellGrid::keyOf(const Eigen::Vector3f& p) const {
 void CellGrid::sortByCell(const std::vector<Eigen::Vector3f>& points, std::vector<std::pair<uint64_t, uint32_t>>& keyed,
                           int threads) const {
   keyed.resize(points.size());
-  // Sorted in slices, one per thread, then merged: the sort is most of a build's time.
-  std::vector<std::pair<std::size_t, std::size_t>> slices;
-  std::mutex m;
   parallelRanges(points.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) keyed[i] = {keyOf(points[i]), static_cast<uint32_t>(i)};
-    std::sort(keyed.begin() + static_cast<std::ptrdiff_t>(begin), keyed.begin() + static_cast<std::ptrdiff_t>(end));
-    std::lock_guard<std::mutex> lock(m);
-    slices.emplace_back(begin, end);
   });
-  std::sort(slices.begin(), slices.end());
-  for (std::size_t k = 1; k < slices.size(); ++k) {
-    std::inplace_merge(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(slices[k].first),
-                       keyed.begin() + static_cast<std::ptrdiff_t>(slices[k].second));
+  sortKeyed(keyed);
+}
+
+void sortKeyed(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
+  // Each field's span over these keys: the keys ranked as numbers (x, y, z) in a box of
+  // nx * ny * nz, whose few bits a two-pass LSD radix sort orders. Stable, and `keyed` comes in
+  // index order, so ties stay by index: the order std::sort gives the pairs. std::sort (in two
+  // slices and a merge) had been a quarter of the cell-grid work; Boost's spreadsort of the same
+  // pairs gained nothing visible.
+  const std::size_t n = keyed.size();
+  constexpr uint64_t kField = (uint64_t{1} << kBits) - 1;
+  uint64_t lo[3] = {kField, kField, kField}, hi[3] = {0, 0, 0};
+  std::size_t inside = 0;
+  for (const auto& [key, index] : keyed) {
+    if (key == kOutside) continue;
+    ++inside;
+    for (int a = 0; a < 3; ++a) {
+      const uint64_t c = (key >> (kBits * (2 - a))) & kField;
+      lo[a] = std::min(lo[a], c);
+      hi[a] = std::max(hi[a], c);
+    }
+  }
+  if (inside == 0) return;  // every key kOutside: already in index order
+  const uint64_t ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+  const uint64_t cells = (hi[0] - lo[0] + 1) * ny * nz;  // < 2^63: each span < 2^21
+  constexpr int kDigit = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigit;
+  int bits = 1;
+  while (bits < 64 && (uint64_t{1} << bits) <= cells) ++bits;  // rank `cells` (kOutside) fits too
+  if (bits > 3 * kDigit) {  // a sparse box: comparison sort
+    std::sort(keyed.begin(), keyed.end());
+    return;
+  }
+  auto rank = [&](uint64_t key) {
+    if (key == kOutside) return cells;
+    const uint64_t x = ((key >> (2 * kBits)) & kField) - lo[0], y = ((key >> kBits) & kField) - lo[1],
+                   z = (key & kField) - lo[2];
+    return (x * ny + y) * nz + z;
+  };
+  std::vector<uint64_t> ranks(n), ranks_tmp(n);
+  for (std::size_t i = 0; i < n; ++i) ranks[i] = rank(keyed[i].first);
+  std::vector<std::pair<uint64_t, uint32_t>> tmp(n);
+  std::vector<std::size_t> count(kBuckets);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(count.begin(), count.end(), 0);
+    for (std::size_t i = 0; i < n; ++i) ++count[(ranks[i] >> shift) & (kBuckets - 1)];
+    std::size_t sum = 0;
+    for (auto& c : count) sum += std::exchange(c, sum);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t to = count[(ranks[i] >> shift) & (kBuckets - 1)]++;
+      tmp[to] = keyed[i];
+      ranks_tmp[to] = ranks[i];
+    }
+    keyed.swap(tmp);
+    ranks.swap(ranks_tmp);
   }
 }
 

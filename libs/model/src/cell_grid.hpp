@@ -63,4 +63,9 @@ class CellGrid {
   std::vector<uint32_t> cell_begin_;  // first sorted point of each occupied cell, + end sentinel
 };
 
+// Sorts (cell key, index) pairs that come in index order, keys packed as the grid packs them or
+// all ones (outside), into the order std::sort gives them; a radix sort where the keys span a
+// small box.
+void sortKeyed(std::vector<std::pair<uint64_t, uint32_t>>& keyed);
+
 }  // namespace pls4d::model::detail
