@@ -1,13 +1,15 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <thread>
 #include <vector>
 
 namespace pls4d {
 
-// Calls fn(begin, end) on up to `threads` contiguous slices of [0, n), one thread each; small
-// jobs (under 1024 items a thread) stay on the caller's thread.
+// Calls fn(begin, end) on up to `threads` contiguous slices of [0, n): the first on the caller's
+// thread, the others on threads of their own; small jobs (under 1024 items a thread) stay on the
+// caller's thread. An exception of any slice is rethrown to the caller once every slice is done.
 template <class Fn>
 void parallelRanges(std::size_t n, int threads, Fn&& fn) {
   const std::size_t t =
@@ -16,12 +18,22 @@ void parallelRanges(std::size_t n, int threads, Fn&& fn) {
     fn(std::size_t{0}, n);
     return;
   }
-  std::vector<std::thread> pool;
   const std::size_t step = (n + t - 1) / t;
-  for (std::size_t b = 0; b < n; b += step) {
-    pool.emplace_back([&fn, b, e = std::min(n, b + step)] { fn(b, e); });
-  }
+  std::vector<std::exception_ptr> failed(t);
+  auto slice = [&fn, &failed, n, step](std::size_t k) {
+    try {
+      fn(k * step, std::min(n, (k + 1) * step));
+    } catch (...) {
+      failed[k] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t k = 1; k * step < n; ++k) pool.emplace_back(slice, k);
+  slice(0);
   for (auto& th : pool) th.join();
+  for (const auto& e : failed) {
+    if (e) std::rethrow_exception(e);
+  }
 }
 
 }  // namespace pls4d
