@@ -161,7 +161,8 @@ TEST(KPConvOpTest, BottleneckRowsGatheredInRegistersMatchNaive) {
 // Inference of layers with few inputs and 16-64 outputs multiplies in registers (where the CPU has
 // AVX-512) instead of gathering rows: the same outputs as the naive operator and as the gathering
 // path (which a weight gradient selects), for output counts that fill 1-4 registers and leave
-// tails, every input count up to the limit, and 16 kernel points (the lanes' limit).
+// tails, input counts of both register paths (up to 4: the row padded to 4 inputs; 5-8: a
+// product per hit), and 16 kernel points (the lanes' limit).
 TEST(KPConvOpTest, NarrowLayersInferredInRegistersMatchNaive) {
   torch::set_num_threads(2);
   for (const int64_t cin : {1, 3, 4, 7, 8}) {

@@ -231,8 +231,9 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
 // point is out of reach) are spread over the registers by permutes and added with one FMA per
 // register, so there is no loop over the hits, whose trip count the branch predictor missed, and
 // no masked store of a segment that the next hit loads again. The same FMAs in the same order as
-// rowAvx512 (a zero influence adds 0 * f exactly): the same row, bit for bit.
-template <int kCin>
+// rowAvx512 (a zero influence adds 0 * f exactly): the same row, bit for bit. kPadded: fewer
+// inputs than kCin (in.cin < kCin), the row's channels past in.cin left at 0.
+template <int kCin, bool kPadded = false>
 PLS4D_TARGET_AVX512 inline void accumulateRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
                                                     __m512 (&acc)[kCin]) {
   static_assert(kCin == 4 || kCin == 8, "a register holds whole kernel points");
@@ -247,6 +248,7 @@ PLS4D_TARGET_AVX512 inline void accumulateRowAvx512(const Inputs<float>& in, con
   const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
   const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
   const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
+  const auto channels = static_cast<__mmask8>((1u << in.cin) - 1u);
   const float* q = in.query + m * 3;
   const int64_t* nb = in.neighbors + m * in.h;
   for (int64_t j = 0; j < in.h; ++j) {
@@ -260,12 +262,12 @@ PLS4D_TARGET_AVX512 inline void accumulateRowAvx512(const Inputs<float>& in, con
     const __mmask16 mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
     if (!mask) continue;
     const __m512 weight = _mm512_maskz_fnmadd_ps(mask, _mm512_sqrt_ps(d2), inv_extent, one);
-    const float* f = in.features + s * kCin;
+    const float* f = in.features + s * in.cin;
     __m512 fr;
     if constexpr (kCin == 4) {
-      fr = _mm512_broadcast_f32x4(_mm_loadu_ps(f));
+      fr = _mm512_broadcast_f32x4(kPadded ? _mm_maskz_loadu_ps(channels, f) : _mm_loadu_ps(f));
     } else {
-      fr = _mm512_broadcast_f32x8(_mm256_loadu_ps(f));
+      fr = _mm512_broadcast_f32x8(kPadded ? _mm256_maskz_loadu_ps(channels, f) : _mm256_loadu_ps(f));
     }
     for (int r = 0; r < kCin; ++r) acc[r] = _mm512_fmadd_ps(_mm512_permutexvar_ps(spread[r], weight), fr, acc[r]);
   }
@@ -303,6 +305,43 @@ PLS4D_TARGET_AVX512 void bottleneckRowAvx512(const Inputs<float>& in, const Kern
     __m512 sum = _mm512_mul_ps(acc[0], _mm512_loadu_ps(w));
     for (int r = 1; r < kCin; ++r) sum = _mm512_fmadd_ps(acc[r], _mm512_loadu_ps(w + 16 * r), sum);
     o[c] = _mm512_reduce_add_ps(sum);
+  }
+}
+
+// Inference of the layers with at most 4 inputs and whole registers of outputs (16-64): the row
+// accumulated in 4 registers as the bottlenecks' (inputs padded to 4 with zeros), then out[m] =
+// sum over (kernel point, input) of row[kp, c] W[kp, c], each row value broadcast against a
+// register-wide row of W, in four chains. The first layer (3 -> 16) had taken a quarter of its
+// time in the loop over the hits, whose branches mispredicted. `wp`: W as [K, Cin, 16 kRegs].
+template <int kRegs>
+PLS4D_TARGET_AVX512 void paddedRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, const float* wp,
+                                         int64_t cout, int64_t m, float* out) {
+  __m512 acc[4];
+  accumulateRowAvx512<4, true>(in, lanes, m, acc);
+  alignas(64) float row[64];
+  for (int r = 0; r < 4; ++r) _mm512_store_ps(row + 16 * r, acc[r]);
+  __m512 sum[4][kRegs];
+  for (auto& chain : sum) {
+    for (int r = 0; r < kRegs; ++r) chain[r] = _mm512_setzero_ps();
+  }
+  const int64_t cin = in.cin;
+  for (int64_t kp = 0; kp < in.k; ++kp) {
+    for (int64_t c = 0; c < cin; ++c) {
+      const __m512 v = _mm512_set1_ps(row[kp * 4 + c]);
+      const float* wk = wp + (kp * cin + c) * 16 * kRegs;
+      __m512* chain = sum[kp & 3];
+      for (int r = 0; r < kRegs; ++r) chain[r] = _mm512_fmadd_ps(v, _mm512_loadu_ps(wk + 16 * r), chain[r]);
+    }
+  }
+  float* o = out + m * cout;
+  for (int r = 0; r < kRegs; ++r) {
+    const __m512 total = _mm512_add_ps(_mm512_add_ps(sum[0][r], sum[1][r]), _mm512_add_ps(sum[2][r], sum[3][r]));
+    const int64_t left = cout - 16 * r;
+    if (left >= 16) {
+      _mm512_storeu_ps(o + 16 * r, total);
+    } else if (left > 0) {
+      _mm512_mask_storeu_ps(o + 16 * r, static_cast<__mmask16>((1u << left) - 1u), total);
+    }
   }
 }
 
@@ -446,6 +485,10 @@ void forEachBlock(int64_t m, int64_t rows, Body&& body) {
 template <int kRegs, int kCin = 1>
 void directRowsOf(int64_t cin, const Inputs<float>& in, const KernelLanes& lanes, const float* wp, int64_t cout,
                   int64_t b0, int64_t b1, float* o) {
+  if (cin <= 4) {
+    for (int64_t i = b0; i < b1; ++i) paddedRowAvx512<kRegs>(in, lanes, wp, cout, i, o);
+    return;
+  }
   if constexpr (kCin < kDirectMaxCin) {
     if (cin != kCin) return directRowsOf<kRegs, kCin + 1>(cin, in, lanes, wp, cout, b0, b1, o);
   }
