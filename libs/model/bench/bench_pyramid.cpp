@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,9 +52,10 @@ double median(std::vector<double> v) {
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
-// Rows (neighbours, pools, upsamples over all levels) where the two pyramids differ: as sets
-// (a wrong neighbour: must be 0), and only in order (points at exactly equal distances, which
-// the grid orders by index and the kd-tree by its traversal).
+// Rows (neighbours, pools, upsamples over all levels) where the two pyramids differ: with other
+// distances (a wrong neighbour: must be 0), and with the same distances only (points at exactly
+// equal distances, which the grid orders and caps by index and the kd-tree by its traversal:
+// e.g. a finer point halfway between two coarser ones has two nearest).
 struct RowDiff {
   std::size_t sets = 0;
   std::size_t order = 0;
@@ -61,25 +63,39 @@ struct RowDiff {
 
 RowDiff differingRows(const model::PointPyramid& a, const model::PointPyramid& b) {
   RowDiff d;
-  auto count = [&d](const std::vector<int64_t>& x, const std::vector<int64_t>& y, std::size_t width) {
-    if (x.size() != y.size()) {
+  // The sorted squared distances of one row's entries from its query (padding: infinity).
+  auto distances = [](const std::vector<int64_t>& row, std::size_t r, std::size_t width, const Eigen::Vector3f& q,
+                      const std::vector<Eigen::Vector3f>& support) {
+    std::vector<float> out;
+    for (std::size_t k = r * width; k < (r + 1) * width; ++k) {
+      const auto s = static_cast<std::size_t>(row[k]);
+      out.push_back(s < support.size() ? (support[s] - q).squaredNorm() : std::numeric_limits<float>::infinity());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  auto count = [&](const std::vector<int64_t>& x, const std::vector<int64_t>& y, std::size_t width,
+                   const std::vector<Eigen::Vector3f>& queries, const std::vector<Eigen::Vector3f>& support) {
+    if (x.size() != y.size() || x.size() != queries.size() * width) {
       d.sets += std::max(x.size(), y.size()) / std::max<std::size_t>(width, 1);
       return;
     }
-    for (std::size_t r = 0; r * width < x.size(); ++r) {
-      std::vector<int64_t> u(x.begin() + static_cast<std::ptrdiff_t>(r * width), x.begin() + static_cast<std::ptrdiff_t>((r + 1) * width));
-      std::vector<int64_t> v(y.begin() + static_cast<std::ptrdiff_t>(r * width), y.begin() + static_cast<std::ptrdiff_t>((r + 1) * width));
-      if (u == v) continue;
-      std::sort(u.begin(), u.end());
-      std::sort(v.begin(), v.end());
-      ++(u == v ? d.order : d.sets);
+    for (std::size_t r = 0; r < queries.size(); ++r) {
+      const auto from = static_cast<std::ptrdiff_t>(r * width), to = static_cast<std::ptrdiff_t>((r + 1) * width);
+      if (std::equal(x.begin() + from, x.begin() + to, y.begin() + from)) continue;
+      const bool same = distances(x, r, width, queries[r], support) == distances(y, r, width, queries[r], support);
+      ++(same ? d.order : d.sets);
     }
   };
   for (std::size_t l = 0; l < a.levels.size(); ++l) {
-    const auto h = static_cast<std::size_t>(a.levels[l].max_neighbors);
-    count(a.levels[l].neighbors, b.levels[l].neighbors, h);
-    count(a.levels[l].pools, b.levels[l].pools, h);
-    count(a.levels[l].upsamples, b.levels[l].upsamples, 1);
+    const auto& level = a.levels[l];
+    const auto h = static_cast<std::size_t>(level.max_neighbors);
+    count(level.neighbors, b.levels[l].neighbors, h, level.points, level.points);
+    if (l + 1 < a.levels.size()) {
+      const auto& coarser = a.levels[l + 1];
+      count(level.pools, b.levels[l].pools, h, coarser.points, level.points);
+      count(level.upsamples, b.levels[l].upsamples, 1, level.points, coarser.points);
+    }
   }
   return d;
 }
@@ -170,7 +186,7 @@ int main(int argc, char** argv) {
   for (auto s : sizes) std::printf(" %zu", s);
   std::printf("\n%-10s %10s\n%-10s %10.1f\n%-10s %10.1f\n%-10s %9.2fx\n", "search", "pyramid_ms", "cell_grid", g, "kd_tree",
               k, "speed-up", k / g);
-  std::printf("rows with other neighbours: %zu (must be 0); rows in another order only (equal distances): %zu\n",
+  std::printf("rows with other neighbours: %zu (must be 0); rows that differ only among equal distances: %zu\n",
               differing.sets, differing.order);
   std::printf("\ncell-grid searches alone (build, own neighbours, pools, upsamples of every level)\n%-10s %10s\n"
               "%-10s %10.1f\n%-10s %10.1f\n%-10s %9.2fx\nrows of the two loops equal: %s (must be yes; AVX-512 used "
