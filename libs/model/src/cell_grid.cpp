@@ -105,6 +105,21 @@ void nearestPortable(const Candidates& c, std::size_t m, const Eigen::Vector3f& 
 #ifdef PLS4D_CELL_GRID_AVX512
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12's own _mm512_undefined_*()
+// Copies support slots [b, e) (columns x, y, z, index) to candidates from slot o on, 16 per
+// masked load and store: a column's run is a few to a few dozen points, which element by element
+// had been as much of the search's time as the distances.
+PLS4D_TARGET_AVX512 void copyRunAvx512(const float* x, const float* y, const float* z, const uint32_t* id,
+                                       std::size_t b, std::size_t e, Candidates& c, std::size_t o) {
+  for (std::size_t j = b; j < e; j += 16, o += 16) {
+    const std::size_t left = e - j;
+    const auto mask = static_cast<__mmask16>(left >= 16 ? 0xffffu : (1u << left) - 1u);
+    _mm512_mask_storeu_ps(c.x.data() + o, mask, _mm512_maskz_loadu_ps(mask, x + j));
+    _mm512_mask_storeu_ps(c.y.data() + o, mask, _mm512_maskz_loadu_ps(mask, y + j));
+    _mm512_mask_storeu_ps(c.z.data() + o, mask, _mm512_maskz_loadu_ps(mask, z + j));
+    _mm512_mask_storeu_epi32(c.id.data() + o, mask, _mm512_maskz_loadu_epi32(mask, id + j));
+  }
+}
+
 // The same with AVX-512 (the search was the pyramid's largest cost, most of it the branches of
 // the insertion): 16 distances per instruction, the hits compressed into keys without a branch,
 // and each hit's place in the row found by counting the keys below it (hits are distinct), for 8
@@ -387,13 +402,22 @@ std::vector<int64_t> CellGrid::search(const std::vector<Eigen::Vector3f>& querie
         m += run_end[k] - run_begin[k];
       }
       cand.resize(m);
-      // Element by element: the runs are a few points each, too short for a call to memmove.
-      for (std::size_t k = 0, o = 0; k < 9; ++k) {
-        for (std::size_t j = run_begin[k]; j < run_end[k]; ++j, ++o) {
-          cand.x[o] = x_[j];
-          cand.y[o] = y_[j];
-          cand.z[o] = z_[j];
-          cand.id[o] = index_[j];
+#ifdef PLS4D_CELL_GRID_AVX512
+      if (vector_) {
+        for (std::size_t k = 0, o = 0; k < 9; o += run_end[k] - run_begin[k], ++k) {
+          copyRunAvx512(x_.data(), y_.data(), z_.data(), index_.data(), run_begin[k], run_end[k], cand, o);
+        }
+      } else
+#endif
+      {
+        // Element by element: the runs are a few points each, too short for a call to memmove.
+        for (std::size_t k = 0, o = 0; k < 9; ++k) {
+          for (std::size_t j = run_begin[k]; j < run_end[k]; ++j, ++o) {
+            cand.x[o] = x_[j];
+            cand.y[o] = y_[j];
+            cand.z[o] = z_[j];
+            cand.id[o] = index_[j];
+          }
         }
       }
       d2.resize(m);
