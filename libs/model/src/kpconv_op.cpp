@@ -167,14 +167,14 @@ PLS4D_TARGET_AVX512 inline void axpyAvx512(__m512 w, const float* x, float* y, i
   }
 }
 
-// Calls hit(s, kp, w) for every non-zero influence of query m's neighbours, w the influence in
-// all 16 lanes: the AVX-512 counterpart of visitInfluences. The K kernel points sit in the lanes,
-// so a neighbour's distance test is 7 vector instructions, then a bit loop over the hits. `Hit`
-// is a functor whose operator() is PLS4D_TARGET_AVX512 (a lambda's body would be compiled for
-// the baseline CPU and could not take the intrinsics inline).
-template <typename Hit>
-PLS4D_TARGET_AVX512 inline void visitInfluencesAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
-                                                      Hit& hit) {
+// Calls visit(s, mask, weight) for each neighbour s of query m within reach of a kernel point:
+// `mask` the kernel points it reaches, `weight` their influences (lanes outside the mask are not
+// influences). The K kernel points sit in the lanes, so a neighbour's distance test is 7 vector
+// instructions. `Visit` is a functor whose operator() is PLS4D_TARGET_AVX512 (a lambda's body
+// would be compiled for the baseline CPU and could not take the intrinsics inline).
+template <typename Visit>
+PLS4D_TARGET_AVX512 inline void visitNeighboursAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                                      Visit& visit) {
   const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
   const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
   const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
@@ -188,15 +188,34 @@ PLS4D_TARGET_AVX512 inline void visitInfluencesAvx512(const Inputs<float>& in, c
     const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
     const __m512 ez = _mm512_sub_ps(_mm512_set1_ps(y[2] - q[2]), kz);
     const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
-    unsigned mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
+    const __mmask16 mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
     if (!mask) continue;
-    const __m512 weight = _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one);
+    visit(s, mask, _mm512_fnmadd_ps(_mm512_sqrt_ps(d2), inv_extent, one));
+  }
+}
+
+// The bit loop over one neighbour's hits: hit(s, kp, w) for every kernel point kp it reaches, w
+// the influence in all 16 lanes.
+template <typename Hit>
+struct EachHit {
+  Hit& hit;
+  PLS4D_TARGET_AVX512 void operator()(int64_t s, __mmask16 reached, __m512 weight) {
+    unsigned mask = reached;
     do {
       const int kp = __builtin_ctz(mask);
       mask &= mask - 1;
       hit(s, kp, _mm512_permutexvar_ps(_mm512_set1_epi32(kp), weight));  // lane kp in all lanes
     } while (mask);
   }
+};
+
+// Calls hit(s, kp, w) for every non-zero influence of query m's neighbours: the AVX-512
+// counterpart of visitInfluences.
+template <typename Hit>
+PLS4D_TARGET_AVX512 inline void visitInfluencesAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                                      Hit& hit) {
+  EachHit<Hit> each{hit};
+  visitNeighboursAvx512(in, lanes, m, each);
 }
 
 // The gather (kScatter false: out = query m's row [K*Cin]) or the scatter (true: out, the
@@ -233,44 +252,38 @@ PLS4D_TARGET_AVX512 void rowAvx512(const Inputs<float>& in, const KernelLanes& l
 // no masked store of a segment that the next hit loads again. The same FMAs in the same order as
 // rowAvx512 (a zero influence adds 0 * f exactly): the same row, bit for bit. kPadded: fewer
 // inputs than kCin (in.cin < kCin), the row's channels past in.cin left at 0.
-template <int kCin, bool kPadded = false>
-PLS4D_TARGET_AVX512 inline void accumulateRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
-                                                    __m512 (&acc)[kCin]) {
+template <int kCin, bool kPadded>
+struct RowAccumulator {
   static_assert(kCin == 4 || kCin == 8, "a register holds whole kernel points");
-  constexpr int kPerReg = 16 / kCin;
-  __m512i spread[kCin];  // register r, lane l: the influence of kernel point r * kPerReg + l / kCin
-  for (int r = 0; r < kCin; ++r) {
-    acc[r] = _mm512_setzero_ps();
-    alignas(64) int32_t idx[16];
-    for (int l = 0; l < 16; ++l) idx[l] = r * kPerReg + l / kCin;
-    spread[r] = _mm512_load_si512(idx);
-  }
-  const __m512 kx = _mm512_load_ps(lanes.x), ky = _mm512_load_ps(lanes.y), kz = _mm512_load_ps(lanes.z);
-  const __m512 extent_sq = _mm512_set1_ps(in.extent * in.extent);
-  const __m512 inv_extent = _mm512_set1_ps(1.0f / in.extent), one = _mm512_set1_ps(1.0f);
-  const auto channels = static_cast<__mmask8>((1u << in.cin) - 1u);
-  const float* q = in.query + m * 3;
-  const int64_t* nb = in.neighbors + m * in.h;
-  for (int64_t j = 0; j < in.h; ++j) {
-    const int64_t s = nb[j];
-    if (s >= in.n) continue;  // shadow neighbour: influence 0
-    const float* y = in.support + s * 3;
-    const __m512 ex = _mm512_sub_ps(_mm512_set1_ps(y[0] - q[0]), kx);
-    const __m512 ey = _mm512_sub_ps(_mm512_set1_ps(y[1] - q[1]), ky);
-    const __m512 ez = _mm512_sub_ps(_mm512_set1_ps(y[2] - q[2]), kz);
-    const __m512 d2 = _mm512_fmadd_ps(ez, ez, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ex, ex)));
-    const __mmask16 mask = _mm512_cmp_ps_mask(d2, extent_sq, _CMP_LT_OQ);
-    if (!mask) continue;
-    const __m512 weight = _mm512_maskz_fnmadd_ps(mask, _mm512_sqrt_ps(d2), inv_extent, one);
-    const float* f = in.features + s * in.cin;
+  const float* features;
+  int64_t cin;
+  __mmask8 channels;
+  __m512i spread[kCin];  // register r, lane l: the influence of kernel point r * 16 / kCin + l / kCin
+  __m512* acc;
+  PLS4D_TARGET_AVX512 void operator()(int64_t s, __mmask16 reached, __m512 weight) {
+    const __m512 w = _mm512_maskz_mov_ps(reached, weight);
+    const float* f = features + s * cin;
     __m512 fr;
     if constexpr (kCin == 4) {
       fr = _mm512_broadcast_f32x4(kPadded ? _mm_maskz_loadu_ps(channels, f) : _mm_loadu_ps(f));
     } else {
       fr = _mm512_broadcast_f32x8(kPadded ? _mm256_maskz_loadu_ps(channels, f) : _mm256_loadu_ps(f));
     }
-    for (int r = 0; r < kCin; ++r) acc[r] = _mm512_fmadd_ps(_mm512_permutexvar_ps(spread[r], weight), fr, acc[r]);
+    for (int r = 0; r < kCin; ++r) acc[r] = _mm512_fmadd_ps(_mm512_permutexvar_ps(spread[r], w), fr, acc[r]);
   }
+};
+
+template <int kCin, bool kPadded = false>
+PLS4D_TARGET_AVX512 inline void accumulateRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, int64_t m,
+                                                    __m512 (&acc)[kCin]) {
+  RowAccumulator<kCin, kPadded> add{in.features, in.cin, static_cast<__mmask8>((1u << in.cin) - 1u), {}, acc};
+  for (int r = 0; r < kCin; ++r) {
+    acc[r] = _mm512_setzero_ps();
+    alignas(64) int32_t idx[16];
+    for (int l = 0; l < 16; ++l) idx[l] = r * (16 / kCin) + l / kCin;
+    add.spread[r] = _mm512_load_si512(idx);
+  }
+  visitNeighboursAvx512(in, lanes, m, add);
 }
 
 // The gather row [K*Cin] of query m from accumulateRowAvx512 (training keeps these rows).
