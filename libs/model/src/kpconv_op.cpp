@@ -27,7 +27,8 @@ using torch::autograd::variable_list;
 
 // Queries per parallel task: enough work per task (about 0.1 ms) to hide the scheduling.
 constexpr int64_t kGrain = 64;
-// Input channels up to which inference multiplies in registers instead of gathering a row.
+// Input channels up to which inference of 16-64 outputs multiplies in registers instead of
+// gathering a row.
 constexpr int64_t kDirectMaxCin = 8;
 // Outputs up to which the bottleneck widths' inference keeps its row in registers.
 constexpr int64_t kBottleneckMaxCout = 8;
@@ -324,8 +325,8 @@ PLS4D_TARGET_AVX512 void bottleneckRowAvx512(const Inputs<float>& in, const Kern
 // Inference of the layers with at most 4 inputs and whole registers of outputs (16-64): the row
 // accumulated in 4 registers as the bottlenecks' (inputs padded to 4 with zeros), then out[m] =
 // sum over (kernel point, input) of row[kp, c] W[kp, c], each row value broadcast against a
-// register-wide row of W, in four chains. The first layer (3 -> 16) had taken a quarter of its
-// time in the loop over the hits, whose branches mispredicted. `wp`: W as [K, Cin, 16 kRegs].
+// register-wide row of W, in four chains. The first layer (3 -> 16) took 0.68x its share of a
+// profile this way against a product per hit (directRowAvx512). `wp`: W as [K, Cin, 16 kRegs].
 template <int kRegs>
 PLS4D_TARGET_AVX512 void paddedRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, const float* wp,
                                          int64_t cout, int64_t m, float* out) {
@@ -378,13 +379,14 @@ struct RegisterHit {
   }
 };
 
-// Inference of the layers with few inputs and whole registers of outputs (Cin <= kDirectMaxCin,
-// 16 <= Cout <= 64) without the gather row: out[m] = sum_h sum_k w_hk (f[y_h] W_k), accumulated
-// in up to four registers of Cout lanes. With 3 input channels the row's per-hit axpys were 3
-// lanes each, stored and read back at once (a masked store does not forward to the next load),
-// and the GEMM on a 45-wide row did little: the first layer took 0.62x its time this way. Fewer
-// outputs than a register (the bottlenecks' 4-8) waste lanes and ran slower than the gather, so
-// they keep it. `wp`: W as [K, Cin, 16 kRegs], zero past Cout.
+// Inference of the layers with 5-8 inputs and whole registers of outputs (16 <= Cout <= 64)
+// without the gather row: out[m] = sum_h sum_k w_hk (f[y_h] W_k), accumulated in up to four
+// registers of Cout lanes. (Up to 4 inputs take paddedRowAvx512, which accumulates the row
+// without a loop over the hits.) With few input channels the row's per-hit axpys were a few lanes
+// each, stored and read back at once (a masked store does not forward to the next load), and the
+// GEMM on a narrow row did little: the first layer took 0.62x its time this way. Fewer outputs
+// than a register waste lanes and ran slower than the gather. `wp`: W as [K, Cin, 16 kRegs], zero
+// past Cout.
 template <int kRegs, int kCin>
 PLS4D_TARGET_AVX512 void directRowAvx512(const Inputs<float>& in, const KernelLanes& lanes, const float* wp,
                                          int64_t cout, int64_t m, float* out) {
@@ -494,8 +496,9 @@ void forEachBlock(int64_t m, int64_t rows, Body&& body) {
 }
 
 #ifdef PLS4D_KPCONV_AVX512
-// Rows [b0, b1) of directRowAvx512 with its template arguments picked from regs and cin.
-template <int kRegs, int kCin = 1>
+// Rows [b0, b1) of paddedRowAvx512 (up to 4 inputs) or of directRowAvx512 (5-8), the template
+// arguments picked from regs and cin.
+template <int kRegs, int kCin = 5>
 void directRowsOf(int64_t cin, const Inputs<float>& in, const KernelLanes& lanes, const float* wp, int64_t cout,
                   int64_t b0, int64_t b1, float* o) {
   if (cin <= 4) {
