@@ -17,5 +17,9 @@ pipeline:
   # within_kind: the prior picks the class among the things or among the stuff classes, as the
   # network chose the kind (its instances stay as they are); all: among all classes.
   class_prior_scope: within_kind
+  # Test-time augmentation, 0-3: the network runs that many more times on the volume mirrored
+  # (in y, in x, in both) and averages the class probabilities and objectness. Each pass costs
+  # the network's whole time again; 0 is the real-time default (README, "The shipped model").
+  test_time_flips: 0
   threads: 2
   device: cpu

@@ -649,6 +649,57 @@ TEST_F(InferenceTest, ClassLogitBiasOfTheWrongSizeIsAClearError) {
   EXPECT_THROW(PanopticNetwork::load(path("net.pt"), o), Error);
 }
 
+// Test-time flips average the network's objectness over the volume and its mirror images, each
+// point taking its voxel's: the same, point by point, as the plain network run on each mirrored
+// volume (the centre mirrors with the points, so the voxels do too, but for the few points that
+// lie on a voxel border, which change voxel-mates). Where all passes pick one class, it stays.
+TEST_F(InferenceTest, TestTimeFlipsAverageThePassesOverTheMirroredVolumes) {
+  const auto plain = PanopticNetwork::load(path("net.pt"), inferenceOptions(1, "cpu"));
+  const auto mirrored = [&](float sx, float sy) {
+    NetworkInput m = input_;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      m.xyzt[4 * i] *= sx;
+      m.xyzt[4 * i + 1] *= sy;
+    }
+    return plain.infer(m);
+  };
+  const std::vector<NetworkOutput> passes = {plain.infer(input_), mirrored(1, -1), mirrored(-1, 1), mirrored(-1, -1)};
+  for (const int flips : {1, 3}) {
+    InferenceOptions o = inferenceOptions(1, "cpu");
+    o.test_time_flips = flips;
+    const auto out = PanopticNetwork::load(path("net.pt"), o).infer(input_);
+    const std::size_t n = input_.size();
+    ASSERT_EQ(out.size(), n);
+    std::size_t moved = 0, agreed = 0, off = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      float mean = 0.0f;
+      bool same_class = true;
+      for (int k = 0; k <= flips; ++k) {
+        mean += passes[static_cast<std::size_t>(k)].objectness[i] / static_cast<float>(flips + 1);
+        same_class = same_class && passes[static_cast<std::size_t>(k)].semantic[i] == passes[0].semantic[i];
+      }
+      off += std::abs(out.objectness[i] - mean) > 1e-5f ? 1 : 0;
+      EXPECT_NEAR(out.objectness[i], mean, 0.02f) << "flips " << flips << ", point " << i;
+      moved += std::abs(out.objectness[i] - passes[0].objectness[i]) > 1e-4f ? 1 : 0;
+      if (same_class) {
+        ++agreed;
+        EXPECT_EQ(out.semantic[i], passes[0].semantic[i]) << "flips " << flips << ", point " << i;
+      }
+    }
+    EXPECT_GT(moved, n / 10) << "the mirrored passes changed nothing (flips " << flips << ")";
+    EXPECT_LT(off, n / 200) << "flips " << flips;
+    EXPECT_GT(agreed, n / 10);
+  }
+  InferenceOptions bad = inferenceOptions(1, "cpu");
+  bad.test_time_flips = 4;
+  try {
+    PanopticNetwork::load(path("net.pt"), bad);
+    FAIL() << "4 flips were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "test_time_flips");
+  }
+}
+
 TEST_F(InferenceTest, CudaWithoutCudaIsAClearError) {
   if (torch::cuda::is_available()) GTEST_SKIP() << "CUDA is available here";
   try {

@@ -21,7 +21,7 @@ std::string shippedBody(const std::string& extra = "", const std::string& backen
   const std::string c = defaultConfigDir();
   return "pipeline:\n  labels: " + c + "/semantic-kitti.yaml\n  volume: " + c + "/volume.yaml\n  clustering: " + c +
          "/clustering.yaml\n  tracking: " + c + "/tracking.yaml\n  backend: " + backend +
-         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n  class_prior: 0.5\n  class_prior_scope: all\n" + extra;
+         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n  class_prior: 0.5\n  class_prior_scope: all\n  test_time_flips: 2\n" + extra;
 }
 
 }  // namespace
@@ -65,6 +65,21 @@ TEST(PipelineOptionsTest, ClassPriorIsReadAndChecked) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("class_prior_scope"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'most'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineOptionsTest, TestTimeFlipsAreReadAndChecked) {
+  testing::TempDir dir;
+  EXPECT_EQ(loadPipelineOptions(writeConfig(dir, shippedBody())).test_time_flips, 2);
+  EXPECT_EQ(loadDefaultPipelineOptions().test_time_flips, 0);  // the real-time default
+  std::string body = shippedBody();
+  body.replace(body.find("test_time_flips: 2"), 18, "test_time_flips: 4");
+  try {
+    loadPipelineOptions(writeConfig(dir, body));
+    FAIL() << "4 flips were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("test_time_flips"), std::string::npos) << e.what();
   }
 }
 

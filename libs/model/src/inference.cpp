@@ -1,6 +1,7 @@
 #include "pls4d/model/inference.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -49,6 +50,53 @@ torch::Tensor level0Features(const Architecture& arch, const NetworkInput& input
   return features;
 }
 
+// The decoder's shared feature of one pass over the pyramid of the volume's points.
+torch::Tensor decoderFeature(PanopticNet& net, const torch::Device& device, const PointPyramid& pyramid,
+                             const NetworkInput& input) {
+  // Level-0 features are voxel means of the members' inputs, as the volume's barycentres are.
+  const auto features = level0Features(net->architecture(), input, pyramid.input_to_level0, pyramid.levels[0].size());
+  return net->decoderFeature(toTensors(pyramid).to(device), features.to(device));
+}
+
+// Test-time augmentation: the network again on the volume mirrored in y, in x, then in both
+// (options.test_time_flips of them), its class probabilities and objectness averaged with the
+// first pass's (`logits`, `objectness`; `index`: each point's level-0 voxel of the first pass).
+// Training flipped its crops, so the mirrored scene is one the network knows; its kernel points
+// are not symmetric, so it sees it differently.
+void addMirroredPasses(PanopticNet& net, const InferenceOptions& options, const torch::Device& device,
+                       const std::vector<Eigen::Vector3f>& points, const NetworkInput& input,
+                       const torch::Tensor& index, std::size_t n0, torch::Tensor& logits, torch::Tensor& objectness) {
+  const auto& arch = net->architecture();
+  // Each member point carries its voxel's class probabilities and objectness of a mirrored pass
+  // back to its voxel of the first pass, averaged over the members: the voxels of the two
+  // passes are nearly the same (the centre is on every level's grid, so a mirrored border is a
+  // border), but not exactly, and each point is counted once.
+  const auto n0_long = static_cast<int64_t>(n0);
+  const auto members = torch::zeros({n0_long}, logits.options()).index_add_(0, index, torch::ones({index.size(0)}, logits.options()));
+  torch::Tensor probability = torch::softmax(logits, 1);
+  const std::array<std::array<float, 2>, 3> signs{{{1.0f, -1.0f}, {-1.0f, 1.0f}, {-1.0f, -1.0f}}};
+  std::vector<Eigen::Vector3f> mirrored(points.size());
+  for (int k = 0; k < options.test_time_flips; ++k) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      mirrored[i] = {signs[static_cast<std::size_t>(k)][0] * points[i].x(), signs[static_cast<std::size_t>(k)][1] * points[i].y(),
+                     points[i].z()};
+    }
+    const auto pyramid = buildPointPyramid(mirrored, pyramidOptions(arch, options.subsample_input, options.threads));
+    const auto& to0 = pyramid.input_to_level0;
+    const auto f = decoderFeature(net, device, pyramid, input);
+    const auto own = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(to0.size())}, torch::kLong)
+                         .to(device);
+    const auto p = torch::softmax(net->semanticLogits(f), 1).index_select(0, own);
+    probability += torch::zeros_like(probability).index_add_(0, index, p) / members.unsqueeze(1);
+    objectness = objectness + torch::zeros_like(objectness).index_add_(0, index, net->objectness(f).index_select(0, own)) / members;
+  }
+  const auto passes = static_cast<double>(options.test_time_flips + 1);
+  objectness = objectness / passes;
+  // As logits, so that the class prior and the probability below read the mean as they read one pass.
+  logits = torch::log((probability / passes).clamp_min(1e-12));
+}
+
+
 torch::Device parseDevice(const std::string& name) {
   if (name == "cpu") return torch::Device(torch::kCPU);
   if (name == "cuda" || name.rfind("cuda:", 0) == 0) {
@@ -74,6 +122,8 @@ PanopticNetwork::~PanopticNetwork() = default;
 
 PanopticNetwork PanopticNetwork::load(const std::string& checkpoint, const InferenceOptions& options) {
   if (options.threads < 1) throw Error(ErrorCode::kInvalidArgument, "threads", "must be >= 1");
+  if (options.test_time_flips < 0 || options.test_time_flips > 3)
+    throw Error(ErrorCode::kInvalidArgument, "test_time_flips", "must be 0-3, not " + std::to_string(options.test_time_flips));
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   impl->device = parseDevice(options.device);
@@ -163,14 +213,16 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   const auto pyramid = buildPointPyramid(points, pyramidOptions(arch, impl_->options.subsample_input, impl_->options.threads));
   const auto& to0 = pyramid.input_to_level0;
   const std::size_t n0 = pyramid.levels[0].size();
-  // Level-0 features are voxel means of the members' inputs, as the volume's barycentres are.
-  const auto features = level0Features(arch, input, to0, n0);
   torch::InferenceMode guard;
   auto& net = impl_->net;
-  const auto f = net->decoderFeature(toTensors(pyramid).to(impl_->device), features.to(impl_->device));
-  const auto logits = net->semanticLogits(f);
+  const auto f = decoderFeature(net, impl_->device, pyramid, input);
+  auto logits = net->semanticLogits(f);
   const auto index = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(n)}, torch::kLong)
                          .to(impl_->device);
+  torch::Tensor objectness = net->objectness(f);
+  if (impl_->options.test_time_flips > 0) {
+    addMirroredPasses(net, impl_->options, impl_->device, points, input, index, n0, logits, objectness);
+  }
   const int64_t things = LabelConfig::kLastThing;  // learning classes 1..8 are logits 0..7
   torch::Tensor prob, cls;
   const auto& bias = impl_->options.class_logit_bias;
@@ -196,7 +248,6 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   // a thing (or on all of them), one row per such voxel, named by each point's `row` (spread to
   // every point they were 20 floats x 160k points, 13 MB written per volume for the clustering
   // to read back the thing points' rows alone).
-  const torch::Tensor objectness = net->objectness(f);
   std::vector<std::uint32_t> voxel_row(n0);
   torch::Tensor embedding, variance;
   if (impl_->options.embedding_heads_on_things) {

@@ -25,6 +25,7 @@ class NetworkBackend : public InferenceBackend {
     o.embedding_heads_on_things = !embedding_heads_everywhere;
     o.class_logit_bias = classPriorBias(labels, options.class_prior);
     o.bias_keeps_kind = options.class_prior_keeps_kind;
+    o.test_time_flips = options.test_time_flips;
     o.threads = options.threads;
     o.device = options.device;
     o.subsample_input = true;

@@ -71,6 +71,8 @@ PipelineOptions loadPipelineOptions(const std::string& path) {
     throw Error(ErrorCode::kConfig, s.where("class_prior_scope"), "'" + scope + "' is not one of within_kind, all");
   }
   o.class_prior_keeps_kind = scope == "within_kind";
+  o.test_time_flips = s.get<int>("test_time_flips");
+  s.inRange("test_time_flips", o.test_time_flips, 0, 3);
   s.rejectUnknown();
   return o;
 }

@@ -31,6 +31,10 @@ struct InferenceOptions {
   // other points get NetworkOutput::kNoRow. false: on every voxel (the oracle of the semantic
   // head replaces the classes, so it needs them everywhere). Objectness is every point's either way.
   bool embedding_heads_on_things = true;
+  // Test-time augmentation, 0-3: that many more passes over the volume mirrored (in y, in x,
+  // in both), their class probabilities and objectness averaged with the first pass's; the
+  // embedding and variance are the first pass's. Each pass costs a whole network's time.
+  int test_time_flips = 0;
 };
 
 class PanopticNetwork {
