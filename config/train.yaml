@@ -21,6 +21,9 @@ train:
   noise_sigma: 0.001        # m
   point_dropout: 0.3        # per crop, each point dropped with a probability drawn in [0, 0.3]
   copy_paste_instances: 4   # per volume, up to 4 thing instances of other scans pasted in (LiDAR-aware, occlusion both ways)
+  scene_mix: 0.0            # probability per volume that an azimuth sector (90-180 deg) comes from another sequence's volume (PolarMix); 0 = off
+  scene_mix_min_width_deg: 90
+  scene_mix_max_width_deg: 180
   log_every: 10
   validate_every: 1000
   checkpoint_every: 500

@@ -17,7 +17,7 @@ pls4d_add_library(model_config
 # training crops' augmentation and what their past scans are sampled by.
 pls4d_add_library(model_geometry
   SOURCES src/kernel_points.cpp src/point_pyramid.cpp src/cell_grid.cpp src/augmentation.cpp src/copy_paste.cpp
-    src/own_predictions.cpp
+    src/own_predictions.cpp src/scene_mix.cpp
   DEPS pls4d::core pls4d::model_config pls4d::volume Eigen3::Eigen
   PRIVATE_DEPS nanoflann::nanoflann Threads::Threads)
 

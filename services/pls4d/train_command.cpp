@@ -73,8 +73,9 @@ Command addTrainCommand(CLI::App& parent) {
             if (!o->val_sequences.empty())
               for (const auto& root : val_roots) req.validation.push_back({root, o->val_sequences, {}});
             const auto s = model::train(config, req);
-            spdlog::info("train: done at iteration {}, checkpoint {}, best validation S_cls {:.2f}%, {} instance(s) pasted",
-                         s.iterations, s.checkpoint, 100 * s.best_s_cls, s.pasted);
+            spdlog::info("train: done at iteration {}, checkpoint {}, best validation S_cls {:.2f}%, {} instance(s) pasted, "
+                         "{} volume(s) mixed with another scene",
+                         s.iterations, s.checkpoint, 100 * s.best_s_cls, s.pasted, s.mixed);
             return 0;
           }};
 }

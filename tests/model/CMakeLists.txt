@@ -3,7 +3,7 @@
 pls4d_add_test(kpconv_op_test LABEL unit SOURCES kpconv_op_test.cpp LIBS pls4d::model)
 target_precompile_headers(kpconv_op_test PRIVATE <torch/torch.h>)
 pls4d_add_test(kpconv_pyramid_test LABEL unit SOURCES kpconv_pyramid_test.cpp kpconv_kernel_points_test.cpp augmentation_test.cpp copy_paste_test.cpp
-  own_predictions_test.cpp
+  own_predictions_test.cpp scene_mix_test.cpp
   LIBS pls4d::model_geometry)
 # The cell grid is the pyramid's private neighbour search (libs/model/src).
 pls4d_add_test(cell_grid_test LABEL unit SOURCES cell_grid_test.cpp LIBS pls4d::model_geometry)

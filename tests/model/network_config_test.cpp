@@ -223,6 +223,21 @@ TEST(TrainConfigTest, ClassWeightingAndPointDropoutAreReadAndChecked) {
                    "losses.max_class_weight");
 }
 
+TEST(TrainConfigTest, SceneMixIsReadAndChecked) {
+  const auto mix = parseTrainConfig(replaced(shippedTrainText(), "  scene_mix: ", "  scene_mix: 0.5 #"), "t.yaml");
+  EXPECT_DOUBLE_EQ(mix.scene_mix, 0.5);
+  EXPECT_DOUBLE_EQ(mix.scene_mix_min_width_deg, 90.0);
+  EXPECT_DOUBLE_EQ(mix.scene_mix_max_width_deg, 180.0);
+  // Absent: off.
+  EXPECT_EQ(parseTrainConfig(replaced(shippedTrainText(), "  scene_mix: ", "  # "), "old.yaml").scene_mix, 0.0);
+  expectTrainError(replaced(shippedTrainText(), "  scene_mix: ", "  scene_mix: 1.5 #"), "train.scene_mix");
+  expectTrainError(replaced(shippedTrainText(), "  scene_mix_max_width_deg: 180", "  scene_mix_max_width_deg: 45"),
+                   "train.scene_mix_max_width_deg");
+  // A mixed volume has no scans whose predictions own-prediction sampling could remember.
+  auto own = replaced(shippedTrainText(), "  past_scan_sampling: ground_truth", "  past_scan_sampling: own_predictions");
+  expectTrainError(replaced(own, "  scene_mix: ", "  scene_mix: 0.5 #"), "train.scene_mix");
+}
+
 TEST(TrainConfigTest, PastScanSamplingIsReadAndChecked) {
   // Absent, the reference's: ground truth.
   EXPECT_EQ(parseTrainConfig(replaced(shippedTrainText(), "  past_scan_sampling: ", "  # "), "old.yaml").past_scan_sampling,

@@ -185,5 +185,30 @@ TEST(TrainerTest, PastScansSampledByOwnPredictionsTrainOnOtherVolumes) {
   EXPECT_GT(differ, 0.0);
 }
 
+// Scene mixing draws the other scene from another sequence and trains on the mixed volumes: as
+// many volumes mixed as the probability says (all at 1), none at 0, and other weights than
+// without it from the same seed.
+TEST(TrainerTest, SceneMixingTrainsOnVolumesOfTwoSequences) {
+  PLS4D_REQUIRE_REAL_DATA(root);
+  pls4d::testing::TempDir plain_dir("pls4d-plain"), mixed_dir("pls4d-mixed");
+  TrainRequest req;
+  req.train.push_back({root.string(), {"04", "07"}, {}});
+  auto c = quickConfig();
+  c.validation_volumes = 0;
+  c.iterations = 8;
+  c.pretrain_iterations = 0;
+  c.copy_paste_instances = 0;
+  c.scene_mix = 0.0;
+  req.out_dir = plain_dir.path().string();
+  const auto plain = train(c, req);
+  EXPECT_EQ(plain.mixed, 0);
+  c.scene_mix = 1.0;
+  req.out_dir = mixed_dir.path().string();
+  const auto mixed = train(c, req);
+  ASSERT_TRUE(std::isfinite(mixed.last_loss));
+  EXPECT_EQ(mixed.mixed, mixed.iterations);
+  EXPECT_GT(parameterDistance(plain.checkpoint, mixed.checkpoint), 1e-6);
+}
+
 }  // namespace
 }  // namespace pls4d::model

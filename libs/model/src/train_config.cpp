@@ -51,6 +51,9 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   c.noise_sigma = f.get<double>("noise_sigma");
   c.point_dropout = f.get<double>("point_dropout", 0.0);
   c.copy_paste_instances = f.get<int>("copy_paste_instances", 0);
+  c.scene_mix = f.get<double>("scene_mix", 0.0);
+  c.scene_mix_min_width_deg = f.get<double>("scene_mix_min_width_deg", c.scene_mix_min_width_deg);
+  c.scene_mix_max_width_deg = f.get<double>("scene_mix_max_width_deg", c.scene_mix_max_width_deg);
   c.log_every = f.get<int>("log_every");
   c.validate_every = f.get<int>("validate_every");
   c.checkpoint_every = f.get<int>("checkpoint_every");
@@ -84,6 +87,13 @@ TrainConfig parseTrainConfig(const std::string& yaml_text, const std::string& so
   f.inRange("noise_sigma", c.noise_sigma, 0.0, 1.0);
   f.inRange("point_dropout", c.point_dropout, 0.0, 0.95);
   f.inRange("copy_paste_instances", c.copy_paste_instances, 0, 64);
+  f.inRange("scene_mix", c.scene_mix, 0.0, 1.0);
+  f.inRange("scene_mix_min_width_deg", c.scene_mix_min_width_deg, 1.0, 360.0);
+  f.inRange("scene_mix_max_width_deg", c.scene_mix_max_width_deg, c.scene_mix_min_width_deg, 360.0);
+  if (c.scene_mix > 0 && c.past_scan_sampling == PastScanSampling::kOwnPredictions) {
+    throw Error(ErrorCode::kConfig, f.where("scene_mix"),
+                "scene mixing needs past_scan_sampling: ground_truth (a mixed volume has no scan to remember predictions of)");
+  }
   f.positive("log_every", c.log_every);
   f.positive("validate_every", c.validate_every);
   f.positive("checkpoint_every", c.checkpoint_every);

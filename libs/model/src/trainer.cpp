@@ -22,6 +22,7 @@
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/class_weights.hpp"
 #include "pls4d/model/copy_paste.hpp"
+#include "pls4d/model/scene_mix.hpp"
 #include "pls4d/model/losses.hpp"
 #include "pls4d/model/own_predictions.hpp"
 #include "pls4d/model/point_pyramid.hpp"
@@ -167,6 +168,38 @@ Voxels voxelize(const LoadedSequence& seq, std::size_t frame, const volume::Volu
   return v;
 }
 
+// Scene mixing: `v` (frame `frame` of `seq`) takes `other`'s voxels in a random azimuth sector,
+// `other` moved so that its current sensor lies on v's with the same heading. Only the voxel
+// rows change: the mixed volume has no map back to points (grid.point_to_voxel and its CSR are
+// cleared), which only own-prediction sampling reads, and that never mixes.
+void mixScenes(Voxels& v, const LoadedSequence& seq, std::size_t frame, const Voxels& other,
+               const LoadedSequence& other_seq, std::size_t other_frame, const TrainConfig& c, std::mt19937_64& rng) {
+  constexpr float kDeg = 3.14159265358979323846f / 180.0f;
+  const auto& into_scan = seq.frames[frame].scan;
+  const auto& from_scan = other_seq.frames[other_frame].scan;
+  const Eigen::Matrix3f r_into = into_scan.pose_in_origin.linear().cast<float>();
+  const Eigen::Matrix3f r_from = from_scan.pose_in_origin.linear().cast<float>();
+  const Eigen::Vector3f s_into = into_scan.sensorPosition().cast<float>();
+  const Eigen::Vector3f s_from = from_scan.sensorPosition().cast<float>();
+  Eigen::Isometry3f from_to_into = Eigen::Isometry3f::Identity();
+  from_to_into.linear() = r_into * r_from.transpose();
+  from_to_into.translation() = s_into - from_to_into.linear() * s_from;
+  const auto sector = randomSector(static_cast<float>(c.scene_mix_min_width_deg) * kDeg,
+                                   static_cast<float>(c.scene_mix_max_width_deg) * kDeg, rng);
+  VoxelRows into{std::move(v.grid.points), std::move(v.grid.features), std::move(v.learning), std::move(v.instance),
+                 VolumePoints::kFeatures};
+  const VoxelRows from{other.grid.points, other.grid.features, other.learning, other.instance, VolumePoints::kFeatures};
+  swapSector(into, s_into, from, from_to_into, sector);
+  v.grid.points = std::move(into.points);
+  v.grid.features = std::move(into.features);
+  v.learning = std::move(into.learning);
+  v.instance = std::move(into.instance);
+  v.grid.labels.clear();
+  v.grid.point_to_voxel.clear();
+  v.grid.offsets.clear();
+  v.grid.members.clear();
+}
+
 struct Batch {
   PyramidTensors pyramid;
   torch::Tensor features;
@@ -235,7 +268,7 @@ std::vector<std::size_t> classBalancedCrop(const Voxels& v, double radius, int m
   const std::size_t c = members[std::uniform_int_distribution<std::size_t>(0, members.size() - 1)(rng)];
   centre = Eigen::Map<const Eigen::Vector3f>(&v.grid.points[3 * c]);
   const float r2 = static_cast<float>(radius * radius);
-  for (std::size_t i = 0; i < v.grid.size(); ++i)
+  for (std::size_t i = 0; i < v.learning.size(); ++i)
     if ((Eigen::Map<const Eigen::Vector3f>(&v.grid.points[3 * i]) - centre).squaredNorm() <= r2) keep.push_back(i);
   if (keep.size() > static_cast<std::size_t>(max_points)) {
     std::shuffle(keep.begin(), keep.end(), rng);
@@ -470,7 +503,17 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
       paste.count = std::uniform_int_distribution<int>(0, c.copy_paste_instances)(rng);
       paste.rng = &rng;
     }
-    const auto v = voxelize(train_seqs[si], fi, builder, labels, paste, own_sampling ? &own.frames(si) : nullptr);
+    auto v = voxelize(train_seqs[si], fi, builder, labels, paste, own_sampling ? &own.frames(si) : nullptr);
+    if (c.scene_mix > 0 && std::bernoulli_distribution(c.scene_mix)(rng)) {
+      // The other scene from another sequence where there is one.
+      std::pair<std::size_t, std::size_t> o;
+      do {
+        o = frames[std::uniform_int_distribution<std::size_t>(0, frames.size() - 1)(rng)];
+      } while (o.first == si && train_seqs.size() > 1);
+      const auto other = voxelize(train_seqs[o.first], o.second, builder, labels);
+      mixScenes(v, train_seqs[si], fi, other, train_seqs[o.first], o.second, c, rng);
+      ++summary.mixed;
+    }
     Eigen::Vector3f centre;
     auto keep = classBalancedCrop(v, c.sphere_radius, c.max_points, rng, centre);
     if (keep.size() < 16) continue;  // an unlabelled volume: nothing to learn from

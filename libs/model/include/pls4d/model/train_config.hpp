@@ -56,6 +56,12 @@ struct TrainConfig {
   // LiDAR-aware copy-paste (copy_paste.hpp): per volume, up to this many thing instances of
   // other training scans pasted in; 0 = off.
   int copy_paste_instances = 0;
+  // Scene mixing (scene_mix.hpp): the probability that a volume's azimuth sector of width
+  // uniform in [min, max] degrees is replaced by another training sequence's volume there
+  // (its sensor on this one's, headings aligned); 0 = off.
+  double scene_mix = 0.0;
+  double scene_mix_min_width_deg = 90.0;
+  double scene_mix_max_width_deg = 180.0;
 
   LossOptions losses;
 

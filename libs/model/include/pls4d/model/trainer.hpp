@@ -36,6 +36,7 @@ struct TrainSummary {
   double best_s_cls = -1.0;   // best validation S_cls (mean IoU incl. class 0), -1 without validation
   std::size_t paste_bank = 0;  // instances copy-paste could draw from
   long pasted = 0;             // instances pasted into this run's training volumes
+  long mixed = 0;              // training volumes that took a sector of another scene
 };
 
 // Throws pls4d::Error for unreadable data (kIo/kFormat naming the file), sequences without
