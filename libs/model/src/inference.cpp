@@ -72,15 +72,14 @@ void addMirroredPasses(PanopticNet& net, const InferenceOptions& options, const 
   // passes are nearly the same (the centre is on every level's grid, so a mirrored border is a
   // border), but not exactly, and each point is counted once.
   const auto n0_long = static_cast<int64_t>(n0);
-  const auto members = torch::zeros({n0_long}, logits.options()).index_add_(0, index, torch::ones({index.size(0)}, logits.options()));
+  const auto members =
+      torch::zeros({n0_long}, logits.options()).index_add_(0, index, torch::ones({index.size(0)}, logits.options()));
   torch::Tensor probability = torch::softmax(logits, 1);
   const std::array<std::array<float, 2>, 3> signs{{{1.0f, -1.0f}, {-1.0f, 1.0f}, {-1.0f, -1.0f}}};
   std::vector<Eigen::Vector3f> mirrored(points.size());
   for (int k = 0; k < options.test_time_flips; ++k) {
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      mirrored[i] = {signs[static_cast<std::size_t>(k)][0] * points[i].x(), signs[static_cast<std::size_t>(k)][1] * points[i].y(),
-                     points[i].z()};
-    }
+    const auto& [sx, sy] = signs[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < points.size(); ++i) mirrored[i] = {sx * points[i].x(), sy * points[i].y(), points[i].z()};
     const auto pyramid = buildPointPyramid(mirrored, pyramidOptions(arch, options.subsample_input, options.threads));
     const auto& to0 = pyramid.input_to_level0;
     const auto f = decoderFeature(net, device, pyramid, input);
@@ -88,14 +87,14 @@ void addMirroredPasses(PanopticNet& net, const InferenceOptions& options, const 
                          .to(device);
     const auto p = torch::softmax(net->semanticLogits(f), 1).index_select(0, own);
     probability += torch::zeros_like(probability).index_add_(0, index, p) / members.unsqueeze(1);
-    objectness = objectness + torch::zeros_like(objectness).index_add_(0, index, net->objectness(f).index_select(0, own)) / members;
+    objectness =
+        objectness + torch::zeros_like(objectness).index_add_(0, index, net->objectness(f).index_select(0, own)) / members;
   }
   const auto passes = static_cast<double>(options.test_time_flips + 1);
   objectness = objectness / passes;
   // As logits, so that the class prior and the probability below read the mean as they read one pass.
   logits = torch::log((probability / passes).clamp_min(1e-12));
 }
-
 
 torch::Device parseDevice(const std::string& name) {
   if (name == "cpu") return torch::Device(torch::kCPU);
