@@ -21,5 +21,10 @@ pipeline:
   # (in y, in x, in both) and averages the class probabilities and objectness. Each pass costs
   # the network's whole time again; 0 is the real-time default (README, "The shipped model").
   test_time_flips: 0
+  # The decoder's nearest upsampling: nearest searches each point's nearest point of the coarser
+  # level (as the models trained); parent takes the coarser voxel it fell into, with no search
+  # (the network 0.8-0.96x on a country scan; LSTQ on the cross-validation folds -0.2 at tau 4:
+  # README, "The real-time budget").
+  upsample: parent
   threads: 2
   device: cpu

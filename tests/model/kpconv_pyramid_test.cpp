@@ -159,6 +159,50 @@ TEST(PointPyramidTest, UpsamplingIndicesAreTheNearestCoarserPoint) {
   EXPECT_TRUE(pyramid.levels.back().upsamples.empty());
 }
 
+// Parent upsampling: each point takes the coarser voxel it fell into, whose point is the
+// barycentre of the points that take it; everything else is the pyramid of nearest upsampling.
+TEST(PointPyramidTest, ParentUpsamplingTakesTheCoarserVoxelEachPointFellInto) {
+  auto options = smallOptions();
+  const auto nearest = buildPointPyramid(scene(4000, 6), options);
+  options.upsample = Upsample::kParent;
+  const auto parent = buildPointPyramid(scene(4000, 6), options);
+  ASSERT_EQ(parent.levels.size(), nearest.levels.size());
+  std::size_t differ = 0;
+  for (std::size_t l = 0; l < parent.levels.size(); ++l) {
+    EXPECT_EQ(parent.levels[l].points, nearest.levels[l].points) << l;
+    EXPECT_EQ(parent.levels[l].neighbors, nearest.levels[l].neighbors) << l;
+    EXPECT_EQ(parent.levels[l].pools, nearest.levels[l].pools) << l;
+  }
+  for (std::size_t l = 0; l + 1 < parent.levels.size(); ++l) {
+    const auto& fine = parent.levels[l];
+    const auto& coarse = parent.levels[l + 1];
+    ASSERT_EQ(fine.upsamples.size(), fine.size());
+    std::vector<Eigen::Vector3d> sum(coarse.size(), Eigen::Vector3d::Zero());
+    std::vector<int> members(coarse.size(), 0);
+    for (std::size_t q = 0; q < fine.size(); ++q) {
+      const int64_t u = fine.upsamples[q];
+      ASSERT_GE(u, 0);
+      ASSERT_LT(u, static_cast<int64_t>(coarse.size()));
+      sum[static_cast<std::size_t>(u)] += fine.points[q].cast<double>();
+      ++members[static_cast<std::size_t>(u)];
+      // The same voxel of the coarser grid (a barycentre lies inside its voxel).
+      for (int a = 0; a < 3; ++a) {
+        const double g = coarse.grid;
+        EXPECT_EQ(std::floor(static_cast<double>(fine.points[q][a]) / g),
+                  std::floor(static_cast<double>(coarse.points[static_cast<std::size_t>(u)][a]) / g))
+            << "level " << l << ", point " << q;
+      }
+      differ += u != nearest.levels[l].upsamples[q] ? 1 : 0;
+    }
+    for (std::size_t c = 0; c < coarse.size(); ++c) {
+      ASSERT_GT(members[c], 0) << "level " << l + 1 << ", point " << c << " is no point's parent";
+      EXPECT_LT((sum[c] / members[c] - coarse.points[c].cast<double>()).norm(), 1e-5) << c;
+    }
+  }
+  EXPECT_GT(differ, 0u);  // somewhere another voxel's barycentre is nearer
+  EXPECT_TRUE(parent.levels.back().upsamples.empty());
+}
+
 TEST(PointPyramidTest, KeepsPresubsampledInputAsGiven) {
   auto options = smallOptions();
   options.subsample_input = false;

@@ -21,7 +21,7 @@ std::string shippedBody(const std::string& extra = "", const std::string& backen
   const std::string c = defaultConfigDir();
   return "pipeline:\n  labels: " + c + "/semantic-kitti.yaml\n  volume: " + c + "/volume.yaml\n  clustering: " + c +
          "/clustering.yaml\n  tracking: " + c + "/tracking.yaml\n  backend: " + backend +
-         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n  class_prior: 0.5\n  class_prior_scope: all\n  test_time_flips: 2\n" + extra;
+         "\n  checkpoint: model.pt\n  threads: 2\n  device: cpu\n  class_prior: 0.5\n  class_prior_scope: all\n  test_time_flips: 2\n  upsample: nearest\n" + extra;
 }
 
 }  // namespace
@@ -80,6 +80,22 @@ TEST(PipelineOptionsTest, TestTimeFlipsAreReadAndChecked) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kConfig);
     EXPECT_NE(std::string(e.what()).find("test_time_flips"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineOptionsTest, UpsampleIsReadAndChecked) {
+  testing::TempDir dir;
+  EXPECT_FALSE(loadPipelineOptions(writeConfig(dir, shippedBody())).upsample_to_parent);
+  EXPECT_TRUE(loadDefaultPipelineOptions().upsample_to_parent);
+  std::string body = shippedBody();
+  body.replace(body.find("upsample: nearest"), 17, "upsample: bilinear");
+  try {
+    loadPipelineOptions(writeConfig(dir, body));
+    FAIL() << "an unknown upsampling was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("pipeline.upsample"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'bilinear'"), std::string::npos) << e.what();
   }
 }
 

@@ -41,6 +41,7 @@ struct Args : bench::VolumeArgs {
   double first_grid = 0.0;  // > 0: overrides every model's first_grid (the size/speed trade-off)
   int first_features = 0;   // > 0: overrides every model's first_features
   std::vector<std::string> checkpoints;  // trained models, timed besides (or instead of) --model
+  std::string upsample = "parent";       // the decoder's upsampling (pipeline.yaml upsample)
 };
 
 // Flags with CLI11, as the project's binaries take them.
@@ -54,6 +55,9 @@ std::optional<int> parse(int argc, char** argv, Args& a) {
       ->check(CLI::PositiveNumber);
   app.add_option("--first-features", a.first_features, "override the models' first_features (widths double per level)")
       ->check(CLI::Range(1, 4096));
+  app.add_option("--upsample", a.upsample, "the decoder's upsampling, as pipeline.yaml's upsample")
+      ->check(CLI::IsMember({"nearest", "parent"}))
+      ->capture_default_str();
   return bench::parseFlags(app, argc, argv);
 }
 
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
   j["volume_points"] = input.size();
   j["current_scan_points"] = current;
   j["threads"] = args.threads;
+  j["upsample"] = args.upsample;
   if (args.first_grid > 0.0) j["first_grid"] = args.first_grid;
   if (args.first_features > 0) j["first_features"] = args.first_features;
   std::cout << "volume: " << input.size() << " points (current scan " << current << "), " << args.threads
@@ -118,13 +123,15 @@ int main(int argc, char** argv) {
       model::InferenceOptions o;
       o.threads = args.threads;
       o.embedding_heads_on_things = on_things;
+      o.upsample_to_parent = args.upsample == "parent";
       return model::PanopticNetwork::load(file, o);
     };
     const auto infer_net = load(true);
     const auto infer_all = load(false);
     // Pieces, timed on their own: pyramid build and forward on the built pyramid.
     const auto pts = bench::relativePoints(input);
-    const auto popt = model::pyramidOptions(net->architecture(), true, args.threads);
+    auto popt = model::pyramidOptions(net->architecture(), true, args.threads);
+    popt.upsample = args.upsample == "parent" ? model::Upsample::kParent : model::Upsample::kNearest;
     std::vector<double> tp, tf, ti, ta;
     std::size_t level0 = 0;
     net->eval();

@@ -50,6 +50,12 @@ torch::Tensor level0Features(const Architecture& arch, const NetworkInput& input
   return features;
 }
 
+PyramidOptions inferencePyramid(const Architecture& arch, const InferenceOptions& options) {
+  auto o = pyramidOptions(arch, options.subsample_input, options.threads);
+  o.upsample = options.upsample_to_parent ? Upsample::kParent : Upsample::kNearest;
+  return o;
+}
+
 // The decoder's shared feature of one pass over the pyramid of the volume's points.
 torch::Tensor decoderFeature(PanopticNet& net, const torch::Device& device, const PointPyramid& pyramid,
                              const NetworkInput& input) {
@@ -80,7 +86,7 @@ void addMirroredPasses(PanopticNet& net, const InferenceOptions& options, const 
   for (int k = 0; k < options.test_time_flips; ++k) {
     const auto& [sx, sy] = signs[static_cast<std::size_t>(k)];
     for (std::size_t i = 0; i < points.size(); ++i) mirrored[i] = {sx * points[i].x(), sy * points[i].y(), points[i].z()};
-    const auto pyramid = buildPointPyramid(mirrored, pyramidOptions(arch, options.subsample_input, options.threads));
+    const auto pyramid = buildPointPyramid(mirrored, inferencePyramid(arch, options));
     const auto& to0 = pyramid.input_to_level0;
     const auto f = decoderFeature(net, device, pyramid, input);
     const auto own = torch::from_blob(const_cast<int64_t*>(to0.data()), {static_cast<int64_t>(to0.size())}, torch::kLong)
@@ -209,7 +215,7 @@ NetworkOutput PanopticNetwork::infer(const NetworkInput& input) const {
   std::vector<Eigen::Vector3f> points(n);
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) points[i][d] = static_cast<float>(input.xyzt[4 * i + static_cast<std::size_t>(d)] - c[d]);
-  const auto pyramid = buildPointPyramid(points, pyramidOptions(arch, impl_->options.subsample_input, impl_->options.threads));
+  const auto pyramid = buildPointPyramid(points, inferencePyramid(arch, impl_->options));
   const auto& to0 = pyramid.input_to_level0;
   const std::size_t n0 = pyramid.levels[0].size();
   torch::InferenceMode guard;

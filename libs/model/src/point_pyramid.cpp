@@ -240,6 +240,7 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
   float grid = options.first_grid;
   // Levels never move once built (the vector is sized above), so their indexes may refer to them.
   std::vector<std::unique_ptr<LevelIndex>> indexes;
+  std::vector<int64_t> parents;  // each point of the level below l: its voxel of level l
   for (std::size_t l = 0; l < num_levels; ++l, grid *= 2.0f) {
     PyramidLevel& level = pyramid.levels[l];
     level.grid = grid;
@@ -256,14 +257,16 @@ PointPyramid buildPointPyramid(const std::vector<Eigen::Vector3f>& points, const
         for (std::size_t i = 0; i < points.size(); ++i) pyramid.input_to_level0[i] = static_cast<int64_t>(i);
       }
     } else {
-      level.points = subsample(pyramid.levels[l - 1].points, grid, options.threads).points;
+      auto sample = subsample(pyramid.levels[l - 1].points, grid, options.threads);
+      level.points = std::move(sample.points);
+      parents = std::move(sample.assignment);
     }
     indexes.push_back(std::make_unique<LevelIndex>(level.points, level.radius, options.search, options.threads));
     level.neighbors = indexes.back()->own(level.max_neighbors);
     if (l > 0) {
       PyramidLevel& finer = pyramid.levels[l - 1];
       finer.pools = indexes[l - 1]->radius(level.points, finer.max_neighbors);
-      finer.upsamples = indexes[l]->nearest(finer.points);
+      finer.upsamples = options.upsample == Upsample::kParent ? std::move(parents) : indexes[l]->nearest(finer.points);
     }
   }
   return pyramid;

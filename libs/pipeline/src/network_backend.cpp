@@ -26,6 +26,7 @@ class NetworkBackend : public InferenceBackend {
     o.class_logit_bias = classPriorBias(labels, options.class_prior);
     o.bias_keeps_kind = options.class_prior_keeps_kind;
     o.test_time_flips = options.test_time_flips;
+    o.upsample_to_parent = options.upsample_to_parent;
     o.threads = options.threads;
     o.device = options.device;
     o.subsample_input = true;

@@ -73,6 +73,11 @@ PipelineOptions loadPipelineOptions(const std::string& path) {
   o.class_prior_keeps_kind = scope == "within_kind";
   o.test_time_flips = s.get<int>("test_time_flips");
   s.inRange("test_time_flips", o.test_time_flips, 0, 3);
+  const auto upsample = s.get<std::string>("upsample");
+  if (upsample != "nearest" && upsample != "parent") {
+    throw Error(ErrorCode::kConfig, s.where("upsample"), "'" + upsample + "' is not one of nearest, parent");
+  }
+  o.upsample_to_parent = upsample == "parent";
   s.rejectUnknown();
   return o;
 }

@@ -35,6 +35,10 @@ struct InferenceOptions {
   // in both), their class probabilities and objectness averaged with the first pass's; the
   // embedding and variance are the first pass's. Each pass costs a whole network's time.
   int test_time_flips = 0;
+  // true: the decoder's nearest upsampling takes each point's parent voxel of the next level
+  // instead of searching the nearest point there (PyramidOptions::upsample). The models trained
+  // with the search; this saves its time at inference for a small change in the outputs (README).
+  bool upsample_to_parent = false;
 };
 
 class PanopticNetwork {

@@ -13,6 +13,10 @@ namespace pls4d::model {
 // levels), or nanoflann's kd-tree (the earlier method, kept for comparison, bench_pyramid). Both
 // give the same neighbours, up to the order of points at exactly equal distances.
 enum class NeighborSearch { kCellGrid, kKdTree };
+// What a point of a finer level takes in nearest upsampling: the nearest point of the next level
+// (the reference's KPConv), or that of the next level's voxel it fell into, its parent, which the
+// subsampling already knows (no search; the nearest is another voxel's barycentre for some points).
+enum class Upsample { kNearest, kParent };
 
 struct PyramidOptions {
   float first_grid = 0.06f;   // m, grid of level 0; level l uses first_grid * 2^l
@@ -24,6 +28,7 @@ struct PyramidOptions {
   bool subsample_input = true;
   int threads = 2;            // threads for the neighbour queries
   NeighborSearch search = NeighborSearch::kCellGrid;
+  Upsample upsample = Upsample::kNearest;
 };
 
 // One level. Index arrays are row-major int64 so that torch::from_blob can wrap them as they are;
@@ -40,8 +45,8 @@ struct PyramidLevel {
   // [next.size() x max_neighbors]: for each point of the next level its neighbours in this level
   // within this level's radius (strided KPConv / max pooling), padded with size().
   std::vector<int64_t> pools;
-  // [size()]: for each point of this level the index of its nearest point in the next level
-  // (nearest upsampling in the decoder).
+  // [size()]: for each point of this level the index of its nearest point in the next level, or
+  // of its parent (PyramidOptions::upsample), for nearest upsampling in the decoder.
   std::vector<int64_t> upsamples;
 
   std::size_t size() const { return points.size(); }

@@ -38,6 +38,7 @@ struct PipelineOptions {
   double class_prior{};      // network backend: strength of the class prior (class_prior.hpp)
   bool class_prior_keeps_kind{};  // class_prior_scope within_kind (true) or all
   int test_time_flips{};     // network backend: mirrored passes averaged in (model::InferenceOptions)
+  bool upsample_to_parent{}; // network backend: upsample parent (true) or nearest (model::InferenceOptions)
   std::string source;        // the pipeline.yaml read
 };
 
