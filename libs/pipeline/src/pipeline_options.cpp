@@ -17,9 +17,16 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
   return path.is_absolute() ? p : (base / path).lexically_normal().string();
 }
 
-}  // namespace
+// A key that names one of two values: true for the first. Anything else is a config error
+// naming the key.
+bool firstOfTwo(yaml::YamlSection& s, const std::string& key, const std::string& first, const std::string& second) {
+  const auto value = s.get<std::string>(key);
+  if (value != first && value != second) {
+    throw Error(ErrorCode::kConfig, s.where(key), "'" + value + "' is not one of " + first + ", " + second);
+  }
+  return value == first;
+}
 
-namespace {
 constexpr std::pair<BackendKind, const char*> kBackendNames[] = {
     {BackendKind::kNetwork, "network"},
     {BackendKind::kOracle, "oracle"},
@@ -66,18 +73,10 @@ PipelineOptions loadPipelineOptions(const std::string& path) {
   s.inRange("threads", o.threads, 1, 256);
   o.class_prior = s.get<double>("class_prior");
   s.inRange("class_prior", o.class_prior, 0.0, 10.0);
-  const auto scope = s.get<std::string>("class_prior_scope");
-  if (scope != "within_kind" && scope != "all") {
-    throw Error(ErrorCode::kConfig, s.where("class_prior_scope"), "'" + scope + "' is not one of within_kind, all");
-  }
-  o.class_prior_keeps_kind = scope == "within_kind";
+  o.class_prior_keeps_kind = firstOfTwo(s, "class_prior_scope", "within_kind", "all");
   o.test_time_flips = s.get<int>("test_time_flips");
   s.inRange("test_time_flips", o.test_time_flips, 0, 3);
-  const auto upsample = s.get<std::string>("upsample");
-  if (upsample != "nearest" && upsample != "parent") {
-    throw Error(ErrorCode::kConfig, s.where("upsample"), "'" + upsample + "' is not one of nearest, parent");
-  }
-  o.upsample_to_parent = upsample == "parent";
+  o.upsample_to_parent = !firstOfTwo(s, "upsample", "nearest", "parent");
   s.rejectUnknown();
   return o;
 }
