@@ -22,11 +22,11 @@
 #include "pls4d/model/checkpoint.hpp"
 #include "pls4d/model/class_weights.hpp"
 #include "pls4d/model/copy_paste.hpp"
-#include "pls4d/model/scene_mix.hpp"
 #include "pls4d/model/losses.hpp"
 #include "pls4d/model/own_predictions.hpp"
 #include "pls4d/model/point_pyramid.hpp"
 #include "pls4d/model/runtime.hpp"
+#include "pls4d/model/scene_mix.hpp"
 #include "pls4d/volume/grid_subsample.hpp"
 #include "pls4d/volume/objectness_target.hpp"
 #include "pls4d/volume/volume_builder.hpp"
@@ -420,6 +420,8 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
   for (std::size_t s = 0; s < train_seqs.size(); ++s)
     for (std::size_t f = 0; f < train_seqs[s].frames.size(); ++f) frames.emplace_back(s, f);
   if (frames.empty()) throw Error(ErrorCode::kInvalidArgument, "train sequences", "no training frames");
+  const bool several_sequences =
+      std::any_of(frames.begin(), frames.end(), [&](const auto& f) { return f.first != frames.front().first; });
   // Instances to paste: the training frames' own and those of the paste-only sources.
   InstanceBank bank;
   Paste paste;
@@ -509,7 +511,7 @@ TrainSummary train(const TrainConfig& c, const TrainRequest& req) {
       std::pair<std::size_t, std::size_t> o;
       do {
         o = frames[std::uniform_int_distribution<std::size_t>(0, frames.size() - 1)(rng)];
-      } while (o.first == si && train_seqs.size() > 1);
+      } while (o.first == si && several_sequences);
       const auto other = voxelize(train_seqs[o.first], o.second, builder, labels);
       mixScenes(v, train_seqs[si], fi, other, train_seqs[o.first], o.second, c, rng);
       ++summary.mixed;
